@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's PCL config pulls in VTK, whose MPI target needs it.
+project(comap C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra)
+
+find_package(CycloneDDS REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(PCL REQUIRED COMPONENTS common io features surface kdtree search)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d)
+find_package(Ceres REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 CONFIG QUIET)
+if(NOT TARGET CLI11::CLI11)
+  add_library(CLI11::CLI11 INTERFACE IMPORTED)
+endif()
+
+# PCL-heavy headers live in few translation units; this target carries PCL's usage
+# requirements for exactly those.
+add_library(comap_pcl INTERFACE)
+target_include_directories(comap_pcl SYSTEM INTERFACE ${PCL_INCLUDE_DIRS})
+target_link_libraries(comap_pcl INTERFACE ${PCL_LIBRARIES})
+target_compile_definitions(comap_pcl INTERFACE ${PCL_DEFINITIONS})
+
+# One static library per folder; a folder whose cores are not written yet is an interface
+# library so that dependants still configure.
+macro(comap_folder_library name sources include_dir)
+  if("${sources}" STREQUAL "")
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${include_dir})
+    set(COMAP_LINK_SCOPE INTERFACE)
+  else()
+    add_library(${name} STATIC ${sources})
+    target_include_directories(${name} PUBLIC ${include_dir})
+    set(COMAP_LINK_SCOPE PUBLIC)
+  endif()
+endmacro()
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(sim)
+add_subdirectory(master)
+add_subdirectory(slave)
+
+enable_testing()
+add_subdirectory(tests)

@@ -1,0 +1,18 @@
+# Pure cores shared by master and slave: no DDS, no logging, no globals.
+file(GLOB_RECURSE COMAP_COMMON_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER COMAP_COMMON_SOURCES EXCLUDE REGEX "/dds/|/cloud/|_main\\.cpp$")
+add_library(comap_common STATIC ${COMAP_COMMON_SOURCES})
+target_include_directories(comap_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(comap_common PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB zstd)
+
+# The few translation units that include PCL headers.
+file(GLOB_RECURSE COMAP_COMMON_PCL_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/cloud/*.cpp)
+add_library(comap_common_pcl STATIC ${COMAP_COMMON_PCL_SOURCES})
+target_link_libraries(comap_common_pcl PUBLIC comap_common comap_pcl)
+
+# The one adapter to Cyclone DDS: RAII entities, QoS profiles, IDL <-> core conversion.
+file(GLOB COMAP_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
+add_library(comap_dds STATIC ${COMAP_DDS_SOURCES})
+target_link_libraries(comap_dds PUBLIC comap_common comap_idl CycloneDDS::ddsc)

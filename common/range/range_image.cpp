@@ -1,0 +1,55 @@
+#include "range/range_image.h"
+
+#include <cmath>
+
+namespace comap::range {
+
+bool RangeImage::is_consistent() const {
+  if (rows <= 0 || cols <= 0) return false;
+  const auto n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
+  return beam_angles.size() == static_cast<std::size_t>(cols) &&
+         row_angles.size() == static_cast<std::size_t>(rows) && ranges.size() == n &&
+         (intensities.empty() || intensities.size() == n);
+}
+
+RangeImage RosiModel::empty_image() const {
+  RangeImage image;
+  image.rows = rows;
+  image.cols = beams;
+  const double fan = fan_degrees * M_PI / 180.0;
+  const double step = fan / beams;
+  image.beam_angles.resize(beams);
+  // Beam centres span the fan symmetrically around the optical axis.
+  for (int c = 0; c < beams; ++c)
+    image.beam_angles[c] = static_cast<float>(-fan / 2 + (c + 0.5) * step);
+  const double turn = rotation_degrees * M_PI / 180.0;
+  image.row_angles.resize(rows);
+  for (int r = 0; r < rows; ++r) image.row_angles[r] = static_cast<float>(r * turn / rows);
+  image.ranges.assign(static_cast<std::size_t>(rows) * beams, 0.0f);
+  return image;
+}
+
+std::vector<Eigen::Vector3f> to_points(const RangeImage& image) {
+  std::vector<Eigen::Vector3f> points;
+  points.reserve(image.size());
+  // Per-column sin/cos once; per-row sin/cos once: 48,000 points cost two multiplies each.
+  std::vector<float> cos_theta(image.cols), sin_theta(image.cols);
+  for (int c = 0; c < image.cols; ++c) {
+    cos_theta[c] = std::cos(image.beam_angles[c]);
+    sin_theta[c] = std::sin(image.beam_angles[c]);
+  }
+  for (int r = 0; r < image.rows; ++r) {
+    const float cp = std::cos(image.row_angles[r]);
+    const float sp = std::sin(image.row_angles[r]);
+    const float* row = image.ranges.data() + static_cast<std::size_t>(r) * image.cols;
+    for (int c = 0; c < image.cols; ++c) {
+      const float d = row[c];
+      if (!(d > 0.0f) || !std::isfinite(d)) continue;
+      const float lateral = d * sin_theta[c];
+      points.emplace_back(d * cos_theta[c], lateral * cp, lateral * sp);
+    }
+  }
+  return points;
+}
+
+}  // namespace comap::range

@@ -1,0 +1,10 @@
+# The simulation library (world, simulated RoSi, scenarios, map evaluation) and comap-sim.
+file(GLOB_RECURSE COMAP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
+comap_folder_library(comap_sim "${COMAP_SIM_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(comap_sim ${COMAP_LINK_SCOPE} comap_common yaml-cpp)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tool/comap_sim_main.cpp)
+  file(GLOB COMAP_SIM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)
+  add_executable(comap-sim ${COMAP_SIM_TOOL_SOURCES})
+  target_link_libraries(comap-sim PRIVATE comap_sim comap_dds comap_common CLI11::CLI11 nlohmann_json::nlohmann_json)
+endif()

@@ -1,0 +1,32 @@
+# One test binary per mirrored folder; every *_test.cpp under it is part of that binary.
+include(GoogleTest)
+set(COMAP_SOURCE_ROOT ${PROJECT_SOURCE_DIR})
+set(COMAP_SHARED_DATA ${PROJECT_SOURCE_DIR}/../shared/data)
+
+function(comap_test_binary name folder)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
+    COMAP_SHARED_DATA="${COMAP_SHARED_DATA}"
+    COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds)
+comap_test_binary(comap_sim_tests sim comap_sim comap_common)
+comap_test_binary(comap_master_tests master comap_master comap_common)
+comap_test_binary(comap_slave_tests slave comap_slave comap_common)
+comap_test_binary(comap_integration_tests integration comap_common nlohmann_json::nlohmann_json)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+  add_executable(comap-bench ${bench_sources})
+  target_link_libraries(comap-bench PRIVATE comap_master comap_slave comap_sim comap_dds
+    comap_common comap_common_pcl benchmark::benchmark nlohmann_json::nlohmann_json CLI11::CLI11)
+endif()
