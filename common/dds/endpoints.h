@@ -1,0 +1,99 @@
+#pragma once
+// Typed topic, writer and reader over the Cyclone C API.
+#include <dds/dds.h>
+
+#include <string>
+#include <vector>
+
+#include "dds/entity.h"
+#include "dds/error.h"
+#include "dds/participant.h"
+#include "dds/qos.h"
+#include "dds/topics.h"
+
+namespace comap::dds {
+
+template <typename T>
+Entity make_topic(const Participant& participant, const dds_qos_t* qos) {
+  return Entity(check(dds_create_topic(participant.get(), TopicTraits<T>::descriptor(),
+                                       TopicTraits<T>::name, qos, nullptr),
+                      std::string("creating topic ") + TopicTraits<T>::name));
+}
+
+template <typename T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Qos& qos)
+      : topic_(make_topic<T>(participant, qos.get())),
+        writer_(check(dds_create_writer(participant.get(), topic_.get(), qos.get(), nullptr),
+                      std::string("creating writer on ") + TopicTraits<T>::name)) {}
+
+  // Blocks up to the QoS's max blocking time when the history is full; a timeout throws.
+  void write(const T& sample) const {
+    check(dds_write(writer_.get(), &sample), std::string("writing ") + TopicTraits<T>::name);
+  }
+  void unregister(const T& key_sample) const {
+    check(dds_unregister_instance(writer_.get(), &key_sample),
+          std::string("unregistering an instance of ") + TopicTraits<T>::name);
+  }
+  // Number of readers currently matched.
+  std::uint32_t matched_readers() const {
+    dds_publication_matched_status_t status{};
+    check(dds_get_publication_matched_status(writer_.get(), &status),
+          std::string("reading match status of ") + TopicTraits<T>::name);
+    return status.current_count;
+  }
+  dds_entity_t get() const { return writer_.get(); }
+
+ private:
+  Entity topic_;
+  Entity writer_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Qos& qos)
+      : topic_(make_topic<T>(participant, qos.get())),
+        reader_(check(dds_create_reader(participant.get(), topic_.get(), qos.get(), nullptr),
+                      std::string("creating reader on ") + TopicTraits<T>::name)) {}
+
+  // Takes up to max_samples with loaned buffers and calls fn(sample, info) for each valid
+  // one; returns how many valid samples were taken.
+  template <typename Fn>
+  int take_each(Fn&& fn, std::size_t max_samples = 64) const {
+    std::vector<void*> buffers(max_samples, nullptr);
+    std::vector<dds_sample_info_t> infos(max_samples);
+    const dds_return_t n =
+        check(dds_take(reader_.get(), buffers.data(), infos.data(), max_samples,
+                       static_cast<uint32_t>(max_samples)),
+              std::string("taking from ") + TopicTraits<T>::name);
+    int valid = 0;
+    try {
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;
+        ++valid;
+        fn(*static_cast<const T*>(buffers[i]), infos[i]);
+      }
+    } catch (...) {
+      dds_return_loan(reader_.get(), buffers.data(), n);
+      throw;
+    }
+    check(dds_return_loan(reader_.get(), buffers.data(), n),
+          std::string("returning loan to ") + TopicTraits<T>::name);
+    return valid;
+  }
+  std::uint32_t matched_writers() const {
+    dds_subscription_matched_status_t status{};
+    check(dds_get_subscription_matched_status(reader_.get(), &status),
+          std::string("reading match status of ") + TopicTraits<T>::name);
+    return status.current_count;
+  }
+  dds_entity_t get() const { return reader_.get(); }
+
+ private:
+  Entity topic_;
+  Entity reader_;
+};
+
+}  // namespace comap::dds

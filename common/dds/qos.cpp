@@ -1,0 +1,48 @@
+#include "dds/qos.h"
+
+namespace comap::dds {
+
+namespace {
+Qos make() { return Qos(dds_create_qos()); }
+}  // namespace
+
+Qos scan_qos() {
+  Qos q = make();
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  // Each scan is its own instance (key robot_id + seq); no bound on how many wait.
+  dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
+                           DDS_LENGTH_UNLIMITED);
+  dds_qset_destination_order(q.get(), DDS_DESTINATIONORDER_BY_SOURCE_TIMESTAMP);
+  return q;
+}
+
+Qos reliable_qos() {
+  Qos q = make();
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+  return q;
+}
+
+Qos status_qos(double lease_seconds) {
+  Qos q = make();
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_BEST_EFFORT, 0);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_liveliness(q.get(), DDS_LIVELINESS_AUTOMATIC,
+                      static_cast<dds_duration_t>(lease_seconds * 1e9));
+  return q;
+}
+
+Qos latched_qos() {
+  Qos q = make();
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  return q;
+}
+
+}  // namespace comap::dds
