@@ -1,12 +1,13 @@
 # Master cores (validation, durable store, fusion, queries) and the comap-master process.
 file(GLOB_RECURSE COMAP_MASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 comap_folder_library(comap_master "${COMAP_MASTER_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_master ${COMAP_LINK_SCOPE} comap_common comap_sim SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_link_libraries(comap_master ${COMAP_LINK_SCOPE} comap_common comap_sim SQLite::SQLite3 nlohmann_json::nlohmann_json yaml-cpp)
 
 foreach(tool comap-master comap-query)
   string(REPLACE "-" "_" stem ${tool})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/${stem}_main.cpp)
     add_executable(${tool} ${CMAKE_CURRENT_SOURCE_DIR}/app/${stem}_main.cpp)
-    target_link_libraries(${tool} PRIVATE comap_master comap_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+    target_link_libraries(${tool} PRIVATE comap_master comap_dds comap_common_pcl CLI11::CLI11
+      nlohmann_json::nlohmann_json spdlog::spdlog)
   endif()
 endforeach()

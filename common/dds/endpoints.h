@@ -64,10 +64,9 @@ class Reader {
   int take_each(Fn&& fn, std::size_t max_samples = 64) const {
     std::vector<void*> buffers(max_samples, nullptr);
     std::vector<dds_sample_info_t> infos(max_samples);
-    const dds_return_t n =
-        check(dds_take(reader_.get(), buffers.data(), infos.data(), max_samples,
-                       static_cast<uint32_t>(max_samples)),
-              std::string("taking from ") + TopicTraits<T>::name);
+    const dds_return_t n = check(dds_take(reader_.get(), buffers.data(), infos.data(), max_samples,
+                                          static_cast<uint32_t>(max_samples)),
+                                 std::string("taking from ") + TopicTraits<T>::name);
     int valid = 0;
     try {
       for (dds_return_t i = 0; i < n; ++i) {

@@ -50,7 +50,7 @@ Eigen::Isometry3d from_wire(const comap_msg_Pose& pose) {
                w = pose.rotation_xyzw[3];
   Eigen::Matrix3d R;
   R << w * w + x * x - y * y - z * z, 2 * (x * y - w * z), 2 * (x * z + w * y),  //
-      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),    //
+      2 * (x * y + w * z), w * w - x * x + y * y - z * z, 2 * (y * z - w * x),   //
       2 * (x * z - w * y), 2 * (y * z + w * x), w * w - x * x - y * y + z * z;
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = R;

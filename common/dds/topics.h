@@ -12,11 +12,11 @@ namespace comap::dds {
 template <typename T>
 struct TopicTraits;
 
-#define COMAP_TOPIC(TYPE, NAME)                                               \
-  template <>                                                                 \
-  struct TopicTraits<TYPE> {                                                  \
+#define COMAP_TOPIC(TYPE, NAME)                                                \
+  template <>                                                                  \
+  struct TopicTraits<TYPE> {                                                   \
     static const dds_topic_descriptor_t* descriptor() { return &TYPE##_desc; } \
-    static constexpr const char* name = NAME;                                 \
+    static constexpr const char* name = NAME;                                  \
   }
 
 COMAP_TOPIC(comap_msg_Scan, "comap/scan");

@@ -29,9 +29,15 @@ RangeImage RosiModel::empty_image() const {
   return image;
 }
 
-std::vector<Eigen::Vector3f> to_points(const RangeImage& image) {
+std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
+                                       std::vector<std::uint8_t>* intensities_out) {
   std::vector<Eigen::Vector3f> points;
   points.reserve(image.size());
+  const bool with_intensity = intensities_out && !image.intensities.empty();
+  if (intensities_out) {
+    intensities_out->clear();
+    if (with_intensity) intensities_out->reserve(image.size());
+  }
   // Per-column sin/cos once; per-row sin/cos once: 48,000 points cost two multiplies each.
   std::vector<float> cos_theta(image.cols), sin_theta(image.cols);
   for (int c = 0; c < image.cols; ++c) {
@@ -47,6 +53,8 @@ std::vector<Eigen::Vector3f> to_points(const RangeImage& image) {
       if (!(d > 0.0f) || !std::isfinite(d)) continue;
       const float lateral = d * sin_theta[c];
       points.emplace_back(d * cos_theta[c], lateral * cp, lateral * sp);
+      if (with_intensity)
+        intensities_out->push_back(image.intensities[static_cast<std::size_t>(r) * image.cols + c]);
     }
   }
   return points;

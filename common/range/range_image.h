@@ -1,20 +1,19 @@
 #pragma once
 // A RoSi range image: rows are 2D scan lines taken at rotation angle phi, columns are the
 // beams of the fan at angle theta. Ranges are metres, 0 marks a missing return.
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace comap::range {
 
 struct RangeImage {
   int rows = 0;
   int cols = 0;
-  std::vector<float> beam_angles;  // theta per column, rad
-  std::vector<float> row_angles;   // phi per row, rad
-  std::vector<float> ranges;       // rows*cols, row-major, metres, 0 = no return
+  std::vector<float> beam_angles;         // theta per column, rad
+  std::vector<float> row_angles;          // phi per row, rad
+  std::vector<float> ranges;              // rows*cols, row-major, metres, 0 = no return
   std::vector<std::uint8_t> intensities;  // empty or rows*cols
 
   float range(int row, int col) const { return ranges[static_cast<std::size_t>(row) * cols + col]; }
@@ -33,8 +32,8 @@ inline Eigen::Vector3f beam_point(float r, float theta, float phi) {
 // Parameters of a RoSi sensor (defaults: SICK LMS 200 turned at 30 deg/s, DESIGN.md).
 struct RosiModel {
   int beams = 400;
-  double fan_degrees = 100.0;      // 400 beams at 0.25 deg
-  int rows = 120;                  // a half turn in 6 s at 20 lines/s
+  double fan_degrees = 100.0;  // 400 beams at 0.25 deg
+  int rows = 120;              // a half turn in 6 s at 20 lines/s
   double rotation_degrees = 180.0;
   double max_range = 8.0;          // indoor working range, metres
   double range_noise = 0.005;      // 1 sigma, metres
@@ -44,7 +43,10 @@ struct RosiModel {
   RangeImage empty_image() const;
 };
 
-// Every valid return as a point in the sensor frame, in row-major order.
-std::vector<Eigen::Vector3f> to_points(const RangeImage& image);
+// Every valid return as a point in the sensor frame, in row-major order. When
+// intensities_out is given it receives the intensity of each returned point (empty when the
+// image has none).
+std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
+                                       std::vector<std::uint8_t>* intensities_out = nullptr);
 
 }  // namespace comap::range

@@ -4,8 +4,8 @@
 
 #include <cstring>
 
-#include "dds/scan_convert.h"
 #include "common/dds/test_scans.h"
+#include "dds/scan_convert.h"
 
 namespace comap::dds {
 namespace {
@@ -40,8 +40,8 @@ TEST(Cdr, ScanRoundTripsThroughCycloneSerializer) {
 TEST(Cdr, TruncatedOrForeignBytesAreRejectedWithAReason) {
   const WireScan wire(testing_support::make_test_scan(1));
   auto bytes = encode_cdr(&wire.msg(), &comap_msg_Scan_desc);
-  for (std::size_t keep : {std::size_t{0}, std::size_t{3}, std::size_t{20}, bytes.size() / 2,
-                           bytes.size() - 1}) {
+  for (std::size_t keep :
+       {std::size_t{0}, std::size_t{3}, std::size_t{20}, bytes.size() / 2, bytes.size() - 1}) {
     std::vector<std::uint8_t> cut(bytes.begin(), bytes.begin() + keep);
     EXPECT_THROW(decode_cdr(cut.data(), cut.size(), &comap_msg_Scan_desc), CdrError) << keep;
   }

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <thread>
 
-#include "dds/scan_convert.h"
 #include "common/dds/test_scans.h"
+#include "dds/scan_convert.h"
 #include "dds/waitset.h"
 
 namespace comap::dds {
@@ -33,7 +33,8 @@ TEST(DdsAdapter, MissingProfileIsAnErrorNamingTheFile) {
 
 TEST(DdsAdapter, MalformedProfileIsADdsError) {
   const std::string path = ::testing::TempDir() + "/bad_profile.xml";
-  std::ofstream(path) << "<CycloneDDS><Domain><NoSuchElement>1</NoSuchElement></Domain></CycloneDDS>";
+  std::ofstream(path)
+      << "<CycloneDDS><Domain><NoSuchElement>1</NoSuchElement></Domain></CycloneDDS>";
   EXPECT_THROW(Participant({private_domain(1), path}), DdsError);
 }
 

@@ -1,0 +1,281 @@
+// comap-master: receives scans, validates, stores durably, acknowledges, fuses them into the
+// global voxel map and answers map queries. Wiring only; the cores live in master/lib.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <thread>
+
+#include "dds/cdr.h"
+#include "dds/cli_options.h"
+#include "dds/endpoints.h"
+#include "dds/scan_convert.h"
+#include "dds/shutdown.h"
+#include "dds/waitset.h"
+#include "fleet_config.h"
+#include "map_report.h"
+#include "scan_ingest.h"
+
+namespace {
+
+using namespace comap;
+
+std::int64_t wall_ns() { return to_nanoseconds(comap::now()); }
+
+template <std::size_t N>
+void copy_string(char (&dst)[N], const std::string& src) {
+  const std::size_t n = std::min(N - 1, src.size());
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+}
+
+// Publish-to-fused latency of the recent scans, for stats and benchmarks.
+class LatencyWindow {
+ public:
+  void add(double seconds) {
+    if (samples_.size() == kWindow) samples_.pop_front();
+    samples_.push_back(seconds);
+  }
+  nlohmann::json summary() const {
+    if (samples_.empty()) return nullptr;
+    std::vector<double> s(samples_.begin(), samples_.end());
+    std::sort(s.begin(), s.end());
+    auto at = [&](double q) {
+      return s[std::min(s.size() - 1, static_cast<std::size_t>(q * s.size()))];
+    };
+    return {{"count", s.size()},
+            {"p50_ms", at(0.5) * 1e3},
+            {"p99_ms", at(0.99) * 1e3},
+            {"max_ms", s.back() * 1e3}};
+  }
+
+ private:
+  static constexpr std::size_t kWindow = 10000;
+  std::deque<double> samples_;
+};
+
+class Master {
+ public:
+  Master(const dds::DomainOptions& domain, master::ScanStore& store, master::ScanIngest& ingest,
+         map::VoxelMap& map)
+      : participant_(domain),
+        scans_(participant_, dds::scan_qos()),
+        acks_(participant_, dds::reliable_qos()),
+        requests_(participant_, dds::reliable_qos()),
+        replies_(participant_, dds::reliable_qos()),
+        waitset_(participant_),
+        store_(store),
+        ingest_(ingest),
+        map_(map) {
+    waitset_.attach_data(scans_.get());
+    waitset_.attach_data(requests_.get());
+  }
+
+  void run(dds::ShutdownSignal& shutdown) {
+    shutdown.on_request([this] { waitset_.wake(); });
+    auto last_report = std::chrono::steady_clock::now();
+    while (!shutdown.requested()) {
+      waitset_.wait(1.0);
+      while (ingest_available() > 0) {
+      }
+      answer_requests();
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_report > std::chrono::seconds(5)) {
+        last_report = now;
+        spdlog::info("map: {} scans, {} voxels, {} rejected", ingest_.scans_fused(), map_.size(),
+                     rejected_total_);
+      }
+    }
+  }
+
+ private:
+  int ingest_available() {
+    std::vector<master::IncomingScan> batch;
+    std::vector<std::int64_t> published_ns;
+    scans_.take_each(
+        [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
+          master::IncomingScan in;
+          in.record = dds::from_wire(msg);
+          in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
+          batch.push_back(std::move(in));
+          published_ns.push_back(info.source_timestamp);
+        },
+        kBatch);
+    if (batch.empty()) return 0;
+    std::vector<master::IngestOutcome> outcomes;
+    for (int attempt = 1;; ++attempt) {
+      try {
+        outcomes = ingest_.ingest(batch);  // a copy: a failed attempt can be retried
+        break;
+      } catch (const master::StoreError& e) {
+        // Nothing was stored or acknowledged; slaves keep the scans until acknowledged.
+        spdlog::error("storing {} scans failed (attempt {}): {}", batch.size(), attempt, e.what());
+        if (attempt == 5) throw;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+      }
+    }
+    const std::int64_t fused_ns = wall_ns();
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      const auto& o = outcomes[i];
+      comap_msg_ScanAck ack{};
+      copy_string(ack.robot_id, o.robot_id);
+      ack.seq = o.seq;
+      switch (o.status) {
+        case master::IngestStatus::stored:
+          ack.status = comap_msg_ACK_STORED;
+          latency_.add((fused_ns - published_ns[i]) * 1e-9);
+          break;
+        case master::IngestStatus::duplicate:
+          ack.status = comap_msg_ACK_DUPLICATE;
+          break;
+        case master::IngestStatus::rejected:
+          ack.status = comap_msg_ACK_REJECTED;
+          copy_string(ack.reason, o.reason + ": " + o.detail);
+          ++rejected_total_;
+          spdlog::warn("rejected scan {}#{}: {} ({})", o.robot_id, o.seq, o.reason, o.detail);
+          break;
+      }
+      acks_.write(ack);
+    }
+    return static_cast<int>(batch.size());
+  }
+
+  void answer_requests() {
+    requests_.take_each([&](const comap_msg_MapRequest& request, const dds_sample_info_t&) {
+      try {
+        answer(request);
+      } catch (const std::exception& e) {
+        spdlog::error("answering request {} failed: {}", request.request_id, e.what());
+        reply_error(request.request_id, e.what());
+      }
+    });
+  }
+
+  void answer(const comap_msg_MapRequest& request) {
+    switch (request.query) {
+      case comap_msg_QUERY_STATS: {
+        nlohmann::json stats =
+            master::map_stats(map_, ingest_.scans_per_robot(), store_.rejections());
+        stats["latency_publish_to_fused"] = latency_.summary();
+        stats["store"] = store_.path();
+        reply(request.request_id, stats.dump(), {});
+        return;
+      }
+      case comap_msg_QUERY_BBOX: {
+        const Eigen::Vector3f lo(request.min_corner[0], request.min_corner[1],
+                                 request.min_corner[2]);
+        const Eigen::Vector3f hi(request.max_corner[0], request.max_corner[1],
+                                 request.max_corner[2]);
+        if ((lo.array() > hi.array()).any())
+          return reply_error(request.request_id, "bbox min must not exceed max on any axis");
+        reply(request.request_id, "{}", map_.points_in_box(lo, hi));
+        return;
+      }
+      case comap_msg_QUERY_EXPORT:
+        reply(request.request_id, "{}", map_.points());
+        return;
+      case comap_msg_QUERY_LANDMARKS:
+        // The landmark map is built from the master's stereo camera; none is extracted yet.
+        reply(request.request_id, "[]", {});
+        return;
+    }
+    reply_error(request.request_id, "unknown query kind " + std::to_string(request.query));
+  }
+
+  void reply_error(const char* request_id, const std::string& message) {
+    comap_msg_MapReply reply{};
+    copy_string(reply.request_id, request_id);
+    reply.chunk_count = 1;
+    reply.ok = false;
+    const std::string json = nlohmann::json{{"error", message}}.dump();
+    reply.json = const_cast<char*>(json.c_str());
+    replies_.write(reply);
+  }
+
+  void reply(const char* request_id, const std::string& json,
+             const std::vector<Eigen::Vector3f>& points) {
+    const std::size_t per_chunk = comap_msg_MAX_REPLY_POINTS;
+    const std::size_t chunks =
+        std::max<std::size_t>(1, (points.size() + per_chunk - 1) / per_chunk);
+    std::vector<float> xyz;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t begin = c * per_chunk, end = std::min(points.size(), begin + per_chunk);
+      xyz.clear();
+      for (std::size_t i = begin; i < end; ++i)
+        xyz.insert(xyz.end(), {points[i].x(), points[i].y(), points[i].z()});
+      comap_msg_MapReply reply{};
+      copy_string(reply.request_id, request_id);
+      reply.chunk_index = static_cast<std::uint32_t>(c);
+      reply.chunk_count = static_cast<std::uint32_t>(chunks);
+      reply.ok = true;
+      reply.json = const_cast<char*>(json.c_str());
+      reply.points_xyz._buffer = xyz.data();
+      reply.points_xyz._length = reply.points_xyz._maximum = static_cast<std::uint32_t>(xyz.size());
+      replies_.write(reply);
+    }
+  }
+
+  static constexpr std::size_t kBatch = 32;
+  dds::Participant participant_;
+  dds::Reader<comap_msg_Scan> scans_;
+  dds::Writer<comap_msg_ScanAck> acks_;
+  dds::Reader<comap_msg_MapRequest> requests_;
+  dds::Writer<comap_msg_MapReply> replies_;
+  dds::WaitSet waitset_;
+  master::ScanStore& store_;
+  master::ScanIngest& ingest_;
+  map::VoxelMap& map_;
+  LatencyWindow latency_;
+  std::uint64_t rejected_total_ = 0;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dds::ShutdownSignal shutdown;  // first: every later thread inherits the blocked signals
+  CLI::App app{"comap-master: registers and fuses the slaves' scans into the global map"};
+  dds::DomainOptions domain;
+  std::string store_path = "comap-master.db", fleet_path;
+  double voxel_size = 0;
+  dds::add_domain_options(app, domain);
+  app.add_option("--store", store_path, "durable scan store (SQLite file)");
+  app.add_option("--fleet", fleet_path, "fleet config: the robots allowed to send scans")
+      ->check(CLI::ExistingFile);
+  app.add_option("--voxel-size", voxel_size, "map voxel size in metres (default: from range noise)")
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    master::ValidationLimits limits;
+    double range_noise = 0.005;
+    if (!fleet_path.empty()) {
+      const auto fleet = master::load_fleet_config(fleet_path);
+      for (const auto& robot : fleet.robots) limits.allowed_robots.insert(robot.id);
+      range_noise = fleet.range_noise;
+      spdlog::info("fleet '{}': {} robots", fleet.name, fleet.robots.size());
+    } else {
+      spdlog::warn("no --fleet given: scans from any well-formed robot id are accepted");
+    }
+    if (voxel_size <= 0) voxel_size = map::VoxelMap::voxel_size_for(range_noise);
+    master::ScanStore store(store_path);
+    map::VoxelMap map(voxel_size);
+    master::ScanIngest ingest(store, limits, map);
+    const auto reloaded = ingest.reload([](const std::vector<std::uint8_t>& payload) {
+      auto msg = dds::decode_cdr_as<comap_msg_Scan>(payload, &comap_msg_Scan_desc);
+      return dds::from_wire(*msg);
+    });
+    spdlog::info("store {}: {} scans reloaded, {} voxels (voxel size {:.3f} m)", store_path,
+                 reloaded, map.size(), voxel_size);
+    Master master(domain, store, ingest, map);
+    spdlog::info("listening on domain {}", domain.domain_id);
+    master.run(shutdown);
+    spdlog::info("shutting down: {} scans fused, {} voxels", ingest.scans_fused(), map.size());
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+  return 0;
+}

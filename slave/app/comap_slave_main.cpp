@@ -1,0 +1,234 @@
+// comap-slave: publishes the scans of one robot (replayed from an MCAP log or simulated
+// live), keeps each until the master acknowledges it, and sends a status heartbeat.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstring>
+#include <memory>
+#include <thread>
+
+#include "dds/cli_options.h"
+#include "dds/endpoints.h"
+#include "dds/scan_convert.h"
+#include "dds/scan_log.h"
+#include "dds/shutdown.h"
+#include "dds/waitset.h"
+#include "rosi_simulator.h"
+#include "scan_outbox.h"
+#include "scenario.h"
+
+namespace {
+
+using namespace comap;
+using Steady = std::chrono::steady_clock;
+
+template <std::size_t N>
+void copy_string(char (&dst)[N], const std::string& src) {
+  const std::size_t n = std::min(N - 1, src.size());
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+}
+
+// One scan ready to publish: either a sample decoded from a log or a simulated record.
+struct OutgoingScan {
+  dds::ScanSample sample;
+  std::unique_ptr<dds::WireScan> wire;
+  comap_msg_Scan& msg() { return sample ? *sample : wire->msg(); }
+};
+
+class ScanSource {
+ public:
+  virtual ~ScanSource() = default;
+  virtual std::optional<OutgoingScan> next() = 0;
+  virtual std::size_t total() const = 0;
+};
+
+class ReplaySource : public ScanSource {
+ public:
+  // The whole log is checked first, so a corrupt one fails before anything is published.
+  explicit ReplaySource(const std::string& path) : total_(dds::count_scans(path)), reader_(path) {}
+  std::optional<OutgoingScan> next() override {
+    OutgoingScan out;
+    out.sample = reader_.next();
+    if (!out.sample) return std::nullopt;
+    return out;
+  }
+  std::size_t total() const override { return total_; }
+
+ private:
+  std::size_t total_;
+  dds::ScanLogReader reader_;
+};
+
+class SimSource : public ScanSource {
+ public:
+  SimSource(const std::string& scenario_path, const std::string& robot_id)
+      : scenario_(sim::load_scenario(scenario_path)),
+        world_(sim::load_scenario_world(scenario_)),
+        robot_(scenario_.robot(robot_id)),
+        stations_(sim::robot_stations(scenario_, robot_)),
+        start_(comap::now()) {}
+  std::optional<OutgoingScan> next() override {
+    if (index_ >= stations_.size()) return std::nullopt;
+    const sim::Station& station = stations_[index_];
+    scan::ScanRecord record;
+    record.robot_id = robot_.id;
+    record.seq = static_cast<std::uint32_t>(index_++);
+    record.stamp = start_ + station.stamp_offset;
+    record.T_world_robot = station.T_world_robot_estimate;
+    record.T_robot_sensor = robot_.T_robot_sensor;
+    record.image =
+        sim::simulate_scan(world_, scenario_.rosi, station.T_world_robot * robot_.T_robot_sensor,
+                           scenario_.scan_noise, station.scan_seed);
+    OutgoingScan out;
+    out.wire = std::make_unique<dds::WireScan>(record);
+    return out;
+  }
+  std::size_t total() const override { return stations_.size(); }
+
+ private:
+  sim::Scenario scenario_;
+  sim::World world_;
+  sim::RobotSpec robot_;
+  std::vector<sim::Station> stations_;
+  Stamp start_;
+  std::size_t index_ = 0;
+};
+
+struct SlaveOptions {
+  std::string robot_id;
+  std::size_t window = 32;  // scans in flight before waiting for acknowledgements
+  double rate_hz = 0;       // 0: as fast as acknowledgements allow
+  bool exit_when_done = false;
+  double status_period = 1.0;
+};
+
+int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, ScanSource& source,
+              dds::ShutdownSignal& shutdown) {
+  dds::Participant participant(domain);
+  dds::Writer<comap_msg_Scan> scans(participant, dds::scan_qos());
+  dds::Reader<comap_msg_ScanAck> acks(participant, dds::reliable_qos());
+  dds::Writer<comap_msg_SlaveStatus> status(participant, dds::status_qos());
+  dds::WaitSet waitset(participant);
+  waitset.attach_data(acks.get());
+  shutdown.on_request([&] { waitset.wake(); });
+
+  slave::ScanOutbox outbox;
+  comap_msg_Pose last_pose = dds::to_wire(Eigen::Isometry3d::Identity());
+  bool source_done = false;
+  auto next_publish = Steady::now();
+  auto next_status = Steady::now();
+  const auto period = std::chrono::duration_cast<Steady::duration>(
+      std::chrono::duration<double>(options.rate_hz > 0 ? 1.0 / options.rate_hz : 0.0));
+  const std::size_t total = source.total();
+  spdlog::info("{}: {} scans to send", options.robot_id, total);
+
+  auto send_status = [&] {
+    comap_msg_SlaveStatus s{};
+    copy_string(s.robot_id, options.robot_id);
+    s.stamp = to_nanoseconds(comap::now());
+    s.T_world_robot = last_pose;
+    s.state =
+        source_done && outbox.pending() == 0 ? comap_msg_SLAVE_DONE : comap_msg_SLAVE_REPLAYING;
+    s.battery = 1.0f;
+    s.scans_sent = static_cast<std::uint32_t>(outbox.published_count());
+    s.scans_pending = static_cast<std::uint32_t>(outbox.pending());
+    status.write(s);
+  };
+
+  while (!shutdown.requested()) {
+    while (!source_done && outbox.pending() < options.window && Steady::now() >= next_publish) {
+      auto scan = source.next();
+      if (!scan) {
+        source_done = true;
+        break;
+      }
+      comap_msg_Scan& msg = scan->msg();
+      copy_string(msg.robot_id, options.robot_id);  // a log may be replayed as any robot
+      scans.write(msg);
+      outbox.published(msg.seq);
+      last_pose = msg.T_world_robot;
+      next_publish += period;
+      if (period.count() == 0) next_publish = Steady::now();
+    }
+    if (source_done && outbox.pending() == 0 && options.exit_when_done) break;
+
+    waitset.wait(period.count() > 0 ? 0.05 : 0.2);
+    acks.take_each([&](const comap_msg_ScanAck& ack, const dds_sample_info_t&) {
+      if (std::strncmp(ack.robot_id, options.robot_id.c_str(), sizeof ack.robot_id) != 0) return;
+      const slave::AckKind kind = ack.status == comap_msg_ACK_STORED ? slave::AckKind::stored
+                                  : ack.status == comap_msg_ACK_DUPLICATE
+                                      ? slave::AckKind::duplicate
+                                      : slave::AckKind::rejected;
+      if (outbox.acknowledge(ack.seq, kind) != slave::AckEffect::completed) return;
+      if (kind == slave::AckKind::rejected)
+        spdlog::warn("{}: scan {} rejected by the master: {}", options.robot_id, ack.seq,
+                     ack.reason);
+      // Acknowledged: release it from the writer's transient-local history.
+      comap_msg_Scan key{};
+      copy_string(key.robot_id, options.robot_id);
+      key.seq = ack.seq;
+      scans.unregister(key);
+      const auto done = outbox.stored() + outbox.duplicates() + outbox.rejected();
+      if (done % 10 == 0 || done == total)
+        spdlog::info("{}: {}/{} scans acknowledged", options.robot_id, done, total);
+    });
+    if (Steady::now() >= next_status) {
+      send_status();
+      next_status = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                        std::chrono::duration<double>(options.status_period));
+    }
+  }
+  send_status();
+  spdlog::info("{}: {} published, {} stored, {} already stored, {} rejected, {} pending",
+               options.robot_id, outbox.published_count(), outbox.stored(), outbox.duplicates(),
+               outbox.rejected(), outbox.pending());
+  if (outbox.rejected() > 0) return 3;
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dds::ShutdownSignal shutdown;  // first: every later thread inherits the blocked signals
+  CLI::App app{"comap-slave: publishes one robot's range scans to the master"};
+  dds::DomainOptions domain;
+  SlaveOptions options;
+  std::string replay, scenario;
+  dds::add_domain_options(app, domain);
+  app.add_option("--id", options.robot_id, "robot id")->required();
+  auto* replay_opt = app.add_option("--replay", replay, "replay the scans of this MCAP log")
+                         ->check(CLI::ExistingFile);
+  auto* sim_opt =
+      app.add_option("--sim", scenario, "simulate this robot's scans live from a scenario")
+          ->check(CLI::ExistingFile);
+  replay_opt->excludes(sim_opt);
+  app.add_option("--rate", options.rate_hz, "scans per second (default: unpaced)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--exit-when-done", options.exit_when_done,
+               "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
+  CLI11_PARSE(app, argc, argv);
+  if (replay.empty() && scenario.empty()) {
+    std::fprintf(stderr, "comap-slave: one of --replay LOG or --sim SCENARIO is required\n");
+    return 2;
+  }
+  std::unique_ptr<ScanSource> source;
+  try {
+    if (!replay.empty())
+      source = std::make_unique<ReplaySource>(replay);
+    else
+      source = std::make_unique<SimSource>(scenario, options.robot_id);
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", options.robot_id, e.what());
+    return 2;
+  }
+  try {
+    return run_slave(domain, options, *source, shutdown);
+  } catch (const std::exception& e) {
+    spdlog::error("{}: {}", options.robot_id, e.what());
+    return 1;
+  }
+}
