@@ -10,7 +10,9 @@ namespace {
 
 constexpr std::int32_t kOffset = VoxelMap::kMaxVoxelIndex + 1;  // 2^20
 constexpr float kLimit = static_cast<float>(kOffset);
-constexpr std::size_t kInitialSlots = std::size_t{1} << 16;
+constexpr std::size_t kInitialSlots = std::size_t{1} << 10;
+// Home slots come from a 32-bit tag, so the table stays below 2^32 slots.
+constexpr std::size_t kMaxVoxels = std::size_t{1} << 31;
 
 // floor() for |v| < 2^20 without a libm call (the baseline x86-64 ISA has no roundss).
 inline std::int32_t floor_to_int(float v) {
@@ -18,20 +20,20 @@ inline std::int32_t floor_to_int(float v) {
   return i - static_cast<std::int32_t>(v < static_cast<float>(i));
 }
 
-// 21 bits per axis, biased to unsigned; the top bit stays 0, so ~0 is never a key.
+// 21 bits per axis, biased to unsigned.
 inline std::uint64_t pack(std::int32_t x, std::int32_t y, std::int32_t z) {
   return (static_cast<std::uint64_t>(x + kOffset) << 42) |
          (static_cast<std::uint64_t>(y + kOffset) << 21) | static_cast<std::uint64_t>(z + kOffset);
 }
 
-// The murmur3 finalizer: neighbouring voxels land in unrelated slots.
-inline std::uint64_t mix(std::uint64_t k) {
+// The murmur3 finalizer, folded to 32 bits: neighbouring voxels land in unrelated slots.
+inline std::uint32_t tag_of(std::uint64_t k) {
   k ^= k >> 33;
   k *= 0xff51afd7ed558ccdULL;
   k ^= k >> 33;
   k *= 0xc4ceb9fe1a85ec53ULL;
   k ^= k >> 33;
-  return k;
+  return static_cast<std::uint32_t>(k >> 32);
 }
 
 inline bool in_extent(const Eigen::Vector3f& v) {
@@ -70,24 +72,44 @@ double VoxelMap::voxel_size_for(double range_noise_sigma) {
 }
 
 std::size_t VoxelMap::find_slot(std::uint64_t key) const {
-  std::size_t i = static_cast<std::size_t>(mix(key)) & mask_;
-  while (slots_[i].key != key && slots_[i].key != kEmptyKey) i = (i + 1) & mask_;
-  return i;
+  const std::uint32_t tag = tag_of(key);
+  std::size_t i = tag & mask_;
+  for (;; i = (i + 1) & mask_) {
+    const Slot& s = slots_[i];
+    if (s.index == kEmpty || (s.tag == tag && voxels_[s.index].key == key)) return i;
+  }
 }
 
 void VoxelMap::rehash(std::size_t capacity) {
-  std::vector<Slot> old(capacity, Slot{kEmptyKey, 0});
+  std::vector<Slot> old(capacity, Slot{0, kEmpty});
   old.swap(slots_);
   mask_ = capacity - 1;
-  for (const Slot& s : old)
-    if (s.key != kEmptyKey) slots_[find_slot(s.key)] = s;
+  for (const Slot& s : old) {
+    if (s.index == kEmpty) continue;
+    std::size_t i = s.tag & mask_;
+    while (slots_[i].index != kEmpty) i = (i + 1) & mask_;
+    slots_[i] = s;
+  }
 }
 
 void VoxelMap::reserve(std::size_t voxels) {
+  if (voxels > kMaxVoxels) throw std::length_error("VoxelMap: more than 2^31 voxels");
   std::size_t capacity = slots_.size();
   while (capacity < 2 * voxels) capacity *= 2;
   if (capacity != slots_.size()) rehash(capacity);
   voxels_.reserve(voxels);
+}
+
+void VoxelMap::make_room(std::size_t more) {
+  // Worst case every point opens a voxel. The table stays at load <= 1/2; the voxel
+  // vector grows geometrically (reserve() alone would grow it by exactly one scan each
+  // time). Untouched reserved memory costs no page faults.
+  const std::size_t needed = voxels_.size() + more;
+  if (needed > kMaxVoxels) throw std::length_error("VoxelMap: more than 2^31 voxels");
+  std::size_t capacity = slots_.size();
+  while (capacity < 2 * needed) capacity *= 2;
+  if (capacity != slots_.size()) rehash(capacity);
+  if (voxels_.capacity() < needed) voxels_.reserve(std::max(needed, 2 * voxels_.capacity()));
 }
 
 void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
@@ -101,9 +123,12 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
   const Eigen::Vector3f t = T_world_sensor.translation().cast<float>();
   const std::uint8_t* intensity = intensities ? intensities->data() : nullptr;
 
+  make_room(points_sensor.size());
+
   // Scan-ordered points are spatially coherent: consecutive points often share a voxel,
   // which then costs no probe at all.
-  std::uint64_t last_key = kEmptyKey;
+  bool have_last = false;
+  std::uint64_t last_key = 0;
   std::uint32_t last_index = 0;
   std::uint64_t fused = 0;
   const std::size_t n = points_sensor.size();
@@ -113,19 +138,16 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
     if (!in_extent(v)) continue;
     const std::uint64_t key = pack(floor_to_int(v.x()), floor_to_int(v.y()), floor_to_int(v.z()));
     std::uint32_t index;
-    if (key == last_key) {
+    if (have_last && key == last_key) {
       index = last_index;
     } else {
-      std::size_t s = find_slot(key);
-      if (slots_[s].key == kEmptyKey) {
-        if (2 * (voxels_.size() + 1) > slots_.size()) {
-          rehash(2 * slots_.size());
-          s = find_slot(key);
-        }
-        slots_[s] = Slot{key, static_cast<std::uint32_t>(voxels_.size())};
-        voxels_.emplace_back();
+      Slot& slot = slots_[find_slot(key)];
+      if (slot.index == kEmpty) {  // room was made above: no rehash here
+        slot = Slot{tag_of(key), static_cast<std::uint32_t>(voxels_.size())};
+        voxels_.emplace_back().key = key;
       }
-      index = slots_[s].index;
+      index = slot.index;
+      have_last = true;
       last_key = key;
       last_index = index;
     }
@@ -175,7 +197,7 @@ std::vector<Eigen::Vector3f> VoxelMap::points_in_box(const Eigen::Vector3f& min,
       for (std::int32_t y = y0; y <= y1; ++y)
         for (std::int32_t z = z0; z <= z1; ++z) {
           const Slot& s = slots_[find_slot(pack(x, y, z))];
-          if (s.key != kEmptyKey && inside(voxels_[s.index].centroid)) hits.push_back(s.index);
+          if (s.index != kEmpty && inside(voxels_[s.index].centroid)) hits.push_back(s.index);
         }
     std::sort(hits.begin(), hits.end());
     out.reserve(hits.size());

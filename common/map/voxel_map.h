@@ -18,6 +18,7 @@ struct Voxel {
   std::uint32_t hits = 0;                              // points fused into this voxel
   std::uint32_t intensity_hits = 0;                    // of those, points that had an intensity
   float intensity = 0.0f;  // mean intensity over intensity_hits (0 when none)
+  std::uint64_t key = 0;   // the packed voxel coordinates (the hash key)
 };
 
 class VoxelMap {
@@ -58,15 +59,19 @@ class VoxelMap {
   double voxel_size() const { return voxel_size_; }
 
  private:
+  // 8 bytes: 32 bits of the key's hash (the home slot comes from it, so a rehash never
+  // touches the voxels) and the voxel's index; the full key is checked in the voxel.
   struct Slot {
-    std::uint64_t key;
-    std::uint32_t index;  // into voxels_
+    std::uint32_t tag;
+    std::uint32_t index;  // into voxels_, kEmpty for a free slot
   };
-  static constexpr std::uint64_t kEmptyKey = ~std::uint64_t{0};  // never a packed key
+  static constexpr std::uint32_t kEmpty = ~std::uint32_t{0};
 
-  // The slot holding key, or the empty slot where it would go.
+  // The slot holding key, or the free slot where it would go.
   std::size_t find_slot(std::uint64_t key) const;
   void rehash(std::size_t capacity);
+  // Room for `more` new voxels without a rehash or reallocation inside the insert loop.
+  void make_room(std::size_t more);
 
   double voxel_size_;
   float inv_voxel_size_;
