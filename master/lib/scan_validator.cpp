@@ -1,0 +1,213 @@
+#include "scan_validator.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdarg>
+#include <cstdio>
+#include <utility>
+
+#include "geometry/pose.h"
+
+namespace comap::master {
+namespace {
+
+std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+std::string format(const char* fmt, ...) {
+  char buffer[256];
+  va_list args;
+  va_start(args, fmt);
+  std::vsnprintf(buffer, sizeof buffer, fmt, args);
+  va_end(args);
+  return buffer;
+}
+
+Rejection reject(RejectReason reason, std::string detail) { return {reason, std::move(detail)}; }
+
+bool well_formed_id(const std::string& id, std::size_t max_length) {
+  if (id.empty() || id.size() > max_length) return false;
+  for (unsigned char c : id)
+    if (!(std::isalnum(c) || c == '_' || c == '-' || c == '.')) return false;
+  return true;
+}
+
+// The first non-finite entry of a matrix, as "name(r,c) = value".
+template <typename Matrix>
+std::optional<std::string> first_non_finite(const Matrix& m, const char* name) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c)
+      if (!std::isfinite(m(r, c)))
+        return format("%s(%ld,%ld) = %g", name, static_cast<long>(r), static_cast<long>(c),
+                      static_cast<double>(m(r, c)));
+  return std::nullopt;
+}
+
+// The first non-finite float of a vector, as "name[i] = value".
+std::optional<std::string> first_non_finite(const std::vector<float>& v, const char* name) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return format("%s[%zu] = %g", name, i, static_cast<double>(v[i]));
+  return std::nullopt;
+}
+
+}  // namespace
+
+const std::vector<RejectReason>& reject_reasons() {
+  static const std::vector<RejectReason> all = {
+      RejectReason::unknown_robot,  RejectReason::oversized,
+      RejectReason::bad_size,       RejectReason::non_finite,
+      RejectReason::non_rigid_pose, RejectReason::pose_out_of_bounds,
+      RejectReason::bad_covariance, RejectReason::range_out_of_bounds,
+      RejectReason::empty_scan,
+  };
+  return all;
+}
+
+std::string_view reject_reason_name(RejectReason reason) {
+  switch (reason) {
+    case RejectReason::unknown_robot:
+      return "unknown_robot";
+    case RejectReason::oversized:
+      return "oversized";
+    case RejectReason::bad_size:
+      return "bad_size";
+    case RejectReason::non_finite:
+      return "non_finite";
+    case RejectReason::non_rigid_pose:
+      return "non_rigid_pose";
+    case RejectReason::pose_out_of_bounds:
+      return "pose_out_of_bounds";
+    case RejectReason::bad_covariance:
+      return "bad_covariance";
+    case RejectReason::range_out_of_bounds:
+      return "range_out_of_bounds";
+    case RejectReason::empty_scan:
+      return "empty_scan";
+  }
+  return "unknown";
+}
+
+const std::vector<std::string_view>& reject_reason_names() {
+  static const std::vector<std::string_view> names = [] {
+    std::vector<std::string_view> out;
+    for (RejectReason r : reject_reasons()) out.push_back(reject_reason_name(r));
+    return out;
+  }();
+  return names;
+}
+
+std::optional<Rejection> validate_scan(const scan::ScanRecord& scan,
+                                       const ValidationLimits& limits) {
+  using R = RejectReason;
+  // Identity.
+  if (!well_formed_id(scan.robot_id, limits.max_robot_id_length))
+    return reject(R::unknown_robot,
+                  "robot_id '" + scan.robot_id.substr(0, 80) + "' is not a well-formed robot id");
+  if (!limits.allowed_robots.empty() && !limits.allowed_robots.count(scan.robot_id))
+    return reject(R::unknown_robot, "robot_id '" + scan.robot_id + "' is not an allowed robot");
+
+  // Sizes: first against the limits (so no huge allocation is ever trusted), then for
+  // agreement with rows x cols.
+  const range::RangeImage& image = scan.image;
+  if (image.rows > limits.max_rows)
+    return reject(R::oversized, format("rows = %d > %d", image.rows, limits.max_rows));
+  if (image.cols > limits.max_cols)
+    return reject(R::oversized, format("cols = %d > %d", image.cols, limits.max_cols));
+  if (image.ranges.size() > limits.max_points)
+    return reject(R::oversized,
+                  format("ranges.size() = %zu > %zu", image.ranges.size(), limits.max_points));
+  if (scan.features.size() > limits.max_features)
+    return reject(R::oversized,
+                  format("features.size() = %zu > %zu", scan.features.size(), limits.max_features));
+  if (image.rows <= 0 || image.cols <= 0)
+    return reject(R::bad_size, format("rows x cols = %d x %d", image.rows, image.cols));
+  const std::size_t n = static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.cols);
+  if (n > limits.max_points)
+    return reject(R::oversized, format("rows x cols = %d x %d = %zu > %zu", image.rows, image.cols,
+                                       n, limits.max_points));
+  if (image.ranges.size() != n)
+    return reject(R::bad_size, format("ranges.size() = %zu, rows x cols = %d x %d = %zu",
+                                      image.ranges.size(), image.rows, image.cols, n));
+  if (image.beam_angles.size() != static_cast<std::size_t>(image.cols))
+    return reject(R::bad_size, format("beam_angles.size() = %zu, cols = %d",
+                                      image.beam_angles.size(), image.cols));
+  if (image.row_angles.size() != static_cast<std::size_t>(image.rows))
+    return reject(R::bad_size, format("row_angles.size() = %zu, rows = %d", image.row_angles.size(),
+                                      image.rows));
+  if (!image.intensities.empty() && image.intensities.size() != n)
+    return reject(R::bad_size, format("intensities.size() = %zu, rows x cols = %zu",
+                                      image.intensities.size(), n));
+
+  // Poses and covariance.
+  if (auto bad = first_non_finite(scan.T_world_robot.matrix(), "T_world_robot"))
+    return reject(R::non_finite, *bad);
+  if (auto bad = first_non_finite(scan.T_robot_sensor.matrix(), "T_robot_sensor"))
+    return reject(R::non_finite, *bad);
+  if (auto bad = first_non_finite(scan.pose_covariance, "pose_covariance"))
+    return reject(R::non_finite, *bad);
+  if (!geometry::is_rigid(scan.T_world_robot, limits.rigid_tolerance))
+    return reject(R::non_rigid_pose,
+                  format("T_world_robot: |R^T R - I| = %g, det R = %g",
+                         (scan.T_world_robot.linear().transpose() * scan.T_world_robot.linear() -
+                          Eigen::Matrix3d::Identity())
+                             .cwiseAbs()
+                             .maxCoeff(),
+                         scan.T_world_robot.linear().determinant()));
+  if (!geometry::is_rigid(scan.T_robot_sensor, limits.rigid_tolerance))
+    return reject(R::non_rigid_pose,
+                  format("T_robot_sensor: |R^T R - I| = %g, det R = %g",
+                         (scan.T_robot_sensor.linear().transpose() * scan.T_robot_sensor.linear() -
+                          Eigen::Matrix3d::Identity())
+                             .cwiseAbs()
+                             .maxCoeff(),
+                         scan.T_robot_sensor.linear().determinant()));
+  if (const double t = scan.T_world_robot.translation().norm(); t > limits.max_translation)
+    return reject(R::pose_out_of_bounds,
+                  format("|T_world_robot.translation| = %g m > %g m", t, limits.max_translation));
+  if (const double t = scan.T_robot_sensor.translation().norm(); t > limits.max_sensor_offset)
+    return reject(R::pose_out_of_bounds, format("|T_robot_sensor.translation| = %g m > %g m", t,
+                                                limits.max_sensor_offset));
+  const geometry::Matrix6d& C = scan.pose_covariance;
+  const double scale = std::max(1.0, C.cwiseAbs().maxCoeff());
+  for (int r = 0; r < 6; ++r) {
+    if (C(r, r) < 0.0)
+      return reject(R::bad_covariance, format("pose_covariance(%d,%d) = %g < 0", r, r, C(r, r)));
+    for (int c = r + 1; c < 6; ++c)
+      if (std::abs(C(r, c) - C(c, r)) > limits.covariance_symmetry_tolerance * scale)
+        return reject(R::bad_covariance, format("pose_covariance(%d,%d) = %g != (%d,%d) = %g", r, c,
+                                                C(r, c), c, r, C(c, r)));
+  }
+
+  // Features.
+  for (std::size_t i = 0; i < scan.features.size(); ++i) {
+    const scan::Feature& f = scan.features[i];
+    bool finite = f.centre.allFinite() && f.normal.allFinite() && f.size.allFinite() &&
+                  std::isfinite(f.confidence);
+    for (const auto& corner : f.corners) finite = finite && corner.allFinite();
+    if (!finite) return reject(R::non_finite, format("features[%zu] has a non-finite value", i));
+  }
+
+  // Angles, then ranges in one pass.
+  if (auto bad = first_non_finite(image.beam_angles, "beam_angles"))
+    return reject(R::non_finite, *bad);
+  if (auto bad = first_non_finite(image.row_angles, "row_angles"))
+    return reject(R::non_finite, *bad);
+  const float max_range = static_cast<float>(limits.max_range);
+  const float* ranges = image.ranges.data();
+  std::size_t valid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float r = ranges[i];
+    // One branch on the common path; NaN fails both comparisons.
+    if (r >= 0.0f && r <= max_range) {
+      valid += r > 0.0f;
+      continue;
+    }
+    if (!std::isfinite(r))
+      return reject(R::non_finite, format("range[%zu] = %g", i, static_cast<double>(r)));
+    return reject(R::range_out_of_bounds, format("range[%zu] = %g m outside [0, %g]", i,
+                                                 static_cast<double>(r), limits.max_range));
+  }
+  if (valid == 0) return reject(R::empty_scan, format("no valid return in %zu ranges", n));
+  return std::nullopt;
+}
+
+}  // namespace comap::master

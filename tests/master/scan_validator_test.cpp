@@ -1,0 +1,201 @@
+#include "scan_validator.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+#include <set>
+
+namespace comap::master {
+namespace {
+
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// A full RoSi scan (120 x 400) of a room: ranges 0.5..7.5 m with a few missing returns.
+scan::ScanRecord valid_scan() {
+  scan::ScanRecord scan;
+  scan.robot_id = "slave_1";
+  scan.seq = 17;
+  scan.stamp = from_nanoseconds(1'700'000'000'000'000'000);
+  scan.T_world_robot = geometry::planar_pose(3.0, -2.0, 0.0, 0.4);
+  scan.T_robot_sensor.translation() = Eigen::Vector3d(0.1, 0.0, 0.5);
+  scan.image = range::RosiModel{}.empty_image();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> r(0.5f, 7.5f);
+  for (std::size_t i = 0; i < scan.image.ranges.size(); ++i)
+    scan.image.ranges[i] = i % 97 == 0 ? 0.0f : r(rng);
+  scan.image.intensities.assign(scan.image.ranges.size(), 128);
+  scan::Feature door;
+  door.feature_class = "door";
+  door.centre = Eigen::Vector3d(4, 1, 1);
+  // Feature::corners{} does not zero Eigen vectors: set them explicitly.
+  for (auto& corner : door.corners) corner = door.centre;
+  scan.features.push_back(door);
+  return scan;
+}
+
+ValidationLimits limits_with_fleet() {
+  ValidationLimits limits;
+  limits.allowed_robots = {"slave_1", "slave_2"};
+  return limits;
+}
+
+TEST(ScanValidator, AValidScanPasses) {
+  const auto rejection = validate_scan(valid_scan(), limits_with_fleet());
+  EXPECT_FALSE(rejection) << reject_reason_name(rejection->reason) << ": " << rejection->detail;
+  // Without a fleet list any well-formed id is accepted.
+  EXPECT_FALSE(validate_scan(valid_scan(), ValidationLimits{}));
+  // No intensities at all is fine too.
+  auto scan = valid_scan();
+  scan.image.intensities.clear();
+  EXPECT_FALSE(validate_scan(scan, limits_with_fleet()));
+}
+
+TEST(ScanValidator, ReasonNamesAreStableSnakeCaseAndComplete) {
+  const std::vector<std::string_view> expected = {
+      "unknown_robot",  "oversized",           "bad_size",
+      "non_finite",     "non_rigid_pose",      "pose_out_of_bounds",
+      "bad_covariance", "range_out_of_bounds", "empty_scan"};
+  EXPECT_EQ(reject_reason_names(), expected);
+  ASSERT_EQ(reject_reasons().size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i)
+    EXPECT_EQ(reject_reason_name(reject_reasons()[i]), expected[i]);
+}
+
+struct Corruption {
+  const char* name;
+  std::function<void(scan::ScanRecord&, ValidationLimits&)> apply;
+  RejectReason reason;
+  const char* detail;  // a substring the detail must contain
+};
+
+void PrintTo(const Corruption& c, std::ostream* os) { *os << c.name; }
+
+class ScanValidatorRejects : public testing::TestWithParam<Corruption> {};
+
+TEST_P(ScanValidatorRejects, WithTheRightReasonAndDetail) {
+  auto scan = valid_scan();
+  auto limits = limits_with_fleet();
+  GetParam().apply(scan, limits);
+  const auto rejection = validate_scan(scan, limits);
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(reject_reason_name(rejection->reason), reject_reason_name(GetParam().reason))
+      << rejection->detail;
+  EXPECT_NE(rejection->detail.find(GetParam().detail), std::string::npos) << rejection->detail;
+}
+
+using S = scan::ScanRecord;
+using L = ValidationLimits;
+using RR = RejectReason;
+
+// One minimal corruption (or more) per reason.
+std::vector<Corruption> corruptions() {
+  return {
+      Corruption{"robot_not_in_fleet", [](S& s, L&) { s.robot_id = "slave_9"; }, RR::unknown_robot,
+                 "slave_9"},
+      Corruption{"empty_robot_id", [](S& s, L&) { s.robot_id.clear(); }, RR::unknown_robot,
+                 "robot_id ''"},
+      Corruption{"robot_id_with_space",
+                 [](S& s, L& l) {
+                   s.robot_id = "slave 1";
+                   l = {};
+                 },
+                 RR::unknown_robot, "not a well-formed"},
+      Corruption{"too_many_rows", [](S& s, L&) { s.image.rows = 5000; }, RR::oversized,
+                 "rows = 5000"},
+      Corruption{"too_many_points", [](S&, L& l) { l.max_points = 10000; }, RR::oversized,
+                 "> 10000"},
+      Corruption{"too_many_features", [](S& s, L&) { s.features.resize(2000); }, RR::oversized,
+                 "features"},
+      Corruption{"one_range_missing", [](S& s, L&) { s.image.ranges.pop_back(); }, RR::bad_size,
+                 "ranges.size() = 47999"},
+      Corruption{"beam_angle_extra", [](S& s, L&) { s.image.beam_angles.push_back(0); },
+                 RR::bad_size, "beam_angles.size() = 401"},
+      Corruption{"row_angle_missing", [](S& s, L&) { s.image.row_angles.pop_back(); }, RR::bad_size,
+                 "row_angles.size() = 119"},
+      Corruption{"intensities_short", [](S& s, L&) { s.image.intensities.pop_back(); },
+                 RR::bad_size, "intensities.size() = 47999"},
+      Corruption{"zero_rows", [](S& s, L&) { s.image.rows = 0; }, RR::bad_size,
+                 "rows x cols = 0 x 400"},
+      Corruption{"nan_range", [](S& s, L&) { s.image.ranges[1234] = kNan; }, RR::non_finite,
+                 "range[1234] = nan"},
+      Corruption{"inf_range", [](S& s, L&) { s.image.ranges[47999] = kInf; }, RR::non_finite,
+                 "range[47999] = inf"},
+      Corruption{"nan_beam_angle", [](S& s, L&) { s.image.beam_angles[3] = kNan; }, RR::non_finite,
+                 "beam_angles[3] = nan"},
+      Corruption{"inf_row_angle", [](S& s, L&) { s.image.row_angles[119] = -kInf; }, RR::non_finite,
+                 "row_angles[119] = -inf"},
+      Corruption{"nan_pose", [](S& s, L&) { s.T_world_robot.translation().y() = kNan; },
+                 RR::non_finite, "T_world_robot(1,3) = nan"},
+      Corruption{"nan_sensor_pose", [](S& s, L&) { s.T_robot_sensor.linear()(0, 0) = kNan; },
+                 RR::non_finite, "T_robot_sensor(0,0) = nan"},
+      Corruption{"inf_covariance",
+                 [](S& s, L&) { s.pose_covariance(2, 3) = s.pose_covariance(3, 2) = kInf; },
+                 RR::non_finite, "pose_covariance(2,3) = inf"},
+      Corruption{"nan_feature", [](S& s, L&) { s.features[0].corners[2].x() = kNan; },
+                 RR::non_finite, "features[0]"},
+      Corruption{"scaled_rotation", [](S& s, L&) { s.T_world_robot.linear() *= 1.1; },
+                 RR::non_rigid_pose, "T_world_robot"},
+      Corruption{"reflection", [](S& s, L&) { s.T_robot_sensor.linear()(2, 2) = -1.0; },
+                 RR::non_rigid_pose, "det R = -1"},
+      Corruption{"robot_far_away", [](S& s, L&) { s.T_world_robot.translation().x() = 1e6; },
+                 RR::pose_out_of_bounds, "T_world_robot"},
+      Corruption{"sensor_far_from_robot", [](S& s, L&) { s.T_robot_sensor.translation().z() = 50; },
+                 RR::pose_out_of_bounds, "T_robot_sensor"},
+      Corruption{"asymmetric_covariance", [](S& s, L&) { s.pose_covariance(1, 4) = 1e-3; },
+                 RR::bad_covariance, "pose_covariance(1,4)"},
+      Corruption{"negative_variance", [](S& s, L&) { s.pose_covariance(5, 5) = -1e-6; },
+                 RR::bad_covariance, "pose_covariance(5,5)"},
+      Corruption{"negative_range", [](S& s, L&) { s.image.ranges[7] = -0.5f; },
+                 RR::range_out_of_bounds, "range[7] = -0.5"},
+      Corruption{"range_beyond_max", [](S& s, L&) { s.image.ranges[100] = 200.0f; },
+                 RR::range_out_of_bounds, "range[100] = 200"},
+      Corruption{"no_return",
+                 [](S& s, L&) { std::fill(s.image.ranges.begin(), s.image.ranges.end(), 0.0f); },
+                 RR::empty_scan, "48000"},
+  };
+}
+
+INSTANTIATE_TEST_SUITE_P(EachReason, ScanValidatorRejects, testing::ValuesIn(corruptions()),
+                         [](const testing::TestParamInfo<Corruption>& info) {
+                           return std::string(info.param.name);
+                         });
+
+TEST(ScanValidator, EveryReasonIsCoveredByACorruption) {
+  std::set<RejectReason> covered;
+  for (const Corruption& c : corruptions()) covered.insert(c.reason);
+  for (RejectReason r : reject_reasons())
+    EXPECT_TRUE(covered.count(r)) << reject_reason_name(r) << " has no corruption test";
+}
+
+TEST(ScanValidator, NamesTheFirstOffendingRange) {
+  auto scan = valid_scan();
+  scan.image.ranges[500] = -1.0f;
+  scan.image.ranges[900] = kNan;
+  const auto rejection = validate_scan(scan, limits_with_fleet());
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->reason, RejectReason::range_out_of_bounds);
+  EXPECT_NE(rejection->detail.find("range[500]"), std::string::npos);
+}
+
+TEST(ScanValidator, IsALinearPass) {
+  const auto scan = valid_scan();
+  const auto limits = limits_with_fleet();
+  const int n = 200;
+  const auto t0 = std::chrono::steady_clock::now();
+  int passed = 0;
+  for (int i = 0; i < n; ++i) passed += !validate_scan(scan, limits);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
+  EXPECT_EQ(passed, n);
+  // ~50 us on one core; the bound only catches an accidental quadratic or allocating pass.
+  EXPECT_LT(ms, 5.0);
+  RecordProperty("validate_ms", std::to_string(ms));
+}
+
+}  // namespace
+}  // namespace comap::master
