@@ -1,0 +1,293 @@
+#include "scan_store.h"
+
+#include <sqlite3.h>
+
+#include <utility>
+
+namespace comap::master {
+namespace {
+
+constexpr const char* kSchemaName = "comap-scan-store";
+constexpr int kSchemaVersion = 1;
+
+// arrival is an explicit INTEGER PRIMARY KEY (the rowid): it is what for_each orders by,
+// and unlike an implicit rowid VACUUM may not renumber it. (robot_id, seq) is the logical
+// key; the UNIQUE index makes a duplicate a no-op rather than an overwrite.
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS comap_meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS scans(
+  arrival  INTEGER PRIMARY KEY,
+  robot_id TEXT    NOT NULL,
+  seq      INTEGER NOT NULL,
+  stamp_ns INTEGER NOT NULL,
+  payload  BLOB    NOT NULL,
+  UNIQUE (robot_id, seq));
+CREATE TABLE IF NOT EXISTS rejections(reason TEXT PRIMARY KEY, count INTEGER NOT NULL);
+)sql";
+
+struct StmtDeleter {
+  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
+};
+using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
+
+// Resets a statement when a use of it ends, however it ends.
+struct Use {
+  explicit Use(sqlite3_stmt* s) : stmt(s) {}
+  ~Use() {
+    sqlite3_reset(stmt);
+    sqlite3_clear_bindings(stmt);
+  }
+  Use(const Use&) = delete;
+  Use& operator=(const Use&) = delete;
+  sqlite3_stmt* stmt;
+};
+
+std::string column_text(sqlite3_stmt* s, int i) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
+  return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
+}
+
+}  // namespace
+
+struct ScanStore::Statements {
+  Stmt insert, contains, for_each, size, robots, count_rejection, rejections;
+};
+
+std::string_view put_result_name(PutResult result) {
+  return result == PutResult::stored ? "stored" : "duplicate";
+}
+
+void ScanStore::fail(const std::string& what) const {
+  throw StoreError("scan store '" + path_ + "': " + what + ": " +
+                   (db_ ? sqlite3_errmsg(db_) : "out of memory"));
+}
+
+void ScanStore::exec(const char* sql, const char* what) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : sqlite3_errmsg(db_);
+    sqlite3_free(message);
+    throw StoreError("scan store '" + path_ + "': " + what + ": " + text);
+  }
+}
+
+ScanStore::ScanStore(const std::string& path) : path_(path), st_(std::make_unique<Statements>()) {
+  try {
+    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
+        SQLITE_OK)
+      fail("cannot open");
+    sqlite3_extended_result_codes(db_, 1);
+    sqlite3_busy_timeout(db_, 5000);
+
+    // The first read of the header tells a foreign file ("file is not a database") and a
+    // foreign SQLite database (tables, but no comap_meta) from a fresh or comap file.
+    int tables = -1;
+    bool has_meta = false;
+    {
+      sqlite3_stmt* raw = nullptr;
+      if (sqlite3_prepare_v2(db_,
+                             "SELECT count(*), count(CASE WHEN name = 'comap_meta' THEN 1 END) "
+                             "FROM sqlite_schema WHERE type = 'table'",
+                             -1, &raw, nullptr) != SQLITE_OK)
+        fail("not a comap scan store (cannot read the schema)");
+      Stmt s(raw);
+      if (sqlite3_step(s.get()) != SQLITE_ROW)
+        fail("not a comap scan store (cannot read the schema)");
+      tables = sqlite3_column_int(s.get(), 0);
+      has_meta = sqlite3_column_int(s.get(), 1) > 0;
+    }
+    if (tables > 0 && !has_meta)
+      throw StoreError("scan store '" + path_ +
+                       "': not a comap scan store (an SQLite database without comap_meta)");
+
+    // WAL: readers never block the writer, and a commit is one append to the log.
+    // synchronous=FULL: in WAL mode NORMAL syncs only at checkpoints, so a power cut can
+    // roll back the last commits -- scans the master has already acknowledged and the slave
+    // has therefore deleted. FULL syncs the log at every commit; put_batch amortizes that
+    // one fsync over a whole batch, which is how ingest stays above 100 scans/s.
+    exec("PRAGMA journal_mode = WAL", "set journal_mode=WAL");
+    exec("PRAGMA synchronous = FULL", "set synchronous=FULL");
+    exec("PRAGMA foreign_keys = ON", "set foreign_keys");
+
+    if (tables == 0) {
+      // IF NOT EXISTS / OR IGNORE: two processes creating the same fresh store both succeed.
+      exec("BEGIN IMMEDIATE", "begin creating the schema");
+      try {
+        exec(kSchema, "create the schema");
+        const std::string meta =
+            std::string("INSERT OR IGNORE INTO comap_meta VALUES ('schema', '") + kSchemaName +
+            "'), ('version', '" + std::to_string(kSchemaVersion) + "')";
+        exec(meta.c_str(), "write the schema version");
+        exec("COMMIT", "commit the schema");
+      } catch (...) {
+        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+        throw;
+      }
+    }
+
+    {
+      sqlite3_stmt* raw = nullptr;
+      if (sqlite3_prepare_v2(db_,
+                             "SELECT (SELECT value FROM comap_meta WHERE key = 'schema'), "
+                             "(SELECT value FROM comap_meta WHERE key = 'version')",
+                             -1, &raw, nullptr) != SQLITE_OK)
+        fail("read comap_meta");
+      Stmt s(raw);
+      if (sqlite3_step(s.get()) != SQLITE_ROW) fail("read comap_meta");
+      const std::string name = column_text(s.get(), 0);
+      const std::string version = column_text(s.get(), 1);
+      if (name != kSchemaName)
+        throw StoreError("scan store '" + path_ + "': not a comap scan store (schema '" + name +
+                         "')");
+      if (version != std::to_string(kSchemaVersion))
+        throw StoreError("scan store '" + path_ + "': schema version " + version +
+                         ", this build reads version " + std::to_string(kSchemaVersion));
+    }
+
+    auto prepare = [&](Stmt& out, const char* sql) {
+      sqlite3_stmt* raw = nullptr;
+      if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &raw, nullptr) != SQLITE_OK)
+        fail(std::string("prepare '") + sql + "'");
+      out.reset(raw);
+    };
+    prepare(st_->insert,
+            "INSERT INTO scans(robot_id, seq, stamp_ns, payload) VALUES (?1, ?2, ?3, ?4) "
+            "ON CONFLICT(robot_id, seq) DO NOTHING");
+    prepare(st_->contains, "SELECT 1 FROM scans WHERE robot_id = ?1 AND seq = ?2");
+    prepare(st_->for_each, "SELECT robot_id, seq, stamp_ns, payload FROM scans ORDER BY arrival");
+    prepare(st_->size, "SELECT count(*) FROM scans");
+    prepare(st_->robots, "SELECT DISTINCT robot_id FROM scans ORDER BY robot_id");
+    prepare(st_->count_rejection,
+            "INSERT INTO rejections(reason, count) VALUES (?1, ?2) "
+            "ON CONFLICT(reason) DO UPDATE SET count = count + excluded.count");
+    prepare(st_->rejections, "SELECT reason, count FROM rejections ORDER BY reason");
+  } catch (...) {
+    st_.reset();
+    if (db_) sqlite3_close_v2(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
+
+ScanStore::~ScanStore() {
+  st_.reset();  // statements before the connection
+  if (db_) sqlite3_close_v2(db_);
+}
+
+ScanStore::ScanStore(ScanStore&& other) noexcept
+    : path_(std::move(other.path_)),
+      db_(std::exchange(other.db_, nullptr)),
+      st_(std::move(other.st_)) {}
+
+ScanStore& ScanStore::operator=(ScanStore&& other) noexcept {
+  if (this != &other) {
+    st_.reset();
+    if (db_) sqlite3_close_v2(db_);
+    path_ = std::move(other.path_);
+    db_ = std::exchange(other.db_, nullptr);
+    st_ = std::move(other.st_);
+  }
+  return *this;
+}
+
+PutResult ScanStore::insert(const StoredScan& scan) {
+  Use use(st_->insert.get());
+  sqlite3_stmt* s = use.stmt;
+  // SQLITE_STATIC: the bytes outlive the step (they are reset at the end of this scope).
+  sqlite3_bind_text(s, 1, scan.robot_id.data(), static_cast<int>(scan.robot_id.size()),
+                    SQLITE_STATIC);
+  sqlite3_bind_int64(s, 2, static_cast<sqlite3_int64>(scan.seq));
+  sqlite3_bind_int64(s, 3, static_cast<sqlite3_int64>(scan.stamp_ns));
+  // An empty payload is bound as a zero-length blob, not NULL.
+  static const std::uint8_t kNothing = 0;
+  sqlite3_bind_blob64(s, 4, scan.payload.empty() ? &kNothing : scan.payload.data(),
+                      scan.payload.size(), SQLITE_STATIC);
+  if (sqlite3_step(s) != SQLITE_DONE)
+    fail("store scan (" + scan.robot_id + ", " + std::to_string(scan.seq) + ")");
+  return sqlite3_changes(db_) == 1 ? PutResult::stored : PutResult::duplicate;
+}
+
+// One statement in autocommit mode is its own transaction: atomic, synced at its end.
+PutResult ScanStore::put(const StoredScan& scan) { return insert(scan); }
+
+std::vector<PutResult> ScanStore::put_batch(const std::vector<StoredScan>& scans) {
+  std::vector<PutResult> results;
+  results.reserve(scans.size());
+  if (scans.empty()) return results;
+  exec("BEGIN IMMEDIATE", "begin a batch of scans");
+  try {
+    for (const StoredScan& scan : scans) results.push_back(insert(scan));
+    exec("COMMIT", "commit a batch of scans");
+  } catch (...) {
+    // Only this batch is undone; everything committed before stays.
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  return results;
+}
+
+bool ScanStore::contains(std::string_view robot_id, std::uint32_t seq) {
+  Use use(st_->contains.get());
+  sqlite3_bind_text(use.stmt, 1, robot_id.data(), static_cast<int>(robot_id.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(use.stmt, 2, static_cast<sqlite3_int64>(seq));
+  const int rc = sqlite3_step(use.stmt);
+  if (rc != SQLITE_ROW && rc != SQLITE_DONE)
+    fail("look up scan (" + std::string(robot_id) + ", " + std::to_string(seq) + ")");
+  return rc == SQLITE_ROW;
+}
+
+void ScanStore::for_each(const std::function<void(const StoredScan&)>& visit) {
+  Use use(st_->for_each.get());
+  StoredScan scan;
+  for (;;) {
+    const int rc = sqlite3_step(use.stmt);
+    if (rc == SQLITE_DONE) return;
+    if (rc != SQLITE_ROW) fail("read scans in arrival order");
+    scan.robot_id = column_text(use.stmt, 0);
+    scan.seq = static_cast<std::uint32_t>(sqlite3_column_int64(use.stmt, 1));
+    scan.stamp_ns = sqlite3_column_int64(use.stmt, 2);
+    const auto* bytes = static_cast<const std::uint8_t*>(sqlite3_column_blob(use.stmt, 3));
+    const auto n = static_cast<std::size_t>(sqlite3_column_bytes(use.stmt, 3));
+    scan.payload.assign(bytes, bytes + (bytes ? n : 0));
+    visit(scan);
+  }
+}
+
+std::uint64_t ScanStore::size() {
+  Use use(st_->size.get());
+  if (sqlite3_step(use.stmt) != SQLITE_ROW) fail("count scans");
+  return static_cast<std::uint64_t>(sqlite3_column_int64(use.stmt, 0));
+}
+
+std::vector<std::string> ScanStore::robots() {
+  Use use(st_->robots.get());
+  std::vector<std::string> out;
+  for (;;) {
+    const int rc = sqlite3_step(use.stmt);
+    if (rc == SQLITE_DONE) return out;
+    if (rc != SQLITE_ROW) fail("list robots");
+    out.push_back(column_text(use.stmt, 0));
+  }
+}
+
+void ScanStore::count_rejection(std::string_view reason, int n) {
+  if (n <= 0) return;
+  Use use(st_->count_rejection.get());
+  sqlite3_bind_text(use.stmt, 1, reason.data(), static_cast<int>(reason.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(use.stmt, 2, n);
+  if (sqlite3_step(use.stmt) != SQLITE_DONE)
+    fail("count a rejection (" + std::string(reason) + ")");
+}
+
+std::map<std::string, std::uint64_t> ScanStore::rejections() {
+  Use use(st_->rejections.get());
+  std::map<std::string, std::uint64_t> out;
+  for (;;) {
+    const int rc = sqlite3_step(use.stmt);
+    if (rc == SQLITE_DONE) return out;
+    if (rc != SQLITE_ROW) fail("read rejection counters");
+    out[column_text(use.stmt, 0)] = static_cast<std::uint64_t>(sqlite3_column_int64(use.stmt, 1));
+  }
+}
+
+}  // namespace comap::master

@@ -1,0 +1,80 @@
+#pragma once
+// The master's durable scan store (SQLite). A scan is stored here, committed and synced,
+// before the master acknowledges it; a restarted master replays it in arrival order to
+// re-fuse the same map. Duplicates (same robot_id + seq) are recognised and never
+// overwrite what is stored. Rejection counters live in the same file.
+//
+// One ScanStore is one connection: use it from one thread at a time.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace comap::master {
+
+// What was attempted on which store, and SQLite's own message.
+class StoreError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct StoredScan {
+  std::string robot_id;
+  std::uint32_t seq = 0;
+  std::int64_t stamp_ns = 0;          // measurement stamp
+  std::vector<std::uint8_t> payload;  // opaque (the scan's CDR bytes)
+};
+
+enum class PutResult { stored, duplicate };
+std::string_view put_result_name(PutResult result);
+
+class ScanStore {
+ public:
+  // Opens or creates the store at path (WAL journal, synchronous=FULL). Throws StoreError
+  // naming the path when the file cannot be opened or is not a comap scan store.
+  explicit ScanStore(const std::string& path);
+  ~ScanStore();
+  ScanStore(ScanStore&&) noexcept;
+  ScanStore& operator=(ScanStore&&) noexcept;
+  ScanStore(const ScanStore&) = delete;
+  ScanStore& operator=(const ScanStore&) = delete;
+
+  // Stores one scan in its own transaction; durable when this returns stored.
+  PutResult put(const StoredScan& scan);
+  // Stores every scan in ONE transaction (one sync for the lot: group commit); results are
+  // per item, in order (a repeat inside the batch is a duplicate). On an error nothing of
+  // the batch is stored and StoreError is thrown.
+  std::vector<PutResult> put_batch(const std::vector<StoredScan>& scans);
+
+  bool contains(std::string_view robot_id, std::uint32_t seq);
+  // Every stored scan in arrival order. The callback may throw; the store stays usable.
+  void for_each(const std::function<void(const StoredScan&)>& visit);
+  std::uint64_t size();
+  // Distinct robot ids with at least one stored scan, sorted.
+  std::vector<std::string> robots();
+
+  // Persistent counters of rejected scans by reason (validator names, "duplicate", ...).
+  void count_rejection(std::string_view reason, int n = 1);
+  std::map<std::string, std::uint64_t> rejections();
+
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Statements;
+  void exec(const char* sql, const char* what);
+  [[noreturn]] void fail(const std::string& what) const;
+  PutResult insert(const StoredScan& scan);
+
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  std::unique_ptr<Statements> st_;
+};
+
+}  // namespace comap::master

@@ -1,0 +1,245 @@
+#include "scan_store.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace comap::master {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ScanStoreTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(testing::TempDir()) /
+           ("comap_scan_store_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name = "scans.db") const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+StoredScan make_scan(const std::string& robot, std::uint32_t seq, std::size_t bytes = 64) {
+  StoredScan scan;
+  scan.robot_id = robot;
+  scan.seq = seq;
+  scan.stamp_ns = 1'700'000'000'000'000'000 + seq * 6'000'000'000LL;
+  std::mt19937 rng(seq * 31 + static_cast<std::uint32_t>(robot.size()));
+  scan.payload.resize(bytes);
+  for (auto& b : scan.payload) b = static_cast<std::uint8_t>(rng());
+  if (bytes > 0) scan.payload[0] = 0;  // embedded zeros survive
+  return scan;
+}
+
+std::vector<StoredScan> read_all(ScanStore& store) {
+  std::vector<StoredScan> out;
+  store.for_each([&](const StoredScan& s) { out.push_back(s); });
+  return out;
+}
+
+void expect_same(const StoredScan& a, const StoredScan& b) {
+  EXPECT_EQ(a.robot_id, b.robot_id);
+  EXPECT_EQ(a.seq, b.seq);
+  EXPECT_EQ(a.stamp_ns, b.stamp_ns);
+  EXPECT_EQ(a.payload, b.payload);
+}
+
+TEST_F(ScanStoreTest, PutDuplicateAndReopenKeepEverythingInArrivalOrder) {
+  // Arrival order deliberately differs from robot and seq order.
+  const std::vector<StoredScan> arrivals = {make_scan("slave_b", 5), make_scan("slave_a", 1),
+                                            make_scan("slave_b", 2), make_scan("slave_a", 0, 0)};
+  {
+    ScanStore store(path());
+    EXPECT_EQ(store.size(), 0u);
+    for (const auto& s : arrivals) EXPECT_EQ(store.put(s), PutResult::stored);
+    // A duplicate with another payload never overwrites the stored one.
+    StoredScan again = make_scan("slave_b", 5, 10);
+    EXPECT_EQ(store.put(again), PutResult::duplicate);
+    EXPECT_EQ(store.size(), arrivals.size());
+    EXPECT_TRUE(store.contains("slave_b", 5));
+    EXPECT_TRUE(store.contains("slave_a", 0));
+    EXPECT_FALSE(store.contains("slave_a", 5));
+    EXPECT_FALSE(store.contains("slave_c", 1));
+  }
+  ScanStore store(path());
+  EXPECT_EQ(store.size(), arrivals.size());
+  const auto stored = read_all(store);
+  ASSERT_EQ(stored.size(), arrivals.size());
+  for (std::size_t i = 0; i < stored.size(); ++i) expect_same(stored[i], arrivals[i]);
+  EXPECT_TRUE(stored[3].payload.empty());
+  EXPECT_EQ(store.robots(), (std::vector<std::string>{"slave_a", "slave_b"}));
+  EXPECT_EQ(store.put(make_scan("slave_a", 1)), PutResult::duplicate);
+  EXPECT_EQ(store.put(make_scan("slave_a", 2)), PutResult::stored);
+  EXPECT_EQ(read_all(store).back().seq, 2u);
+}
+
+TEST_F(ScanStoreTest, BatchIsOneTransactionWithPerItemResults) {
+  ScanStore store(path());
+  ASSERT_EQ(store.put(make_scan("r1", 3)), PutResult::stored);
+  std::vector<StoredScan> batch;
+  for (std::uint32_t i = 0; i < 100; ++i) batch.push_back(make_scan(i % 2 ? "r1" : "r2", i));
+  batch.push_back(make_scan("r2", 10));  // a repeat inside the batch
+  const auto results = store.put_batch(batch);
+  ASSERT_EQ(results.size(), batch.size());
+  for (std::size_t i = 0; i < 100; ++i)
+    EXPECT_EQ(results[i], i == 3 ? PutResult::duplicate : PutResult::stored) << i;
+  EXPECT_EQ(results.back(), PutResult::duplicate);
+  EXPECT_EQ(put_result_name(results[3]), "duplicate");
+  EXPECT_EQ(put_result_name(results[0]), "stored");
+  EXPECT_EQ(store.size(), 100u);
+  EXPECT_TRUE(store.put_batch({}).empty());
+
+  const auto stored = read_all(store);
+  ASSERT_EQ(stored.size(), 100u);
+  expect_same(stored[0], make_scan("r1", 3));
+  for (std::size_t i = 1, j = 0; i < stored.size(); ++i, ++j) {
+    if (j == 3) ++j;  // the duplicate was not stored again
+    expect_same(stored[i], batch[j]);
+  }
+}
+
+TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
+  ScanStore store(path());
+  ASSERT_EQ(store.put(make_scan("r1", 1)), PutResult::stored);
+  {
+    // Failure injection from outside: a trigger that aborts the insert of seq 666.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TRIGGER boom BEFORE INSERT ON scans WHEN NEW.seq = 666 "
+                           "BEGIN SELECT RAISE(ABORT, 'injected failure'); END",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  ScanStore reopened(path());  // the trigger is part of the schema the connection reads
+  const std::vector<StoredScan> batch = {make_scan("r1", 2), make_scan("r1", 3),
+                                         make_scan("r1", 666), make_scan("r1", 4)};
+  try {
+    reopened.put_batch(batch);
+    FAIL() << "the batch should have failed";
+  } catch (const StoreError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("injected failure"), std::string::npos) << what;
+    EXPECT_NE(what.find("(r1, 666)"), std::string::npos) << what;
+    EXPECT_NE(what.find(path()), std::string::npos) << what;
+  }
+  EXPECT_EQ(reopened.size(), 1u);
+  EXPECT_FALSE(reopened.contains("r1", 2));
+  EXPECT_TRUE(reopened.contains("r1", 1));
+  EXPECT_THROW(reopened.put(make_scan("r1", 666)), StoreError);
+  // Still usable: the next batch goes through.
+  const auto results = reopened.put_batch({make_scan("r1", 2), make_scan("r1", 3)});
+  EXPECT_EQ(results, (std::vector<PutResult>{PutResult::stored, PutResult::stored}));
+  EXPECT_EQ(reopened.size(), 3u);
+}
+
+TEST_F(ScanStoreTest, RejectionCountersSurviveReopen) {
+  {
+    ScanStore store(path());
+    EXPECT_TRUE(store.rejections().empty());
+    store.count_rejection("bad_size");
+    store.count_rejection("non_finite", 3);
+    store.count_rejection("bad_size", 2);
+    store.count_rejection("empty_scan", 0);  // nothing to count
+  }
+  ScanStore store(path());
+  const std::map<std::string, std::uint64_t> expected = {{"bad_size", 3}, {"non_finite", 3}};
+  EXPECT_EQ(store.rejections(), expected);
+  EXPECT_EQ(store.size(), 0u);
+}
+
+TEST_F(ScanStoreTest, AFileThatIsNotAStoreIsAClearError) {
+  const std::string text = path("notes.db");
+  {
+    std::ofstream out(text);
+    for (int i = 0; i < 100; ++i) out << "this is not an SQLite database\n";
+  }
+  try {
+    ScanStore store(text);
+    FAIL() << "opened a text file";
+  } catch (const StoreError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(text), std::string::npos) << what;
+    EXPECT_NE(what.find("not a comap scan store"), std::string::npos) << what;
+  }
+
+  const std::string foreign = path("foreign.db");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(db);
+  }
+  try {
+    ScanStore store(foreign);
+    FAIL() << "opened a foreign database";
+  } catch (const StoreError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(foreign), std::string::npos) << what;
+    EXPECT_NE(what.find("not a comap scan store"), std::string::npos) << what;
+  }
+
+  const std::string nowhere = (dir_ / "missing" / "dir" / "scans.db").string();
+  try {
+    ScanStore store(nowhere);
+    FAIL() << "opened a store in a missing directory";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find(nowhere), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(ScanStoreTest, ACallbackThatThrowsLeavesTheStoreUsable) {
+  ScanStore store(path());
+  store.put_batch({make_scan("r", 1), make_scan("r", 2), make_scan("r", 3)});
+  int seen = 0;
+  EXPECT_THROW(store.for_each([&](const StoredScan&) {
+    if (++seen == 2) throw std::runtime_error("stop");
+  }),
+               std::runtime_error);
+  EXPECT_EQ(store.put(make_scan("r", 4)), PutResult::stored);
+  EXPECT_EQ(read_all(store).size(), 4u);
+}
+
+TEST_F(ScanStoreTest, MovesKeepTheConnection) {
+  ScanStore a(path());
+  a.put(make_scan("r", 1));
+  ScanStore b(std::move(a));
+  EXPECT_TRUE(b.contains("r", 1));
+  ScanStore c(path("other.db"));
+  c = std::move(b);
+  EXPECT_EQ(c.path(), path());
+  EXPECT_EQ(c.size(), 1u);
+}
+
+TEST_F(ScanStoreTest, GroupCommitIngestsOverAHundredScansPerSecond) {
+  // RoSi-sized payloads (48,000 uint16 ranges + intensities ~ 150 KB), batches of 20.
+  ScanStore store(path());
+  const int batches = 10, per_batch = 20;
+  std::vector<std::vector<StoredScan>> all(batches);
+  for (int b = 0; b < batches; ++b)
+    for (int i = 0; i < per_batch; ++i)
+      all[b].push_back(make_scan("slave_1", static_cast<std::uint32_t>(b * per_batch + i), 150000));
+  const auto t0 = std::chrono::steady_clock::now();
+  for (const auto& batch : all) store.put_batch(batch);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double rate = batches * per_batch / seconds;
+  RecordProperty("scans_per_second", std::to_string(rate));
+  std::printf("group commit: %.0f scans/s (%d x %d x 150 KB)\n", rate, batches, per_batch);
+  EXPECT_EQ(store.size(), static_cast<std::uint64_t>(batches * per_batch));
+  EXPECT_GT(rate, 100.0);
+}
+
+}  // namespace
+}  // namespace comap::master
