@@ -1,0 +1,45 @@
+#pragma once
+// How good is a 3D map of a simulated world: accuracy of its points against the true
+// surfaces and completeness against what the scan stations could see.
+#include <Eigen/Geometry>
+#include <cstddef>
+#include <vector>
+
+#include "range/range_image.h"
+#include "world.h"
+
+namespace comap::sim {
+
+struct MapEvalOptions {
+  double sample_spacing = 0.02;         // world surface samples, metres
+  double cover_radius = 0.05;           // a sample is covered by a map point within this distance
+  double visibility_tolerance = 0.005;  // a ray may stop this short of a sample and still see it
+};
+
+struct MapQuality {
+  std::size_t num_map_points = 0;
+  double rms = 0.0;  // RMS distance from map points to the nearest true surface, metres
+  double p95 = 0.0;  // 95th percentile of that distance
+  double max = 0.0;
+  std::size_t num_samples = 0;          // world surface samples
+  std::size_t num_visible = 0;          // samples some station could see
+  std::size_t num_covered = 0;          // samples with a map point within cover_radius
+  std::size_t num_covered_visible = 0;  // visible samples that are covered
+  double completeness_visible = 0.0;    // num_covered_visible / num_visible
+  double completeness_world = 0.0;      // num_covered / num_samples
+};
+
+// A sample is visible from a station when it lies inside the RoSi cone (fan half-angle
+// about the optical axis, over the rotation range), within max_range, faces the sensor and
+// the ray to it is unobstructed.
+MapQuality evaluate_map(const std::vector<Eigen::Vector3f>& map_points, const World& world,
+                        const std::vector<Eigen::Isometry3d>& T_world_sensor_stations,
+                        const range::RosiModel& model, const MapEvalOptions& options = {});
+
+// True when a RoSi at T_world_sensor could measure the world point p on a surface with
+// outward normal n (the visibility test of evaluate_map).
+bool station_sees(const World& world, const Eigen::Isometry3d& T_world_sensor,
+                  const range::RosiModel& model, const Eigen::Vector3d& p, const Eigen::Vector3d& n,
+                  double tolerance = 0.005);
+
+}  // namespace comap::sim

@@ -1,0 +1,83 @@
+#pragma once
+// A simulation scenario: which world, the RoSi model, and per robot its sensor mount and the
+// scan stations it visits. Loaded from YAML with strict keys (errors name file:line:col).
+//
+//   world: ../worlds/office.yaml        # relative to the scenario file
+//   seed: 7
+//   station_interval: 15.0              # seconds between consecutive stations (optional)
+//   rosi: {max_range: 8.0}              # optional RosiModel overrides
+//   scan_noise: {dropout: 0.002}        # optional ScanNoise overrides
+//   pose_noise: {translation_sigma: 0.0, yaw_sigma_deg: 0.0}   # optional, default exact
+//   robots:
+//     - id: rosi-1
+//       start_offset: 0.0               # optional, seconds
+//       mount: {xyz: [0.2, 0.0, 0.6], rpy_deg: [0, 0, 0]}      # T_robot_sensor
+//       stations:
+//         - {x: 2.0, y: 5.0, yaw_deg: 0}
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "range/range_image.h"
+#include "rosi_simulator.h"
+#include "world.h"
+
+namespace comap::sim {
+
+// Noise of the logged pose estimate against the true station pose (default: none).
+struct PoseNoise {
+  double translation_sigma = 0.0;  // metres, per horizontal axis
+  double yaw_sigma = 0.0;          // rad
+};
+
+// A scan station in the world frame: the robot stands at (x, y) on the floor facing yaw.
+struct StationSpec {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+};
+
+struct RobotSpec {
+  std::string id;
+  Eigen::Isometry3d T_robot_sensor = Eigen::Isometry3d::Identity();
+  double start_offset = 0.0;  // seconds after the scenario start of the first station
+  std::vector<StationSpec> stations;
+};
+
+struct Scenario {
+  std::string source;      // the file it came from (or the name given to parse_scenario)
+  std::string world_path;  // resolved against the scenario file's folder
+  std::uint64_t seed = 1;
+  double station_interval = 15.0;  // seconds; a half-turn scan itself takes 6 s
+  range::RosiModel rosi;
+  ScanNoise scan_noise;
+  PoseNoise pose_noise;
+  std::vector<RobotSpec> robots;
+
+  // Throws std::out_of_range for an unknown id.
+  const RobotSpec& robot(std::string_view id) const;
+};
+
+// One visit of one robot: where it truly is, what its pose estimate says, when it scans
+// (offset from the scenario start) and the seed of that scan's simulation.
+struct Station {
+  int index = 0;
+  Eigen::Isometry3d T_world_robot = Eigen::Isometry3d::Identity();           // truth
+  Eigen::Isometry3d T_world_robot_estimate = Eigen::Isometry3d::Identity();  // logged
+  std::chrono::nanoseconds stamp_offset{0};
+  std::uint64_t scan_seed = 0;
+};
+
+// The stations of a robot in path order; deterministic from the scenario seed and robot id.
+std::vector<Station> robot_stations(const Scenario& scenario, const RobotSpec& robot);
+std::vector<Station> robot_stations(const Scenario& scenario, std::string_view robot_id);
+
+// Throws ConfigError (yaml_fields.h). `base_dir` resolves a relative world path.
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
+                        const std::string& base_dir);
+Scenario load_scenario(const std::string& path);
+// The scenario's world, loaded from world_path.
+World load_scenario_world(const Scenario& scenario);
+
+}  // namespace comap::sim

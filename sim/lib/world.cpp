@@ -1,0 +1,718 @@
+#include "world.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <stdexcept>
+
+#include "yaml_fields.h"
+
+namespace comap::sim {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMinT = 1e-9;  // hits closer than this to the origin are ignored
+
+Eigen::Vector2d right_of(const Eigen::Vector2d& normal) { return {-normal.y(), normal.x()}; }
+
+// Box or cylinder signed distance (negative inside); exact for both shapes.
+double signed_distance(const World::Primitive& p, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d d = x - p.centre;
+  if (p.cylinder) {
+    const double qr = std::hypot(d.x(), d.y()) - p.half.x();
+    const double qz = std::abs(d.z()) - p.half.z();
+    const double outside = std::hypot(std::max(qr, 0.0), std::max(qz, 0.0));
+    return outside + std::min(std::max(qr, qz), 0.0);
+  }
+  const Eigen::Vector3d local(p.cos_yaw * d.x() + p.sin_yaw * d.y(),
+                              -p.sin_yaw * d.x() + p.cos_yaw * d.y(), d.z());
+  const Eigen::Vector3d q = local.cwiseAbs() - p.half;
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+
+bool strictly_inside(const World::Primitive& p, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d d = x - p.centre;
+  if (std::abs(d.z()) >= p.half.z()) return false;
+  if (p.cylinder) return d.x() * d.x() + d.y() * d.y() < p.half.x() * p.half.x();
+  const double lx = p.cos_yaw * d.x() + p.sin_yaw * d.y();
+  const double ly = -p.sin_yaw * d.x() + p.cos_yaw * d.y();
+  return std::abs(lx) < p.half.x() && std::abs(ly) < p.half.y();
+}
+
+// Ray against one primitive: entering distance in (kMinT, t_max) and the outward normal.
+bool intersect(const World::Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+               const Eigen::Vector3d& inv_d, double t_max, double& t_out, Eigen::Vector3d& n_out) {
+  const Eigen::Vector3d rel = o - p.centre;
+  if (p.cylinder) {
+    const double r = p.half.x(), hz = p.half.z();
+    double best = kInf;
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    // Side: |rel_xy + t d_xy| = r.
+    const double a = d.x() * d.x() + d.y() * d.y();
+    if (a > 1e-18) {
+      const double b = rel.x() * d.x() + rel.y() * d.y();
+      const double c = rel.x() * rel.x() + rel.y() * rel.y() - r * r;
+      const double disc = b * b - a * c;
+      if (disc >= 0.0 && c > 0.0) {  // c <= 0: the origin is inside the infinite cylinder
+        const double t = (-b - std::sqrt(disc)) / a;
+        if (t > kMinT && t < t_max) {
+          const double z = rel.z() + t * d.z();
+          if (std::abs(z) <= hz) {
+            best = t;
+            normal = Eigen::Vector3d(rel.x() + t * d.x(), rel.y() + t * d.y(), 0.0) / r;
+          }
+        }
+      }
+    }
+    // Caps, entered from outside only.
+    if (d.z() != 0.0) {
+      const double cap = d.z() < 0.0 ? hz : -hz;
+      if ((cap > 0.0 && rel.z() > hz) || (cap < 0.0 && rel.z() < -hz)) {
+        const double t = (cap - rel.z()) * inv_d.z();
+        if (t > kMinT && t < std::min(best, t_max)) {
+          const double x = rel.x() + t * d.x(), y = rel.y() + t * d.y();
+          if (x * x + y * y <= r * r) {
+            best = t;
+            normal = Eigen::Vector3d(0.0, 0.0, cap > 0.0 ? 1.0 : -1.0);
+          }
+        }
+      }
+    }
+    if (best == kInf) return false;
+    t_out = best;
+    n_out = normal;
+    return true;
+  }
+
+  Eigen::Vector3d lo, ld, li;
+  if (p.axis_aligned) {
+    lo = rel;
+    ld = d;
+    li = inv_d;
+  } else {
+    const double c = p.cos_yaw, s = p.sin_yaw;
+    lo = Eigen::Vector3d(c * rel.x() + s * rel.y(), -s * rel.x() + c * rel.y(), rel.z());
+    ld = Eigen::Vector3d(c * d.x() + s * d.y(), -s * d.x() + c * d.y(), d.z());
+    li = Eigen::Vector3d(1.0 / ld.x(), 1.0 / ld.y(), inv_d.z());
+  }
+  double t_near = -kInf, t_far = kInf;
+  int axis = -1;
+  for (int i = 0; i < 3; ++i) {
+    if (ld[i] == 0.0) {
+      if (std::abs(lo[i]) > p.half[i]) return false;
+      continue;
+    }
+    double t1 = (-p.half[i] - lo[i]) * li[i];
+    double t2 = (p.half[i] - lo[i]) * li[i];
+    if (t1 > t2) std::swap(t1, t2);
+    if (t1 > t_near) {
+      t_near = t1;
+      axis = i;
+    }
+    if (t2 < t_far) t_far = t2;
+  }
+  if (axis < 0 || t_near > t_far || t_near <= kMinT || t_near >= t_max) return false;
+  Eigen::Vector3d local_n = Eigen::Vector3d::Zero();
+  local_n[axis] = ld[axis] > 0.0 ? -1.0 : 1.0;
+  if (p.axis_aligned) {
+    n_out = local_n;
+  } else {
+    const double c = p.cos_yaw, s = p.sin_yaw;
+    n_out = Eigen::Vector3d(c * local_n.x() - s * local_n.y(), s * local_n.x() + c * local_n.y(),
+                            local_n.z());
+  }
+  t_out = t_near;
+  return true;
+}
+
+double rect_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double height,
+                     const Eigen::Vector3d& p) {
+  const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()});
+  const double dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
+  return std::sqrt(dx * dx + dy * dy + (p.z() - height) * (p.z() - height));
+}
+
+// Cell centres of n = ceil(length / spacing) equal steps over [-half, half].
+template <typename F>
+void lattice(double half, double spacing, F&& f) {
+  const int n = std::max(1, static_cast<int>(std::ceil(2.0 * half / spacing - 1e-9)));
+  const double step = 2.0 * half / n;
+  for (int i = 0; i < n; ++i) f(-half + (i + 0.5) * step);
+}
+
+}  // namespace
+
+const char* to_string(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::floor:
+      return "floor";
+    case SurfaceKind::ceiling:
+      return "ceiling";
+    case SurfaceKind::wall:
+      return "wall";
+    case SurfaceKind::furniture:
+      return "furniture";
+    case SurfaceKind::door_leaf:
+      return "door_leaf";
+    case SurfaceKind::door_frame:
+      return "door_frame";
+    case SurfaceKind::door_handle:
+      return "door_handle";
+    case SurfaceKind::extinguisher:
+      return "extinguisher";
+  }
+  return "unknown";
+}
+
+std::array<Eigen::Vector3d, 4> Door::corners(double floor_height) const {
+  const Eigen::Vector2d u = right_of(normal) * (width / 2);
+  const Eigen::Vector2d front = centre + normal * (wall_thickness / 2 + kLeafProud);
+  const auto at = [&](const Eigen::Vector2d& xy, double z) {
+    return Eigen::Vector3d(xy.x(), xy.y(), z);
+  };
+  return {at(front - u, floor_height), at(front + u, floor_height),
+          at(front + u, floor_height + height), at(front - u, floor_height + height)};
+}
+
+Eigen::Vector3d Door::face_centre(double floor_height) const {
+  const Eigen::Vector2d front = centre + normal * (wall_thickness / 2 + kLeafProud);
+  return {front.x(), front.y(), floor_height + height / 2};
+}
+
+World::World(WorldSpec spec) : spec_(std::move(spec)) {
+  const WorldSpec& s = spec_;
+  const auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw std::invalid_argument("world: " + what);
+  };
+  require(s.ceiling.height > s.floor.height, "ceiling must be above the floor");
+  require((s.footprint_max - s.footprint_min).minCoeff() > 0.0, "footprint is empty");
+  const double storey = s.ceiling.height - s.floor.height;
+
+  for (std::size_t i = 0; i < s.walls.size(); ++i) {
+    const Wall& w = s.walls[i];
+    const Eigen::Vector2d along = w.to - w.from;
+    const double length = along.norm();
+    require(length > 0.0 && w.thickness > 0.0 && w.height >= 0.0, "bad wall '" + w.name + "'");
+    const double height = w.height > 0.0 ? w.height : storey;
+    const Eigen::Vector2d mid = (w.from + w.to) / 2;
+    add_box({mid.x(), mid.y(), s.floor.height + height / 2},
+            {length / 2 + w.thickness / 2, w.thickness / 2, height / 2},
+            std::atan2(along.y(), along.x()), w.material, SurfaceKind::wall, static_cast<int>(i));
+  }
+  for (std::size_t i = 0; i < s.furniture.size(); ++i) {
+    const Furniture& f = s.furniture[i];
+    require(f.size.minCoeff() > 0.0, "bad furniture '" + f.name + "'");
+    add_box({f.centre.x(), f.centre.y(), f.base + f.size.z() / 2}, f.size / 2, f.yaw, f.material,
+            SurfaceKind::furniture, static_cast<int>(i));
+  }
+  for (std::size_t i = 0; i < s.doors.size(); ++i) {
+    const Door& d = s.doors[i];
+    require(d.width > 0.0 && d.height > 0.0 && d.wall_thickness > 0.0 &&
+                std::abs(d.normal.norm() - 1.0) < 1e-6,
+            "bad door '" + d.name + "'");
+    const int e = static_cast<int>(i);
+    const Eigen::Vector2d u = right_of(d.normal);
+    const double yaw = std::atan2(u.y(), u.x());  // local x along u, local y along the normal
+    const double z0 = s.floor.height;
+    const double fw = Door::kFrameWidth;
+    const auto at = [&](double along, double z) {
+      const Eigen::Vector2d xy = d.centre + u * along;
+      return Eigen::Vector3d(xy.x(), xy.y(), z);
+    };
+    add_box(at(0, z0 + d.height / 2),
+            {d.width / 2, d.wall_thickness / 2 + Door::kLeafProud, d.height / 2}, yaw, d.leaf,
+            SurfaceKind::door_leaf, e);
+    const double frame_depth = d.wall_thickness / 2 + Door::kFrameProud;
+    for (const double side : {-1.0, 1.0})
+      add_box(at(side * (d.width + fw) / 2, z0 + (d.height + fw) / 2),
+              {fw / 2, frame_depth, (d.height + fw) / 2}, yaw, d.frame, SurfaceKind::door_frame, e);
+    add_box(at(0, z0 + d.height + fw / 2), {d.width / 2, frame_depth, fw / 2}, yaw, d.frame,
+            SurfaceKind::door_frame, e);
+    // A lever on both faces near the latch edge.
+    const double along = (d.handle_right ? 1.0 : -1.0) * (d.width / 2 - 0.12);
+    const double leaf_face = d.wall_thickness / 2 + Door::kLeafProud;
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d c = at(along, z0 + std::min(Door::kHandleHeight, d.height * 0.6));
+      const Eigen::Vector2d off = d.normal * side * (leaf_face + 0.025);
+      add_box(c + Eigen::Vector3d(off.x(), off.y(), 0.0), {0.06, 0.025, 0.012}, yaw, d.handle,
+              SurfaceKind::door_handle, e);
+    }
+  }
+  for (std::size_t i = 0; i < s.extinguishers.size(); ++i) {
+    const Extinguisher& x = s.extinguishers[i];
+    require(x.radius > 0.0 && x.height > 0.0, "bad extinguisher '" + x.name + "'");
+    add_cylinder(x.base, x.radius, x.height, x.material, SurfaceKind::extinguisher,
+                 static_cast<int>(i));
+  }
+  build_grid();
+}
+
+void World::add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw,
+                    const Material& material, SurfaceKind kind, int element) {
+  Primitive p;
+  p.kind = kind;
+  p.element = element;
+  p.centre = centre;
+  p.half = half;
+  p.reflectivity = material.reflectivity;
+  p.colour = material.colour;
+  // Yaw a multiple of 90 deg: an axis-aligned box with its halves swapped as needed.
+  const double quarter = yaw / (M_PI / 2);
+  const double k = std::round(quarter);
+  if (std::abs(quarter - k) < 1e-9) {
+    if (static_cast<long>(std::abs(k)) % 2 == 1) std::swap(p.half.x(), p.half.y());
+    p.axis_aligned = true;
+  } else {
+    p.axis_aligned = false;
+    p.cos_yaw = std::cos(yaw);
+    p.sin_yaw = std::sin(yaw);
+  }
+  const double ex = std::abs(p.cos_yaw) * p.half.x() + std::abs(p.sin_yaw) * p.half.y();
+  const double ey = std::abs(p.sin_yaw) * p.half.x() + std::abs(p.cos_yaw) * p.half.y();
+  p.xy_min = Eigen::Vector2d(centre.x() - ex, centre.y() - ey);
+  p.xy_max = Eigen::Vector2d(centre.x() + ex, centre.y() + ey);
+  primitives_.push_back(p);
+}
+
+void World::add_cylinder(const Eigen::Vector3d& base, double radius, double height,
+                         const Material& material, SurfaceKind kind, int element) {
+  Primitive p;
+  p.cylinder = true;
+  p.kind = kind;
+  p.element = element;
+  p.centre = base + Eigen::Vector3d(0, 0, height / 2);
+  p.half = Eigen::Vector3d(radius, radius, height / 2);
+  p.reflectivity = material.reflectivity;
+  p.colour = material.colour;
+  p.xy_min = base.head<2>() - Eigen::Vector2d::Constant(radius);
+  p.xy_max = base.head<2>() + Eigen::Vector2d::Constant(radius);
+  primitives_.push_back(p);
+}
+
+void World::build_grid() {
+  Eigen::Vector2d lo = spec_.footprint_min, hi = spec_.footprint_max;
+  for (const Primitive& p : primitives_) {
+    lo = lo.cwiseMin(p.xy_min);
+    hi = hi.cwiseMax(p.xy_max);
+  }
+  // Half-metre cells: a few primitives per cell for office-sized rooms, and a ray of 8 m
+  // walks at most ~30 cells.
+  cell_ = 0.5;
+  grid_min_ = lo - Eigen::Vector2d::Constant(1e-6);
+  nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - grid_min_.x()) / cell_ + 1e-9)));
+  ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - grid_min_.y()) / cell_ + 1e-9)));
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx_) * ny_);
+  for (std::size_t i = 0; i < primitives_.size(); ++i) {
+    const Primitive& p = primitives_[i];
+    const auto cell_of = [&](double v, double origin, int n) {
+      return std::clamp(static_cast<int>(std::floor((v - origin) / cell_)), 0, n - 1);
+    };
+    const int x0 = cell_of(p.xy_min.x() - 1e-9, grid_min_.x(), nx_);
+    const int x1 = cell_of(p.xy_max.x() + 1e-9, grid_min_.x(), nx_);
+    const int y0 = cell_of(p.xy_min.y() - 1e-9, grid_min_.y(), ny_);
+    const int y1 = cell_of(p.xy_max.y() + 1e-9, grid_min_.y(), ny_);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x)
+        cells[static_cast<std::size_t>(y) * nx_ + x].push_back(static_cast<std::uint32_t>(i));
+  }
+  cell_start_.assign(cells.size() + 1, 0);
+  cell_items_.clear();
+  for (std::size_t c = 0; c < cells.size(); ++c) {
+    cell_start_[c] = static_cast<std::uint32_t>(cell_items_.size());
+    cell_items_.insert(cell_items_.end(), cells[c].begin(), cells[c].end());
+  }
+  cell_start_.back() = static_cast<std::uint32_t>(cell_items_.size());
+}
+
+std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                  double max_range) const {
+  const Eigen::Vector3d inv_d = d.cwiseInverse();
+  double best_t = kInf;
+  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  int best_prim = -1;
+  SurfaceKind plane_kind = SurfaceKind::floor;
+
+  // Floor or ceiling first: they bound every ray that leaves the horizontal.
+  if (d.z() != 0.0) {
+    const bool down = d.z() < 0.0;
+    const double h = down ? spec_.floor.height : spec_.ceiling.height;
+    const double t = (h - o.z()) * inv_d.z();
+    if (t > kMinT && t <= max_range) {
+      const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
+      if (x >= spec_.footprint_min.x() && x <= spec_.footprint_max.x() &&
+          y >= spec_.footprint_min.y() && y <= spec_.footprint_max.y()) {
+        best_t = t;
+        best_n = Eigen::Vector3d(0, 0, down ? 1.0 : -1.0);
+        plane_kind = down ? SurfaceKind::floor : SurfaceKind::ceiling;
+      }
+    }
+  }
+  const double t_limit = std::min(best_t, max_range);
+
+  // Clip the ray to the grid rectangle, then walk its cells (Amanatides-Woo).
+  double t_enter = 0.0, t_exit = t_limit;
+  const double gx[2] = {grid_min_.x(), grid_min_.x() + nx_ * cell_};
+  const double gy[2] = {grid_min_.y(), grid_min_.y() + ny_ * cell_};
+  bool walk = true;
+  for (int a = 0; a < 2 && walk; ++a) {
+    const double oa = o[a], da = d[a];
+    const double* g = a == 0 ? gx : gy;
+    if (da == 0.0) {
+      walk = oa >= g[0] && oa <= g[1];
+    } else {
+      double t1 = (g[0] - oa) * inv_d[a], t2 = (g[1] - oa) * inv_d[a];
+      if (t1 > t2) std::swap(t1, t2);
+      t_enter = std::max(t_enter, t1);
+      t_exit = std::min(t_exit, t2);
+    }
+  }
+  if (walk && t_enter <= t_exit) {
+    const double px = o.x() + t_enter * d.x(), py = o.y() + t_enter * d.y();
+    int ix = std::clamp(static_cast<int>(std::floor((px - grid_min_.x()) / cell_)), 0, nx_ - 1);
+    int iy = std::clamp(static_cast<int>(std::floor((py - grid_min_.y()) / cell_)), 0, ny_ - 1);
+    const int step_x = d.x() > 0.0 ? 1 : -1, step_y = d.y() > 0.0 ? 1 : -1;
+    double next_x = kInf, next_y = kInf, delta_x = kInf, delta_y = kInf;
+    if (d.x() != 0.0) {
+      next_x = (grid_min_.x() + (ix + (d.x() > 0.0 ? 1 : 0)) * cell_ - o.x()) * inv_d.x();
+      delta_x = cell_ * std::abs(inv_d.x());
+    }
+    if (d.y() != 0.0) {
+      next_y = (grid_min_.y() + (iy + (d.y() > 0.0 ? 1 : 0)) * cell_ - o.y()) * inv_d.y();
+      delta_y = cell_ * std::abs(inv_d.y());
+    }
+    for (;;) {
+      const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+        const std::uint32_t id = cell_items_[k];
+        double t;
+        Eigen::Vector3d n;
+        if (intersect(primitives_[id], o, d, inv_d, std::min(best_t, max_range), t, n)) {
+          best_t = t;
+          best_n = n;
+          best_prim = static_cast<int>(id);
+        }
+      }
+      const double cell_exit = std::min(next_x, next_y);
+      if (best_t <= cell_exit || cell_exit >= t_exit) break;
+      if (next_x < next_y) {
+        ix += step_x;
+        next_x += delta_x;
+        if (ix < 0 || ix >= nx_) break;
+      } else {
+        iy += step_y;
+        next_y += delta_y;
+        if (iy < 0 || iy >= ny_) break;
+      }
+    }
+  }
+
+  if (best_t > max_range) return std::nullopt;
+  Hit hit;
+  hit.distance = best_t;
+  hit.point = o + best_t * d;
+  hit.normal = best_n;
+  if (best_prim >= 0) {
+    const Primitive& p = primitives_[best_prim];
+    hit.reflectivity = p.reflectivity;
+    hit.colour = p.colour;
+    hit.kind = p.kind;
+    hit.element = p.element;
+  } else {
+    const Plane& plane = plane_kind == SurfaceKind::floor ? spec_.floor : spec_.ceiling;
+    hit.reflectivity = plane.material.reflectivity;
+    hit.colour = plane.material.colour;
+    hit.kind = plane_kind;
+    hit.element = -1;
+  }
+  return hit;
+}
+
+double World::distance_to_surface(const Eigen::Vector3d& p) const {
+  double best =
+      std::min(rect_distance(spec_.footprint_min, spec_.footprint_max, spec_.floor.height, p),
+               rect_distance(spec_.footprint_min, spec_.footprint_max, spec_.ceiling.height, p));
+  for (const Primitive& prim : primitives_) {
+    // The footprint rectangle bounds the distance from below: skip far primitives cheaply.
+    const double dx = std::max({prim.xy_min.x() - p.x(), 0.0, p.x() - prim.xy_max.x()});
+    const double dy = std::max({prim.xy_min.y() - p.y(), 0.0, p.y() - prim.xy_max.y()});
+    if (dx * dx + dy * dy >= best * best) continue;
+    best = std::min(best, std::abs(signed_distance(prim, p)));
+  }
+  return best;
+}
+
+bool World::inside_any(const Eigen::Vector3d& p) const {
+  const int ix = static_cast<int>(std::floor((p.x() - grid_min_.x()) / cell_));
+  const int iy = static_cast<int>(std::floor((p.y() - grid_min_.y()) / cell_));
+  if (ix < 0 || iy < 0 || ix >= nx_ || iy >= ny_) return false;
+  const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+  for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k)
+    if (strictly_inside(primitives_[cell_items_[k]], p)) return true;
+  return false;
+}
+
+bool World::inside_solid(const Eigen::Vector3d& p) const {
+  if (p.z() < spec_.floor.height || p.z() > spec_.ceiling.height) return true;
+  return inside_any(p);
+}
+
+void World::for_each_surface_sample(double spacing,
+                                    const std::function<void(const SurfacePoint&)>& visit) const {
+  if (!(spacing > 0.0)) throw std::invalid_argument("sample_surfaces: spacing must be > 0");
+  constexpr double kProbe = 0.002;   // a buried surface has solid 2 mm in front of it
+  constexpr double kOutside = 1e-3;  // tolerance of the footprint test
+  const Eigen::Vector2d& lo = spec_.footprint_min;
+  const Eigen::Vector2d& hi = spec_.footprint_max;
+  const auto emit = [&](const Eigen::Vector3d& x, const Eigen::Vector3d& n, SurfaceKind kind,
+                        int element) {
+    if (x.x() < lo.x() - kOutside || x.x() > hi.x() + kOutside || x.y() < lo.y() - kOutside ||
+        x.y() > hi.y() + kOutside)
+      return;
+    if (inside_solid(x + kProbe * n)) return;
+    SurfacePoint s;
+    s.position = x.cast<float>();
+    s.normal = n.cast<float>();
+    s.kind = kind;
+    s.element = element;
+    visit(s);
+  };
+
+  // Floor and ceiling over the footprint.
+  const Eigen::Vector2d mid = (lo + hi) / 2, half = (hi - lo) / 2;
+  for (const bool is_floor : {true, false}) {
+    const double z = is_floor ? spec_.floor.height : spec_.ceiling.height;
+    const Eigen::Vector3d n(0, 0, is_floor ? 1.0 : -1.0);
+    const SurfaceKind kind = is_floor ? SurfaceKind::floor : SurfaceKind::ceiling;
+    lattice(half.y(), spacing, [&](double v) {
+      lattice(half.x(), spacing,
+              [&](double u) { emit(Eigen::Vector3d(mid.x() + u, mid.y() + v, z), n, kind, -1); });
+    });
+  }
+
+  for (const Primitive& p : primitives_) {
+    if (p.cylinder) {
+      const double r = p.half.x(), hz = p.half.z();
+      const int around = std::max(6, static_cast<int>(std::ceil(2 * M_PI * r / spacing)));
+      lattice(hz, spacing, [&](double z) {
+        for (int i = 0; i < around; ++i) {
+          const double a = (i + 0.5) * 2 * M_PI / around;
+          const Eigen::Vector3d n(std::cos(a), std::sin(a), 0.0);
+          emit(p.centre + r * n + Eigen::Vector3d(0, 0, z), n, p.kind, p.element);
+        }
+      });
+      const int rings = std::max(1, static_cast<int>(std::ceil(r / spacing)));
+      for (const double side : {-1.0, 1.0}) {
+        const Eigen::Vector3d n(0, 0, side);
+        for (int k = 0; k < rings; ++k) {
+          const double rho = (k + 0.5) * r / rings;
+          const int count = std::max(1, static_cast<int>(std::ceil(2 * M_PI * rho / spacing)));
+          for (int i = 0; i < count; ++i) {
+            const double a = (i + 0.5) * 2 * M_PI / count;
+            emit(p.centre + Eigen::Vector3d(rho * std::cos(a), rho * std::sin(a), side * hz), n,
+                 p.kind, p.element);
+          }
+        }
+      }
+      continue;
+    }
+    const auto to_world = [&](const Eigen::Vector3d& v) {
+      return Eigen::Vector3d(p.cos_yaw * v.x() - p.sin_yaw * v.y(),
+                             p.sin_yaw * v.x() + p.cos_yaw * v.y(), v.z());
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+      const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+      for (const double side : {-1.0, 1.0}) {
+        Eigen::Vector3d n_local = Eigen::Vector3d::Zero();
+        n_local[axis] = side;
+        const Eigen::Vector3d n = to_world(n_local);
+        lattice(p.half[a1], spacing, [&](double u) {
+          lattice(p.half[a2], spacing, [&](double v) {
+            Eigen::Vector3d local;
+            local[axis] = side * p.half[axis];
+            local[a1] = u;
+            local[a2] = v;
+            emit(p.centre + to_world(local), n, p.kind, p.element);
+          });
+        });
+      }
+    }
+  }
+}
+
+std::vector<SurfacePoint> World::sample_surfaces(double spacing) const {
+  std::vector<SurfacePoint> out;
+  for_each_surface_sample(spacing, [&](const SurfacePoint& s) { out.push_back(s); });
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------
+// Loading
+
+namespace {
+
+Rgb parse_colour(Fields& f, const char* key) {
+  const YAML::Node node = f.node(key);
+  const auto v = f.numbers(key, 3);
+  Rgb c;
+  std::uint8_t* out[3] = {&c.r, &c.g, &c.b};
+  for (int i = 0; i < 3; ++i) {
+    if (v[i] < 0.0 || v[i] > 255.0 || v[i] != std::floor(v[i]))
+      f.fail(node, std::string("key '") + key + "' must be three integers 0..255");
+    *out[i] = static_cast<std::uint8_t>(v[i]);
+  }
+  return c;
+}
+
+class MaterialTable {
+ public:
+  MaterialTable(const YAML::Node& node, const std::string& source) {
+    if (!node.IsMap()) throw ConfigError(where(source, node) + ": materials: expected a mapping");
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const std::string name = it->first.Scalar();
+      Fields f(it->second, source, "material '" + name + "'");
+      Material m;
+      m.name = name;
+      m.colour = parse_colour(f, "colour");
+      m.reflectivity = f.number("reflectivity");
+      if (m.reflectivity < 0.0 || m.reflectivity > 1.0)
+        f.fail_key("reflectivity", "key 'reflectivity' must be within 0..1");
+      f.finish();
+      if (!table_.emplace(name, m).second)
+        throw ConfigError(where(source, it->first) + ": materials: duplicate material '" + name +
+                          "'");
+    }
+  }
+
+  Material get(Fields& f, const char* key) const {
+    const std::string name = f.text(key);
+    const auto it = table_.find(name);
+    if (it == table_.end()) f.fail_key(key, "unknown material '" + name + "'");
+    return it->second;
+  }
+
+ private:
+  std::map<std::string, Material> table_;
+};
+
+Plane parse_plane(Fields& parent, const char* key, const MaterialTable& materials) {
+  Fields f(parent.node(key), parent.source(), key);
+  Plane p;
+  p.height = f.number("height");
+  p.material = materials.get(f, "material");
+  f.finish();
+  return p;
+}
+
+std::string item_name(const YAML::Node& item, const char* kind, std::size_t i) {
+  if (item.IsMap() && item["name"] && item["name"].IsScalar())
+    return std::string(kind) + " '" + item["name"].Scalar() + "'";
+  return std::string(kind) + " #" + std::to_string(i + 1);
+}
+
+std::vector<YAML::Node> optional_list(Fields& f, const char* key) {
+  const YAML::Node node = f.optional_node(key);
+  if (!node || node.IsNull()) return {};
+  return sequence(node, f.source(), key);
+}
+
+}  // namespace
+
+WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source) {
+  const YAML::Node root = parse_yaml(yaml_text, source);
+  Fields top(root, source, "world");
+  WorldSpec spec;
+  spec.name = top.text("name", "world");
+  {
+    Fields f(top.node("footprint"), source, "footprint");
+    spec.footprint_min = f.vec2("min");
+    spec.footprint_max = f.vec2("max");
+    if ((spec.footprint_max - spec.footprint_min).minCoeff() <= 0.0)
+      f.fail(f.self(), "'max' must exceed 'min' in x and y");
+    f.finish();
+  }
+  const MaterialTable materials(top.node("materials"), source);
+  spec.floor = parse_plane(top, "floor", materials);
+  spec.ceiling = parse_plane(top, "ceiling", materials);
+  if (spec.ceiling.height <= spec.floor.height)
+    top.fail_key("ceiling", "ceiling height must be above the floor height");
+  const double storey = spec.ceiling.height - spec.floor.height;
+
+  const auto walls = sequence(top.node("walls"), source, "walls");
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    Fields f(walls[i], source, item_name(walls[i], "wall", i));
+    Wall w;
+    w.name = f.text("name", "wall-" + std::to_string(i + 1));
+    w.from = f.vec2("from");
+    w.to = f.vec2("to");
+    if ((w.to - w.from).norm() <= 0.0) f.fail_key("to", "'from' and 'to' must differ");
+    w.thickness = f.positive("thickness");
+    w.height = f.positive("height", 0.0);
+    if (w.height > storey + 1e-9) f.fail_key("height", "wall is taller than the storey");
+    w.material = materials.get(f, "material");
+    f.finish();
+    spec.walls.push_back(w);
+  }
+
+  for (const YAML::Node& item : optional_list(top, "furniture")) {
+    Fields f(item, source, item_name(item, "furniture", spec.furniture.size()));
+    Furniture b;
+    b.name = f.text("name");
+    b.centre = f.vec2("centre");
+    b.size = f.vec3("size");
+    if (b.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
+    b.yaw = f.number("yaw_deg", 0.0) * M_PI / 180.0;
+    b.base = f.number("base", spec.floor.height);
+    b.material = materials.get(f, "material");
+    f.finish();
+    spec.furniture.push_back(b);
+  }
+
+  for (const YAML::Node& item : optional_list(top, "doors")) {
+    Fields f(item, source, item_name(item, "door", spec.doors.size()));
+    Door d;
+    d.name = f.text("name");
+    d.centre = f.vec2("centre");
+    const Eigen::Vector2d n = f.vec2("normal");
+    if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
+    d.normal = n.normalized();
+    d.width = f.positive("width");
+    d.height = f.positive("height");
+    if (d.height + Door::kFrameWidth > storey)
+      f.fail_key("height", "door and frame do not fit under the ceiling");
+    d.wall_thickness = f.positive("wall_thickness", d.wall_thickness);
+    const std::string handle = f.text("handle", "right");
+    if (handle != "left" && handle != "right")
+      f.fail_key("handle", "key 'handle' must be 'left' or 'right'");
+    d.handle_right = handle == "right";
+    d.leaf = materials.get(f, "material");
+    d.frame = materials.get(f, "frame_material");
+    d.handle = materials.get(f, "handle_material");
+    f.finish();
+    spec.doors.push_back(d);
+  }
+
+  for (const YAML::Node& item : optional_list(top, "extinguishers")) {
+    Fields f(item, source, item_name(item, "extinguisher", spec.extinguishers.size()));
+    Extinguisher x;
+    x.name = f.text("name");
+    const auto base = f.numbers("base", 3, 2);
+    x.base = Eigen::Vector3d(base[0], base[1], base.size() == 3 ? base[2] : spec.floor.height);
+    x.radius = f.positive("radius");
+    x.height = f.positive("height");
+    x.material = materials.get(f, "material");
+    f.finish();
+    spec.extinguishers.push_back(x);
+  }
+  top.finish();
+  return spec;
+}
+
+World parse_world(const std::string& yaml_text, const std::string& source_name) {
+  return World(parse_world_spec(yaml_text, source_name));
+}
+
+World load_world(const std::string& path) { return parse_world(read_text_file(path), path); }
+
+}  // namespace comap::sim

@@ -1,0 +1,210 @@
+#pragma once
+// The simulated office floor: floor and ceiling planes over a rectangular footprint, walls
+// and furniture as boxes, closed doors set into walls, fire extinguishers as upright
+// cylinders. Every surface carries a material (colour for cameras, reflectivity for laser
+// intensity). The world answers rays (the simulated RoSi, visibility), point-to-surface
+// distances and surface samples (map evaluation).
+//
+// World frame: z up, floor at `floor.height` (0 in the shipped worlds). Angles in the YAML
+// are degrees and named `*_deg`; everything else is SI.
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace comap::sim {
+
+struct Rgb {
+  std::uint8_t r = 0, g = 0, b = 0;
+  bool operator==(const Rgb& o) const { return r == o.r && g == o.g && b == o.b; }
+};
+
+struct Material {
+  std::string name;
+  Rgb colour;
+  double reflectivity = 0.5;  // 0..1, diffuse laser remission
+};
+
+// A horizontal plane (floor or ceiling) over the world footprint.
+struct Plane {
+  double height = 0.0;
+  Material material;
+};
+
+// A wall segment of full height (floor to ceiling unless `height` is given), centred on the
+// line from -> to; both ends are extended by thickness / 2 so that walls meeting at a
+// corner close.
+struct Wall {
+  std::string name;
+  Eigen::Vector2d from = Eigen::Vector2d::Zero();
+  Eigen::Vector2d to = Eigen::Vector2d::Zero();
+  double thickness = 0.12;
+  double height = 0.0;  // 0: floor to ceiling
+  Material material;
+};
+
+// A box of furniture (desk, cabinet): footprint centre, size, yaw about z, standing at base.
+struct Furniture {
+  std::string name;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  // along its own x, y, z
+  double yaw = 0.0;                                // rad
+  double base = 0.0;                               // z of the bottom face
+  Material material;
+};
+
+// A closed door set into a wall: a leaf spanning the wall (1 cm proud of both faces), a
+// frame of two jambs and a head (2 cm proud, 6 cm wide) and a handle on both sides. The
+// door stands on the floor; `centre` is the middle of its bottom edge on the wall's
+// mid-plane; `normal` is the horizontal direction the front (the side meant to be seen,
+// usually the corridor) faces.
+struct Door {
+  std::string name;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  // unit
+  double width = 0.9;
+  double height = 2.0;
+  double wall_thickness = 0.12;
+  bool handle_right = true;  // handle on the right as seen from the front
+  Material leaf;
+  Material frame;
+  Material handle;
+
+  static constexpr double kLeafProud = 0.01;
+  static constexpr double kFrameProud = 0.02;
+  static constexpr double kFrameWidth = 0.06;
+  static constexpr double kHandleHeight = 1.05;
+
+  // Leaf front face corners in the world frame (floor height added by the caller's world):
+  // bottom-left, bottom-right, top-right, top-left as seen from the front.
+  std::array<Eigen::Vector3d, 4> corners(double floor_height) const;
+  // Middle of the leaf's front face.
+  Eigen::Vector3d face_centre(double floor_height) const;
+};
+
+// An upright cylinder (a fire extinguisher).
+struct Extinguisher {
+  std::string name;
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();  // centre of the bottom disc
+  double radius = 0.08;
+  double height = 0.5;
+  Material material;
+};
+
+// Everything a world file says, as plain data; World builds its ray index from it.
+struct WorldSpec {
+  std::string name;
+  Eigen::Vector2d footprint_min = Eigen::Vector2d::Zero();  // floor/ceiling rectangle
+  Eigen::Vector2d footprint_max = Eigen::Vector2d::Zero();
+  Plane floor;
+  Plane ceiling;
+  std::vector<Wall> walls;
+  std::vector<Furniture> furniture;
+  std::vector<Door> doors;
+  std::vector<Extinguisher> extinguishers;
+};
+
+enum class SurfaceKind : std::uint8_t {
+  floor,
+  ceiling,
+  wall,
+  furniture,
+  door_leaf,
+  door_frame,
+  door_handle,
+  extinguisher,
+};
+const char* to_string(SurfaceKind kind);
+
+// The first surface a ray meets. `element` indexes the spec's list for the kind (walls,
+// furniture, doors for all door parts, extinguishers); -1 for floor and ceiling.
+struct Hit {
+  double distance = 0.0;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, outward of the surface hit
+  double reflectivity = 0.0;
+  Rgb colour;
+  SurfaceKind kind = SurfaceKind::floor;
+  int element = -1;
+};
+
+// A point on a visible (not buried) surface, for evaluation.
+struct SurfacePoint {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();
+  Eigen::Vector3f normal = Eigen::Vector3f::UnitZ();
+  SurfaceKind kind = SurfaceKind::floor;
+  int element = -1;
+};
+
+class World {
+ public:
+  // Throws std::invalid_argument on impossible geometry (non-positive sizes, ceiling not
+  // above floor, empty footprint).
+  explicit World(WorldSpec spec);
+
+  const WorldSpec& spec() const { return spec_; }
+
+  // The first surface along origin + t * unit_dir with 0 < t <= max_range. Rays starting
+  // inside a solid ignore that solid. Costs a 2D grid walk with slab tests per cell.
+  std::optional<Hit> raycast(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
+                             double max_range) const;
+
+  // Exact Euclidean distance from p to the nearest surface of any element (box faces,
+  // cylinder, floor and ceiling rectangles), whether p is inside a solid or in free space.
+  double distance_to_surface(const Eigen::Vector3d& p) const;
+
+  // True when p lies strictly inside a solid element, below the floor or above the ceiling.
+  bool inside_solid(const Eigen::Vector3d& p) const;
+
+  // Samples on a square lattice of about `spacing` metres over every surface inside the
+  // footprint, dropping buried parts (faces against another solid, the floor under a wall).
+  std::vector<SurfacePoint> sample_surfaces(double spacing) const;
+  // The same samples, streamed (a 2 cm sampling of the office is ~2M points).
+  void for_each_surface_sample(double spacing,
+                               const std::function<void(const SurfacePoint&)>& visit) const;
+
+  // One solid of the ray index: a box (local frame rotated by yaw about z) or an upright
+  // cylinder. Built from the spec; exposed only so that World stays a value type.
+  struct Primitive {
+    bool cylinder = false;
+    bool axis_aligned = true;  // box with yaw a multiple of 90 deg (halves swapped)
+    SurfaceKind kind = SurfaceKind::wall;
+    int element = -1;
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // box centre, cylinder mid-axis
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();    // box half sizes; cylinder (r, r, h/2)
+    double cos_yaw = 1.0, sin_yaw = 0.0;               // local = R(yaw)^T (p - centre)
+    Eigen::Vector2d xy_min = Eigen::Vector2d::Zero(), xy_max = Eigen::Vector2d::Zero();
+    double reflectivity = 0.5;
+    Rgb colour;
+  };
+  std::size_t num_primitives() const { return primitives_.size(); }
+
+ private:
+  void add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw,
+               const Material& material, SurfaceKind kind, int element);
+  void add_cylinder(const Eigen::Vector3d& base, double radius, double height,
+                    const Material& material, SurfaceKind kind, int element);
+  void build_grid();
+  bool inside_any(const Eigen::Vector3d& p) const;
+
+  WorldSpec spec_;
+  std::vector<Primitive> primitives_;
+  // Uniform 2D grid over the footprint and every primitive, cells list primitive ids (CSR).
+  Eigen::Vector2d grid_min_ = Eigen::Vector2d::Zero();
+  double cell_ = 0.5;
+  int nx_ = 1, ny_ = 1;
+  std::vector<std::uint32_t> cell_start_;  // nx*ny + 1
+  std::vector<std::uint32_t> cell_items_;
+};
+
+// Loading: `load_world` reads a file; `parse_world` reads YAML text, naming `source_name`
+// in errors. Both throw ConfigError (yaml_fields.h): unknown keys, missing required keys,
+// bad values and unknown material names, each with `file:line:col`.
+World load_world(const std::string& path);
+World parse_world(const std::string& yaml_text, const std::string& source_name);
+WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name);
+
+}  // namespace comap::sim

@@ -1,0 +1,97 @@
+# An office floor of 20 m x 10 m with a 2.6 m ceiling: an east-west corridor (y 4..6) and
+# four rooms off it, closed doors of several colours with frames, fire extinguishers and
+# some furniture. The footprint is the inside of the outer walls; the outer walls' outside
+# faces are not part of the world's surface.
+#
+#   y=10 +-----------------+------------------------------+
+#        |  room C: office |  room D: lab                 |
+#        |                 |                              |
+#   y=6  +------green------+------yellow---------blue-----+
+#  exit  |  corridor                                      |
+#   y=4  +------red--------------+--------blue------------+
+#        |  room A: meeting      |  room B: open office   |
+#   y=0  +-----------------------+------------------------+
+#       x=0                    x=10                      x=20
+name: office
+footprint: {min: [0.0, 0.0], max: [20.0, 10.0]}
+
+materials:
+  plaster:          {colour: [235, 232, 225], reflectivity: 0.80}
+  concrete:         {colour: [190, 190, 185], reflectivity: 0.60}
+  carpet:           {colour: [80, 85, 95], reflectivity: 0.25}
+  ceiling_tile:     {colour: [245, 245, 240], reflectivity: 0.85}
+  wood:             {colour: [150, 110, 70], reflectivity: 0.45}
+  laminate:         {colour: [225, 225, 220], reflectivity: 0.70}
+  steel_grey:       {colour: [130, 135, 140], reflectivity: 0.50}
+  black_plastic:    {colour: [35, 35, 38], reflectivity: 0.06}
+  door_red:         {colour: [180, 30, 35], reflectivity: 0.35}
+  door_blue:        {colour: [30, 70, 170], reflectivity: 0.30}
+  door_green:       {colour: [40, 140, 70], reflectivity: 0.35}
+  door_yellow:      {colour: [220, 190, 40], reflectivity: 0.60}
+  door_grey:        {colour: [160, 160, 165], reflectivity: 0.50}
+  frame_white:      {colour: [240, 240, 240], reflectivity: 0.80}
+  frame_dark:       {colour: [60, 60, 60], reflectivity: 0.20}
+  steel:            {colour: [200, 200, 205], reflectivity: 0.90}
+  extinguisher_red: {colour: [200, 20, 20], reflectivity: 0.55}
+
+floor: {height: 0.0, material: carpet}
+ceiling: {height: 2.6, material: ceiling_tile}
+
+walls:
+  # Outer walls, 0.2 m, their inside faces on the footprint.
+  - {name: south, from: [-0.1, -0.1], to: [20.1, -0.1], thickness: 0.2, material: concrete}
+  - {name: north, from: [-0.1, 10.1], to: [20.1, 10.1], thickness: 0.2, material: concrete}
+  - {name: west, from: [-0.1, -0.1], to: [-0.1, 10.1], thickness: 0.2, material: concrete}
+  - {name: east, from: [20.1, -0.1], to: [20.1, 10.1], thickness: 0.2, material: concrete}
+  # Corridor walls, 0.12 m: the corridor is y 4..6.
+  - {name: corridor-south, from: [0.0, 3.94], to: [20.0, 3.94], thickness: 0.12, material: plaster}
+  - {name: corridor-north, from: [0.0, 6.06], to: [20.0, 6.06], thickness: 0.12, material: plaster}
+  # Partitions between the rooms.
+  - {name: partition-ab, from: [10.0, 0.0], to: [10.0, 3.88], thickness: 0.12, material: plaster}
+  - {name: partition-cd, from: [8.0, 6.12], to: [8.0, 10.0], thickness: 0.12, material: plaster}
+
+doors:
+  - {name: door-a, centre: [5.0, 3.94], normal: [0, 1], width: 0.9, height: 2.05,
+     wall_thickness: 0.12, handle: right, material: door_red, frame_material: frame_white,
+     handle_material: steel}
+  - {name: door-b, centre: [15.0, 3.94], normal: [0, 1], width: 0.9, height: 2.05,
+     wall_thickness: 0.12, handle: left, material: door_blue, frame_material: frame_white,
+     handle_material: steel}
+  - {name: door-c, centre: [4.0, 6.06], normal: [0, -1], width: 0.9, height: 2.05,
+     wall_thickness: 0.12, handle: right, material: door_green, frame_material: frame_dark,
+     handle_material: steel}
+  - {name: door-d1, centre: [13.0, 6.06], normal: [0, -1], width: 1.0, height: 2.1,
+     wall_thickness: 0.12, handle: right, material: door_yellow, frame_material: frame_dark,
+     handle_material: steel}
+  - {name: door-d2, centre: [18.0, 6.06], normal: [0, -1], width: 0.9, height: 2.05,
+     wall_thickness: 0.12, handle: left, material: door_blue, frame_material: frame_white,
+     handle_material: steel}
+  - {name: exit, centre: [-0.1, 5.0], normal: [1, 0], width: 1.1, height: 2.1,
+     wall_thickness: 0.2, handle: right, material: door_grey, frame_material: frame_dark,
+     handle_material: steel}
+
+extinguishers:
+  # Wall-mounted in the corridor (2 cm off the wall), one standing in room B.
+  - {name: ext-1, base: [2.5, 4.10, 0.30], radius: 0.08, height: 0.55, material: extinguisher_red}
+  - {name: ext-2, base: [10.0, 5.90, 0.30], radius: 0.08, height: 0.55, material: extinguisher_red}
+  - {name: ext-3, base: [17.0, 4.10, 0.30], radius: 0.08, height: 0.55, material: extinguisher_red}
+  - {name: ext-4, base: [19.88, 0.8], radius: 0.09, height: 0.60, material: extinguisher_red}
+
+furniture:
+  # Room A: meeting room.
+  - {name: meeting-table, centre: [5.0, 1.8], size: [3.0, 1.2, 0.74], material: wood}
+  - {name: cabinet-a, centre: [0.25, 2.5], size: [0.45, 1.0, 1.9], material: steel_grey}
+  # Room B: open office.
+  - {name: desk-b1, centre: [12.5, 1.0], size: [1.6, 0.8, 0.75], material: laminate}
+  - {name: desk-b2, centre: [15.0, 1.0], size: [1.6, 0.8, 0.75], material: laminate}
+  - {name: desk-b3, centre: [17.5, 2.2], size: [1.6, 0.8, 0.75], yaw_deg: 25, material: laminate}
+  - {name: cabinet-b, centre: [19.7, 3.2], size: [0.5, 1.0, 1.2], material: steel_grey}
+  # Room C: office.
+  - {name: desk-c, centre: [2.0, 9.2], size: [1.6, 0.8, 0.75], material: wood}
+  - {name: cabinet-c, centre: [7.6, 8.5], size: [0.6, 1.2, 1.9], material: steel_grey}
+  - {name: shelf-c, centre: [4.5, 9.75], size: [2.0, 0.4, 2.0], material: wood}
+  # Room D: lab.
+  - {name: workbench-d, centre: [12.0, 8.5], size: [2.4, 1.0, 0.9], material: steel_grey}
+  - {name: cabinet-d, centre: [19.7, 8.0], size: [0.5, 1.2, 1.9], material: steel_grey}
+  - {name: desk-d, centre: [16.0, 9.3], size: [1.6, 0.8, 0.75], material: laminate}
+  - {name: crate-d, centre: [9.0, 7.0], size: [0.6, 0.6, 0.6], yaw_deg: 15, material: black_plastic}

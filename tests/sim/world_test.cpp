@@ -1,0 +1,270 @@
+#include "world.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "test_worlds.h"
+#include "yaml_fields.h"
+
+namespace comap::sim {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::kRoomYaml;
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_world(yaml, "bad.yaml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The room YAML with the first occurrence of `from` replaced.
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = kRoomYaml;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+
+// 1-based line of the first occurrence of `needle` in `text`.
+int line_of(const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+}
+
+TEST(ParseWorld, ReadsEveryElement) {
+  const World world = parse_world(kRoomYaml, "room.yaml");
+  const WorldSpec& s = world.spec();
+  EXPECT_EQ(s.name, "room");
+  EXPECT_EQ(s.walls.size(), 4u);
+  ASSERT_EQ(s.doors.size(), 1u);
+  ASSERT_EQ(s.extinguishers.size(), 1u);
+  ASSERT_EQ(s.furniture.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.ceiling.height, 3.0);
+  EXPECT_EQ(s.doors[0].leaf.colour, (Rgb{200, 0, 0}));
+  EXPECT_EQ(s.doors[0].frame.name, "white");
+  EXPECT_DOUBLE_EQ(s.doors[0].leaf.reflectivity, 0.3);
+  EXPECT_TRUE(s.doors[0].normal.isApprox(Eigen::Vector2d(-1, 0)));
+  EXPECT_TRUE(s.doors[0].handle_right);
+  EXPECT_NEAR(s.furniture[0].yaw, M_PI / 6, 1e-12);
+  EXPECT_DOUBLE_EQ(s.extinguishers[0].base.z(), 0.2);
+  // 4 walls, door (leaf, 2 jambs, head, 2 handles), crate, extinguisher.
+  EXPECT_EQ(world.num_primitives(), 4u + 6u + 1u + 1u);
+}
+
+TEST(ParseWorld, UnknownKeyNamesFileKeyAndLine) {
+  const std::string yaml = edited("height: 2.0,", "height: 2.0, colr: 3,");
+  const std::string error = error_of(yaml);
+  EXPECT_THAT(error, HasSubstr("unknown key 'colr'"));
+  EXPECT_THAT(error, HasSubstr("door 'door-red'"));
+  EXPECT_THAT(error, HasSubstr("bad.yaml:" + std::to_string(line_of(yaml, "colr")) + ":"));
+
+  const std::string top = kRoomYaml + "lights: []\n";
+  EXPECT_THAT(error_of(top), HasSubstr("bad.yaml:" + std::to_string(line_of(top, "lights")) +
+                                       ":1: world: "
+                                       "unknown key 'lights'"));
+}
+
+TEST(ParseWorld, MissingRequiredKeyIsAnError) {
+  const std::string yaml = edited("radius: 0.1, ", "");
+  const std::string error = error_of(yaml);
+  EXPECT_THAT(error, HasSubstr("missing required key 'radius'"));
+  EXPECT_THAT(error, HasSubstr("extinguisher 'ext'"));
+  EXPECT_THAT(error, HasSubstr("bad.yaml:" + std::to_string(line_of(yaml, "name: ext")) + ":"));
+  EXPECT_THAT(error_of(edited("ceiling: {height: 3.0, material: white}\n", "")),
+              HasSubstr("missing required key 'ceiling'"));
+}
+
+TEST(ParseWorld, BadValuesAreErrors) {
+  EXPECT_THAT(error_of(edited("material: red}\nfurniture", "material: blue}\nfurniture")),
+              HasSubstr("unknown material 'blue'"));
+  EXPECT_THAT(error_of(edited("[200, 0, 0]", "[300, 0, 0]")), HasSubstr("0..255"));
+  EXPECT_THAT(error_of(edited("radius: 0.1", "radius: -0.1")), HasSubstr("'radius' must be > 0"));
+  EXPECT_THAT(error_of(edited("radius: 0.1", "radius: wide")), HasSubstr("must be a number"));
+  EXPECT_THAT(error_of(edited("normal: [-1, 0]", "normal: [-1]")), HasSubstr("list of 2"));
+  EXPECT_THAT(error_of(edited("ceiling: {height: 3.0", "ceiling: {height: -1.0")),
+              HasSubstr("above the floor"));
+  EXPECT_THAT(error_of("walls: [\n"), HasSubstr("bad.yaml:"));
+  EXPECT_THAT(
+      error_of(edited("material: grey}\nceiling", "material: grey, material: red}\nceiling")),
+      HasSubstr("duplicate key 'material'"));
+}
+
+TEST(LoadWorld, MissingFileNamesThePath) {
+  try {
+    load_world("/nonexistent/world.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("/nonexistent/world.yaml"));
+  }
+}
+
+class RoomRays : public ::testing::Test {
+ protected:
+  World world = parse_world(kRoomYaml, "room.yaml");
+};
+
+TEST_F(RoomRays, WallAtKnownDistance) {
+  // West wall's inside face is x = 0.
+  const auto hit = world.raycast({3.0, 2.0, 1.5}, {-1, 0, 0}, 20.0);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 3.0, 1e-9);
+  EXPECT_EQ(hit->kind, SurfaceKind::wall);
+  EXPECT_EQ(world.spec().walls[hit->element].name, "west");
+  EXPECT_TRUE(hit->normal.isApprox(Eigen::Vector3d(1, 0, 0)));
+  EXPECT_DOUBLE_EQ(hit->reflectivity, 0.8);
+  // Oblique: the same wall at 60 deg from its normal.
+  const Eigen::Vector3d d(-std::cos(M_PI / 3), std::sin(M_PI / 3), 0.0);
+  const auto oblique = world.raycast({3.0, 0.5, 1.5}, d, 20.0);
+  ASSERT_TRUE(oblique);
+  EXPECT_NEAR(oblique->distance, 6.0, 1e-9);
+  EXPECT_FALSE(world.raycast({3.0, 2.0, 1.5}, {-1, 0, 0}, 2.99));
+}
+
+TEST_F(RoomRays, FloorAndCeiling) {
+  const auto down = world.raycast({3.0, 3.0, 1.0}, {0, 0, -1}, 20.0);
+  ASSERT_TRUE(down);
+  EXPECT_NEAR(down->distance, 1.0, 1e-12);
+  EXPECT_EQ(down->kind, SurfaceKind::floor);
+  EXPECT_EQ(down->colour, (Rgb{128, 128, 128}));
+  const Eigen::Vector3d up = Eigen::Vector3d(1, 0, 1).normalized();
+  const auto ceiling = world.raycast({3.0, 3.0, 1.0}, up, 20.0);
+  ASSERT_TRUE(ceiling);
+  EXPECT_NEAR(ceiling->distance, 2.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(ceiling->kind, SurfaceKind::ceiling);
+  EXPECT_TRUE(ceiling->normal.isApprox(Eigen::Vector3d(0, 0, -1)));
+}
+
+TEST_F(RoomRays, DoorLeafFrameAndHandle) {
+  // The east wall's inside face is x = 10; the leaf stands 1 cm proud of it.
+  const auto leaf = world.raycast({6.0, 3.0, 1.5}, {1, 0, 0}, 20.0);
+  ASSERT_TRUE(leaf);
+  EXPECT_EQ(leaf->kind, SurfaceKind::door_leaf);
+  EXPECT_EQ(leaf->element, 0);
+  EXPECT_NEAR(leaf->distance, 4.0 - Door::kLeafProud, 1e-9);
+  EXPECT_EQ(leaf->colour, (Rgb{200, 0, 0}));
+  // A jamb is 2 cm proud, just outside the leaf's width.
+  const auto jamb = world.raycast({6.0, 3.0 + 0.5 + 0.03, 1.0}, {1, 0, 0}, 20.0);
+  ASSERT_TRUE(jamb);
+  EXPECT_EQ(jamb->kind, SurfaceKind::door_frame);
+  EXPECT_NEAR(jamb->distance, 4.0 - Door::kFrameProud, 1e-9);
+  // Beside the frame: plain wall.
+  const auto wall = world.raycast({6.0, 3.0 + 0.7, 1.0}, {1, 0, 0}, 20.0);
+  ASSERT_TRUE(wall);
+  EXPECT_EQ(wall->kind, SurfaceKind::wall);
+  EXPECT_NEAR(wall->distance, 4.0, 1e-9);
+  // Handle on the right seen from the front (the door faces -x, so right is -y).
+  const Door& door = world.spec().doors[0];
+  const auto corners = door.corners(0.0);
+  EXPECT_NEAR(corners[0].y(), 3.5, 1e-12);  // bottom-left seen from the front is +y
+  EXPECT_NEAR(corners[1].y(), 2.5, 1e-12);
+  EXPECT_NEAR(corners[2].z(), 2.0, 1e-12);
+  EXPECT_NEAR(corners[0].x(), 10.0 - Door::kLeafProud, 1e-12);
+  const auto handle = world.raycast({6.0, 3.0 - 0.38, Door::kHandleHeight}, {1, 0, 0}, 20.0);
+  ASSERT_TRUE(handle);
+  EXPECT_EQ(handle->kind, SurfaceKind::door_handle);
+  EXPECT_NEAR(handle->distance, 4.0 - Door::kLeafProud - 0.05, 1e-9);
+}
+
+TEST_F(RoomRays, Cylinder) {
+  // Extinguisher: axis (5, 1), radius 0.1, z 0.2..0.7.
+  const auto side = world.raycast({5.0, 3.0, 0.5}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(side);
+  EXPECT_EQ(side->kind, SurfaceKind::extinguisher);
+  EXPECT_NEAR(side->distance, 1.9, 1e-9);
+  EXPECT_TRUE(side->normal.isApprox(Eigen::Vector3d(0, 1, 0)));
+  // Off-centre: x offset 0.06 hits at y = 1 + sqrt(0.01 - 0.0036).
+  const auto off = world.raycast({5.06, 3.0, 0.5}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(off);
+  EXPECT_NEAR(off->distance, 2.0 - std::sqrt(0.01 - 0.0036), 1e-9);
+  EXPECT_NEAR(off->normal.norm(), 1.0, 1e-12);
+  // From above onto the top cap.
+  const auto cap = world.raycast({5.02, 1.0, 2.0}, {0, 0, -1}, 20.0);
+  ASSERT_TRUE(cap);
+  EXPECT_EQ(cap->kind, SurfaceKind::extinguisher);
+  EXPECT_NEAR(cap->distance, 1.3, 1e-9);
+  EXPECT_TRUE(cap->normal.isApprox(Eigen::Vector3d(0, 0, 1)));
+  // Under it (it hangs at 0.2 m) the ray passes on to the south wall.
+  const auto under = world.raycast({5.0, 3.0, 0.1}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(under);
+  EXPECT_EQ(under->kind, SurfaceKind::wall);
+}
+
+TEST_F(RoomRays, YawedBox) {
+  // Crate at (2, 5), 0.6 x 0.4, yaw 30 deg: along its local -y normal the face is 0.2 away.
+  const double yaw = M_PI / 6;
+  const Eigen::Vector3d local_y(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d origin = Eigen::Vector3d(2.0, 5.0, 0.25) - 1.0 * local_y;
+  const auto hit = world.raycast(origin, local_y, 20.0);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SurfaceKind::furniture);
+  EXPECT_NEAR(hit->distance, 0.8, 1e-9);
+  EXPECT_TRUE(hit->normal.isApprox(-local_y, 1e-9));
+}
+
+TEST_F(RoomRays, AgreesWithBruteForceSampling) {
+  // Every ray's hit point lies on a surface and nothing lies between origin and hit.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> ux(0.3, 9.7), uy(0.3, 5.7), uz(0.1, 2.9), a(-1, 1);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d o(ux(rng), uy(rng), uz(rng));
+    if (world.inside_solid(o)) continue;
+    const Eigen::Vector3d d = Eigen::Vector3d(a(rng), a(rng), a(rng)).normalized();
+    const auto hit = world.raycast(o, d, 30.0);
+    ASSERT_TRUE(hit) << "closed room";
+    ++hits;
+    EXPECT_LT(world.distance_to_surface(hit->point), 1e-6);
+    for (double t = 0.01; t < hit->distance - 0.01; t += 0.01)
+      ASSERT_FALSE(world.inside_solid(o + t * d)) << i << " t=" << t;
+  }
+  EXPECT_GT(hits, 1500);
+}
+
+TEST_F(RoomRays, DistanceToSurface) {
+  EXPECT_NEAR(world.distance_to_surface({3.0, 2.0, 1.5}), 1.5, 1e-12);     // floor/ceiling
+  EXPECT_NEAR(world.distance_to_surface({0.4, 2.0, 1.5}), 0.4, 1e-12);     // west wall
+  EXPECT_NEAR(world.distance_to_surface({-0.05, 2.0, 1.5}), 0.05, 1e-12);  // inside it
+  EXPECT_NEAR(world.distance_to_surface({5.0, 1.3, 0.5}), 0.2, 1e-12);     // cylinder side
+  EXPECT_NEAR(world.distance_to_surface({5.0, 1.0, 0.4}), 0.1, 1e-12);     // inside cylinder
+}
+
+TEST_F(RoomRays, SurfaceSamplesSkipBuriedFaces) {
+  const auto samples = world.sample_surfaces(0.05);
+  ASSERT_FALSE(samples.empty());
+  std::size_t floor = 0, leaf = 0;
+  for (const SurfacePoint& s : samples) {
+    const Eigen::Vector3d p = s.position.cast<double>();
+    ASSERT_LT(world.distance_to_surface(p), 1e-5);
+    ASSERT_FALSE(world.inside_solid(p + 0.003 * s.normal.cast<double>()));
+    ASSERT_GE(p.x(), -1e-3);  // outside faces of the outer walls are dropped
+    ASSERT_LE(p.x(), 10.0 + 0.03);
+    if (s.kind == SurfaceKind::floor) ++floor;
+    if (s.kind == SurfaceKind::door_leaf) ++leaf;
+  }
+  // Floor: 200 x 120 lattice minus the crate's and nothing else's footprint.
+  EXPECT_GT(floor, 200u * 120u - 150u);
+  EXPECT_LT(floor, 200u * 120u);
+  // The leaf's front face (1 m x 2 m) only; its back is outside the footprint.
+  EXPECT_NEAR(static_cast<double>(leaf), 20.0 * 40.0, 20.0 * 4.0);
+}
+
+TEST(World, RejectsImpossibleGeometry) {
+  WorldSpec spec;
+  spec.footprint_max = {1, 1};
+  spec.ceiling.height = 0.0;
+  EXPECT_THROW(World{spec}, std::invalid_argument);
+  spec.ceiling.height = 2.0;
+  EXPECT_NO_THROW(World{spec});
+  spec.walls.push_back(Wall{"w", {0, 0}, {0, 0}, 0.1, 0.0, {}});
+  EXPECT_THROW(World{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace comap::sim
