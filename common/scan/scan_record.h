@@ -18,7 +18,8 @@ struct Feature {
   std::string feature_class;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
-  std::array<Eigen::Vector3d, 4> corners{};
+  std::array<Eigen::Vector3d, 4> corners{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                                         Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
   Eigen::Vector2d size = Eigen::Vector2d::Zero();  // width, height
   float confidence = 0.0f;
 };

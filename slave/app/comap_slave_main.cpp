@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <memory>
 #include <thread>
 
@@ -102,6 +103,7 @@ struct SlaveOptions {
   double rate_hz = 0;       // 0: as fast as acknowledgements allow
   bool exit_when_done = false;
   double status_period = 1.0;
+  std::string report_path;  // JSON summary of the acknowledgements, written at exit
 };
 
 int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, ScanSource& source,
@@ -184,6 +186,15 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
   spdlog::info("{}: {} published, {} stored, {} already stored, {} rejected, {} pending",
                options.robot_id, outbox.published_count(), outbox.stored(), outbox.duplicates(),
                outbox.rejected(), outbox.pending());
+  if (!options.report_path.empty()) {
+    std::ofstream report(options.report_path);
+    report << "{\"robot\": \"" << options.robot_id << "\", \"scans\": " << total
+           << ", \"published\": " << outbox.published_count() << ", \"stored\": " << outbox.stored()
+           << ", \"already_stored\": " << outbox.duplicates() << ", \"rejected\": " << outbox.rejected()
+           << ", \"repeated_acks\": " << outbox.repeated_acks() << ", \"pending\": " << outbox.pending()
+           << "}\n";
+    if (!report) spdlog::error("cannot write report {}", options.report_path);
+  }
   if (outbox.rejected() > 0) return 3;
   return 0;
 }
@@ -210,6 +221,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
+  app.add_option("--report", options.report_path, "write a JSON summary of the acknowledgements here");
   CLI11_PARSE(app, argc, argv);
   if (replay.empty() && scenario.empty()) {
     std::fprintf(stderr, "comap-slave: one of --replay LOG or --sim SCENARIO is required\n");
