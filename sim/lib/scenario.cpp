@@ -20,12 +20,12 @@ void parse_rosi(Fields& top, range::RosiModel& m) {
   if (!node) return;
   Fields f(node, top.source(), "rosi");
   m.beams = f.integer("beams", m.beams);
-  m.fan_degrees = f.positive("fan_degrees", m.fan_degrees);
+  m.fan_degrees = f.positive_or("fan_degrees", m.fan_degrees);
   m.rows = f.integer("rows", m.rows);
-  m.rotation_degrees = f.positive("rotation_degrees", m.rotation_degrees);
-  m.max_range = f.positive("max_range", m.max_range);
-  m.range_noise = f.positive("range_noise", m.range_noise, true);
-  m.range_resolution = f.positive("range_resolution", m.range_resolution);
+  m.rotation_degrees = f.positive_or("rotation_degrees", m.rotation_degrees);
+  m.max_range = f.positive_or("max_range", m.max_range);
+  m.range_noise = f.positive_or("range_noise", m.range_noise, true);
+  m.range_resolution = f.positive_or("range_resolution", m.range_resolution);
   if (m.beams < 1) f.fail_key("beams", "key 'beams' must be >= 1");
   if (m.rows < 1) f.fail_key("rows", "key 'rows' must be >= 1");
   if (m.fan_degrees >= 180.0) f.fail_key("fan_degrees", "key 'fan_degrees' must be < 180");
@@ -39,19 +39,19 @@ void parse_scan_noise(Fields& top, ScanNoise& n) {
   if (!node) return;
   Fields f(node, top.source(), "scan_noise");
   const auto probability = [&](const char* key, double fallback) {
-    const double p = f.positive(key, fallback, true);
+    const double p = f.positive_or(key, fallback, true);
     if (p > 1.0) f.fail_key(key, std::string("key '") + key + "' must be within 0..1");
     return p;
   };
-  n.range_quantum = f.positive("range_quantum", n.range_quantum, true);
+  n.range_quantum = f.positive_or("range_quantum", n.range_quantum, true);
   n.dropout = probability("dropout", n.dropout);
   n.grazing_dropout = probability("grazing_dropout", n.grazing_dropout);
-  n.grazing_start_deg = f.positive("grazing_start_deg", n.grazing_start_deg, true);
+  n.grazing_start_deg = f.positive_or("grazing_start_deg", n.grazing_start_deg, true);
   if (n.grazing_start_deg >= 90.0)
     f.fail_key("grazing_start_deg", "key 'grazing_start_deg' must be < 90");
   n.dark_dropout = probability("dark_dropout", n.dark_dropout);
   n.dark_reflectivity = probability("dark_reflectivity", n.dark_reflectivity);
-  n.intensity_sigma = f.positive("intensity_sigma", n.intensity_sigma, true);
+  n.intensity_sigma = f.positive_or("intensity_sigma", n.intensity_sigma, true);
   f.finish();
 }
 
@@ -114,13 +114,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                       .lexically_normal()
                       .string();
   sc.seed = top.unsigned_integer("seed", sc.seed);
-  sc.station_interval = top.positive("station_interval", sc.station_interval);
+  sc.station_interval = top.positive_or("station_interval", sc.station_interval);
   parse_rosi(top, sc.rosi);
   parse_scan_noise(top, sc.scan_noise);
   if (const YAML::Node node = top.optional_node("pose_noise")) {
     Fields f(node, source, "pose_noise");
-    sc.pose_noise.translation_sigma = f.positive("translation_sigma", 0.0, true);
-    sc.pose_noise.yaw_sigma = f.positive("yaw_sigma_deg", 0.0, true) * kDeg;
+    sc.pose_noise.translation_sigma = f.positive_or("translation_sigma", 0.0, true);
+    sc.pose_noise.yaw_sigma = f.positive_or("yaw_sigma_deg", 0.0, true) * kDeg;
     f.finish();
   }
 
@@ -132,7 +132,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     RobotSpec r;
     r.id = f.text("id");
     if (!ids.insert(r.id).second) f.fail_key("id", "duplicate robot id '" + r.id + "'");
-    r.start_offset = f.positive("start_offset", 0.0, true);
+    r.start_offset = f.positive_or("start_offset", 0.0, true);
     r.T_robot_sensor = parse_mount(f);
     const auto stations = sequence(f.node("stations"), source, "stations of " + r.id);
     if (stations.empty()) f.fail_key("stations", "robot '" + r.id + "' has no stations");

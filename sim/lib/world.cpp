@@ -648,7 +648,7 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     w.to = f.vec2("to");
     if ((w.to - w.from).norm() <= 0.0) f.fail_key("to", "'from' and 'to' must differ");
     w.thickness = f.positive("thickness");
-    w.height = f.positive("height", 0.0);
+    w.height = f.positive_or("height", 0.0);
     if (w.height > storey + 1e-9) f.fail_key("height", "wall is taller than the storey");
     w.material = materials.get(f, "material");
     f.finish();
@@ -681,7 +681,7 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     d.height = f.positive("height");
     if (d.height + Door::kFrameWidth > storey)
       f.fail_key("height", "door and frame do not fit under the ceiling");
-    d.wall_thickness = f.positive("wall_thickness", d.wall_thickness);
+    d.wall_thickness = f.positive_or("wall_thickness", d.wall_thickness);
     const std::string handle = f.text("handle", "right");
     if (handle != "left" && handle != "right")
       f.fail_key("handle", "key 'handle' must be 'left' or 'right'");

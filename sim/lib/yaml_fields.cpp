@@ -137,7 +137,7 @@ double Fields::positive(const char* key, bool allow_zero) {
   return x;
 }
 
-double Fields::positive(const char* key, double fallback, bool allow_zero) {
+double Fields::positive_or(const char* key, double fallback, bool allow_zero) {
   if (!has(key)) return fallback;
   return positive(key, allow_zero);
 }

@@ -39,7 +39,7 @@ class Fields {
   double number(const char* key, double fallback);
   // A number > 0 (or >= 0 when allow_zero), else an error at the value.
   double positive(const char* key, bool allow_zero = false);
-  double positive(const char* key, double fallback, bool allow_zero = false);
+  double positive_or(const char* key, double fallback, bool allow_zero = false);
   std::uint64_t unsigned_integer(const char* key, std::uint64_t fallback);
   int integer(const char* key, int fallback);
   std::string text(const char* key);

@@ -9,37 +9,39 @@ station_interval: 20.0
 pose_noise: {translation_sigma: 0.0, yaw_sigma_deg: 0.0}
 
 robots:
+  # In each room the stations stand near the four corners, each looking across the room to
+  # the opposite corner; the corridor is scanned from both ends and from its middle.
   - id: rosi-1  # west: corridor, room A (meeting), room C (office)
     start_offset: 0.0
     mount: {xyz: [0.2, 0.0, 0.6], rpy_deg: [0, 0, 0]}
     stations:
       - {x: 0.6, y: 5.0, yaw_deg: 0}
-      - {x: 0.8, y: 1.0, yaw_deg: 15}
-      - {x: 2.0, y: 0.5, yaw_deg: 70}
-      - {x: 8.0, y: 3.3, yaw_deg: -110}
-      - {x: 9.2, y: 2.9, yaw_deg: 195}
+      - {x: 0.6, y: 0.6, yaw_deg: 19}
+      - {x: 0.7, y: 3.4, yaw_deg: -20}
+      - {x: 9.3, y: 0.6, yaw_deg: 160}
+      - {x: 9.3, y: 3.3, yaw_deg: 199}
       - {x: 6.5, y: 5.0, yaw_deg: 180}
-      - {x: 4.0, y: 9.2, yaw_deg: -90}
-      - {x: 4.0, y: 6.6, yaw_deg: 90}
+      - {x: 7.3, y: 6.7, yaw_deg: 155}
+      - {x: 7.0, y: 9.5, yaw_deg: 206}
   - id: rosi-2  # east: corridor, room B (open office), room D (lab)
     start_offset: 2.0
     mount: {xyz: [0.2, 0.0, 0.6], rpy_deg: [0, 0, 0]}
     stations:
       - {x: 19.4, y: 5.0, yaw_deg: 180}
-      - {x: 19.2, y: 1.5, yaw_deg: 170}
-      - {x: 16.0, y: 3.4, yaw_deg: -100}
-      - {x: 13.8, y: 0.5, yaw_deg: 80}
-      - {x: 10.8, y: 2.8, yaw_deg: -15}
+      - {x: 19.0, y: 3.3, yaw_deg: 199}
+      - {x: 19.3, y: 0.6, yaw_deg: 160}
+      - {x: 10.7, y: 0.6, yaw_deg: 19}
+      - {x: 10.7, y: 3.3, yaw_deg: -20}
       - {x: 13.0, y: 5.0, yaw_deg: 180}
-      - {x: 19.2, y: 6.8, yaw_deg: 175}
+      - {x: 19.3, y: 6.7, yaw_deg: 164}
   - id: rosi-3  # middle: corridor, room C, room D
     start_offset: 4.0
     mount: {xyz: [0.2, 0.0, 0.6], rpy_deg: [0, 0, 0]}
     stations:
       - {x: 7.0, y: 5.0, yaw_deg: 0}
-      - {x: 0.7, y: 7.0, yaw_deg: 20}
-      - {x: 6.8, y: 9.6, yaw_deg: 200}
+      - {x: 0.6, y: 6.7, yaw_deg: 24}
+      - {x: 0.6, y: 9.5, yaw_deg: -25}
       - {x: 13.5, y: 5.0, yaw_deg: 0}
-      - {x: 8.8, y: 8.8, yaw_deg: -10}
-      - {x: 14.0, y: 6.6, yaw_deg: 80}
-      - {x: 17.5, y: 9.5, yaw_deg: -100}
+      - {x: 8.7, y: 6.7, yaw_deg: 16}
+      - {x: 8.7, y: 9.4, yaw_deg: -16}
+      - {x: 19.3, y: 9.4, yaw_deg: 196}

@@ -94,4 +94,4 @@ furniture:
   - {name: workbench-d, centre: [12.0, 8.5], size: [2.4, 1.0, 0.9], material: steel_grey}
   - {name: cabinet-d, centre: [19.7, 8.0], size: [0.5, 1.2, 1.9], material: steel_grey}
   - {name: desk-d, centre: [16.0, 9.3], size: [1.6, 0.8, 0.75], material: laminate}
-  - {name: crate-d, centre: [9.0, 7.0], size: [0.6, 0.6, 0.6], yaw_deg: 15, material: black_plastic}
+  - {name: crate-d, centre: [10.0, 9.5], size: [0.6, 0.6, 0.6], yaw_deg: 15, material: black_plastic}

@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "geometry/pose.h"
+#include "map_eval.h"
 #include "rosi_simulator.h"
 #include "scenario.h"
 #include "world.h"
@@ -87,10 +88,44 @@ TEST(ShippedFiles, OfficeScanTime) {
       scans;
   std::cout << "[ timing ] office: " << scans << " scans, " << ms << " ms per scan, "
             << static_cast<double>(returns) / scans << " returns per scan\n";
-  // Indoors nearly every beam returns.
-  EXPECT_GT(static_cast<double>(returns) / scans, 0.9 * 48000);
+  // Indoors most beams return (losses: grazing floor and ceiling, beyond 8 m, dark crate).
+  EXPECT_GT(static_cast<double>(returns) / scans, 0.8 * 48000);
   // Generous bound for loaded CI machines; the target on one idle core is < 15 ms.
   EXPECT_LT(ms, 150.0);
+}
+
+}  // namespace
+}  // namespace comap::sim
+
+namespace comap::sim {
+namespace {
+
+TEST(ShippedFiles, OfficeScenarioCoversTheFloor) {
+  const Scenario sc = load_scenario(std::string(COMAP_SOURCE_ROOT) + "/sim/scenarios/office.yaml");
+  const World world = load_scenario_world(sc);
+  std::vector<Eigen::Vector3f> map;
+  std::vector<Eigen::Isometry3d> sensors;
+  for (const RobotSpec& robot : sc.robots)
+    for (const Station& st : robot_stations(sc, robot)) {
+      const Eigen::Isometry3d T = st.T_world_robot * robot.T_robot_sensor;
+      sensors.push_back(T);
+      const auto image = simulate_scan(world, sc.rosi, T, sc.scan_noise, st.scan_seed);
+      for (const auto& p : range::to_points(image)) map.push_back(T.cast<float>() * p);
+    }
+  const auto start = std::chrono::steady_clock::now();
+  const MapQuality q = evaluate_map(map, world, sensors, sc.rosi);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "[ office ] " << q.num_map_points << " points, rms " << q.rms * 1000 << " mm, p95 "
+            << q.p95 * 1000 << " mm, samples " << q.num_samples << ", visible " << q.num_visible
+            << ", completeness visible " << q.completeness_visible << ", world "
+            << q.completeness_world << ", eval " << s << " s\n";
+  // The 22 forward-looking cones see about two thirds of all surfaces (not what lies behind
+  // or right below a station, nor the gaps behind furniture); the simulated scans cover
+  // nearly all of what they see within 5 cm, at the sensor's accuracy.
+  EXPECT_GT(q.completeness_world, 0.6);
+  EXPECT_GT(q.completeness_visible, 0.9);
+  EXPECT_LT(q.rms, 0.005);
+  EXPECT_LT(q.p95, 0.01);
 }
 
 }  // namespace
