@@ -9,10 +9,12 @@ Qos make() { return Qos(dds_create_qos()); }
 Qos scan_qos() {
   Qos q = make();
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  // Keep-last 1 *per instance* keeps every scan (each is its own instance) and, unlike
+  // keep-all, lets Cyclone drop an unregistered instance from the transient-local history.
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
-  dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED,
-                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   // Each scan is its own instance (key robot_id + seq); no bound on how many wait.
   dds_qset_resource_limits(q.get(), DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED,
                            DDS_LENGTH_UNLIMITED);

@@ -190,9 +190,10 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
     std::ofstream report(options.report_path);
     report << "{\"robot\": \"" << options.robot_id << "\", \"scans\": " << total
            << ", \"published\": " << outbox.published_count() << ", \"stored\": " << outbox.stored()
-           << ", \"already_stored\": " << outbox.duplicates() << ", \"rejected\": " << outbox.rejected()
-           << ", \"repeated_acks\": " << outbox.repeated_acks() << ", \"pending\": " << outbox.pending()
-           << "}\n";
+           << ", \"already_stored\": " << outbox.duplicates()
+           << ", \"rejected\": " << outbox.rejected()
+           << ", \"repeated_acks\": " << outbox.repeated_acks()
+           << ", \"pending\": " << outbox.pending() << "}\n";
     if (!report) spdlog::error("cannot write report {}", options.report_path);
   }
   if (outbox.rejected() > 0) return 3;
@@ -221,7 +222,8 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
-  app.add_option("--report", options.report_path, "write a JSON summary of the acknowledgements here");
+  app.add_option("--report", options.report_path,
+                 "write a JSON summary of the acknowledgements here");
   CLI11_PARSE(app, argc, argv);
   if (replay.empty() && scenario.empty()) {
     std::fprintf(stderr, "comap-slave: one of --replay LOG or --sim SCENARIO is required\n");

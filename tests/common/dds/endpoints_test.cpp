@@ -105,3 +105,37 @@ TEST(DdsAdapter, GuardConditionWakesAWaitingThread) {
 
 }  // namespace
 }  // namespace comap::dds
+
+namespace comap::dds {
+namespace {
+
+// The slave releases acknowledged scans by unregistering their instances; a master that
+// joins later must then receive only the scans still owed an acknowledgement.
+TEST(DdsAdapter, LateJoiningReaderGetsOnlyScansStillRegistered) {
+  Participant p({private_domain(5), loopback_profile()});
+  Writer<comap_msg_Scan> writer(p, scan_qos());
+  for (std::uint32_t seq = 0; seq < 4; ++seq) {
+    const WireScan wire(testing_support::make_test_scan(seq));
+    writer.write(wire.msg());
+  }
+  for (std::uint32_t seq : {0u, 2u}) {
+    comap_msg_Scan key{};
+    std::snprintf(key.robot_id, sizeof key.robot_id, "rosi-1");
+    key.seq = seq;
+    writer.unregister(key);
+  }
+  Reader<comap_msg_Scan> late(p, scan_qos());
+  WaitSet waitset(p);
+  waitset.attach_data(late.get());
+  std::vector<std::uint32_t> seqs;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(3);
+  while (std::chrono::steady_clock::now() < deadline) {
+    waitset.wait(0.2);
+    late.take_each(
+        [&](const comap_msg_Scan& msg, const dds_sample_info_t&) { seqs.push_back(msg.seq); });
+  }
+  EXPECT_EQ(seqs, (std::vector<std::uint32_t>{1, 3}));
+}
+
+}  // namespace
+}  // namespace comap::dds

@@ -1,0 +1,247 @@
+// The main job end to end with real processes over Cyclone DDS on loopback: one master,
+// three slaves replaying recorded logs, queries of the fused map.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "dds/scan_log.h"
+#include "integration/process.h"
+
+namespace comap::testing_support {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+
+constexpr double kRangeNoise = 0.005;  // the scenario's RoSi noise, 1 sigma
+
+class EndToEnd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("comap-e2e-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const auto [rc, out] = run({bin("comap-sim"), "record", "--scenario",
+                                source_path("sim/scenarios/office.yaml"), "--out", path("logs")},
+                               path("record.log"));
+    ASSERT_EQ(rc, 0) << out;
+    for (const auto& entry : json::parse(out)) {
+      robots_.push_back(entry["robot"]);
+      scans_[entry["robot"]] = entry["scans"];
+      total_ += entry["scans"].get<int>();
+    }
+    ASSERT_EQ(robots_.size(), 3u);
+    std::ofstream fleet(path("fleet.yaml"));
+    fleet << "fleet: test\nrobots:\n";
+    for (const auto& r : robots_) fleet << "  - id: " << r << "\n";
+  }
+
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::unique_ptr<ChildProcess> start_master(const std::string& log_name) {
+    std::vector<std::string> argv = {bin("comap-master"), "--store", path("master.db"), "--fleet",
+                                     path("fleet.yaml")};
+    for (const auto& f : domain_.flags()) argv.push_back(f);
+    return std::make_unique<ChildProcess>(argv, path(log_name));
+  }
+
+  std::unique_ptr<ChildProcess> start_slave(const std::string& robot, double rate = 0) {
+    std::vector<std::string> argv = {bin("comap-slave"),
+                                     "--id",
+                                     robot,
+                                     "--replay",
+                                     path("logs/" + robot + ".mcap"),
+                                     "--exit-when-done",
+                                     "--report",
+                                     path(robot + ".json")};
+    if (rate > 0) argv.insert(argv.end(), {"--rate", std::to_string(rate)});
+    for (const auto& f : domain_.flags()) argv.push_back(f);
+    return std::make_unique<ChildProcess>(argv, path(robot + ".log"));
+  }
+
+  json query(const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {bin("comap-query")};
+    for (const auto& f : domain_.flags()) argv.push_back(f);
+    argv.insert(argv.end(), args.begin(), args.end());
+    const auto [rc, out] = run(argv, path("query.log"));
+    EXPECT_EQ(rc, 0) << out;
+    return rc == 0 ? json::parse(out.substr(out.find("{"))) : json::object();
+  }
+
+  json report(const std::string& robot) {
+    std::ifstream in(path(robot + ".json"));
+    return json::parse(in);
+  }
+
+  // Valid returns in all logs: what the fused map must have counted, once each.
+  std::uint64_t valid_returns_in_logs() {
+    std::uint64_t n = 0;
+    for (const auto& robot : robots_) {
+      dds::ScanLogReader reader(path("logs/" + robot + ".mcap"));
+      while (auto scan = reader.next())
+        for (std::uint32_t i = 0; i < scan->image.ranges_mm._length; ++i)
+          n += scan->image.ranges_mm._buffer[i] > 0;
+    }
+    return n;
+  }
+
+  fs::path dir_;
+  ReservedDomain domain_;
+  std::vector<std::string> robots_;
+  std::map<std::string, int> scans_;
+  int total_ = 0;
+};
+
+TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
+  auto master = start_master("master.log");
+  std::vector<std::unique_ptr<ChildProcess>> slaves;
+  for (const auto& r : robots_) slaves.push_back(start_slave(r));
+  for (std::size_t i = 0; i < slaves.size(); ++i) {
+    const auto rc = slaves[i]->wait_for(seconds(90));
+    ASSERT_TRUE(rc.has_value()) << robots_[i] << " did not finish:\n" << slaves[i]->output();
+    EXPECT_EQ(*rc, 0) << slaves[i]->output();
+  }
+  // Every scan acknowledged exactly once, as stored, and none left pending.
+  for (const auto& r : robots_) {
+    const json rep = report(r);
+    EXPECT_EQ(rep["published"], scans_[r]) << rep;
+    EXPECT_EQ(rep["stored"], scans_[r]) << rep;
+    EXPECT_EQ(rep["already_stored"], 0) << rep;
+    EXPECT_EQ(rep["repeated_acks"], 0) << rep;
+    EXPECT_EQ(rep["rejected"], 0) << rep;
+    EXPECT_EQ(rep["pending"], 0) << rep;
+  }
+  const json stats = query({"stats"});
+  EXPECT_EQ(stats["scans"], total_);
+  EXPECT_EQ(stats["robots"], 3);
+  for (const auto& r : robots_) EXPECT_EQ(stats["scans_per_robot"][r], scans_[r]);
+  EXPECT_EQ(stats["rejected"], 0);
+  EXPECT_EQ(stats["points"].get<std::uint64_t>(), valid_returns_in_logs());
+
+  const json exported = query({"export", "--out", path("map.ply")});
+  EXPECT_EQ(exported["points"], stats["voxels"]);
+  const auto [rc, out] = run({bin("comap-sim"), "eval", "--map", path("map.ply"), "--scenario",
+                              source_path("sim/scenarios/office.yaml")},
+                             path("eval.log"));
+  ASSERT_EQ(rc, 0) << out;
+  const json quality = json::parse(out.substr(out.find('{')));
+  std::cout << "map quality: " << quality.dump() << "\n";
+  EXPECT_LT(quality["rms"].get<double>(), 2 * kRangeNoise);
+  EXPECT_GT(quality["completeness"].get<double>(), 0.8);
+
+  // A box query returns exactly the exported points inside it.
+  const json box =
+      query({"bbox", "--min", "0", "0", "0", "--max", "5", "5", "2", "--out", path("box.pcd")});
+  EXPECT_GT(box["points"].get<int>(), 0);
+  EXPECT_LT(box["points"].get<int>(), exported["points"].get<int>());
+
+  master->signal(SIGINT);
+  const auto master_rc = master->wait_for(seconds(15));
+  ASSERT_TRUE(master_rc.has_value()) << "master ignored SIGINT";
+  EXPECT_EQ(*master_rc, 0) << master->output();
+}
+
+TEST_F(EndToEnd, MasterKilledMidReplayLosesNoScanAndFusesNoneTwice) {
+  auto master = start_master("master-1.log");
+  std::vector<std::unique_ptr<ChildProcess>> slaves;
+  for (const auto& r : robots_) slaves.push_back(start_slave(r, 4.0));
+  // Kill the master hard (no clean shutdown) once part of the scans are in.
+  const auto deadline = std::chrono::steady_clock::now() + seconds(60);
+  int fused_before = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    fused_before = query({"stats"})["scans"].get<int>();
+    if (fused_before >= 5) break;
+    std::this_thread::sleep_for(milliseconds(100));
+  }
+  ASSERT_GE(fused_before, 5);
+  ASSERT_LT(fused_before, total_) << "replay finished before the master could be killed";
+  master->signal(SIGKILL);
+  master->wait_for(seconds(10));
+  std::this_thread::sleep_for(milliseconds(500));
+  master = start_master("master-2.log");
+
+  for (std::size_t i = 0; i < slaves.size(); ++i) {
+    const auto rc = slaves[i]->wait_for(seconds(90));
+    ASSERT_TRUE(rc.has_value()) << robots_[i] << " did not finish:\n" << slaves[i]->output();
+    EXPECT_EQ(*rc, 0) << slaves[i]->output();
+  }
+  for (const auto& r : robots_) {
+    const json rep = report(r);
+    // Each scan completed once: stored by the first or second master, or found already
+    // stored after the restart (its acknowledgement was lost with the first master).
+    EXPECT_EQ(rep["stored"].get<int>() + rep["already_stored"].get<int>(), scans_[r]) << rep;
+    EXPECT_EQ(rep["pending"], 0) << rep;
+    EXPECT_EQ(rep["rejected"], 0) << rep;
+  }
+  const json stats = query({"stats"});
+  EXPECT_EQ(stats["scans"], total_) << stats;
+  // Fused exactly once each: the point count equals the logs' valid returns.
+  EXPECT_EQ(stats["points"].get<std::uint64_t>(), valid_returns_in_logs());
+
+  // A restarted master reloads its store and answers the same map.
+  master->signal(SIGINT);
+  ASSERT_TRUE(master->wait_for(seconds(15)).has_value());
+  master = start_master("master-3.log");
+  const json again = query({"stats"});
+  EXPECT_EQ(again["scans"], stats["scans"]);
+  EXPECT_EQ(again["points"], stats["points"]);
+  EXPECT_EQ(again["voxels"], stats["voxels"]);
+  EXPECT_EQ(again["bounds"], stats["bounds"]);
+  master->signal(SIGINT);
+  EXPECT_EQ(master->wait_for(seconds(15)), std::optional<int>(0));
+}
+
+TEST_F(EndToEnd, CorruptOrTruncatedLogIsNamedWithItsOffsetAndReplayFails) {
+  const std::string good = path("logs/rosi-1.mcap");
+  const auto size = fs::file_size(good);
+  fs::copy_file(good, path("truncated.mcap"));
+  fs::resize_file(path("truncated.mcap"), size / 2);
+  fs::copy_file(good, path("corrupt.mcap"));
+  {
+    std::fstream f(path("corrupt.mcap"), std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(size / 3));
+    const char junk[64] = {'\x5a'};
+    f.write(junk, sizeof junk);
+  }
+  for (const std::string name : {"truncated.mcap", "corrupt.mcap"}) {
+    std::vector<std::string> argv = {bin("comap-slave"), "--id", "rosi-1", "--replay", path(name)};
+    for (const auto& f : domain_.flags()) argv.push_back(f);
+    const auto [rc, out] = run(argv, path(name + ".log"));
+    EXPECT_NE(rc, 0) << out;
+    EXPECT_NE(out.find(path(name)), std::string::npos) << out;
+    EXPECT_NE(out.find("offset"), std::string::npos) << out;
+  }
+}
+
+TEST_F(EndToEnd, UnknownFlagsAndConfigKeysAreErrors) {
+  {
+    const auto [rc, out] = run({bin("comap-master"), "--no-such-flag"}, path("flag.log"));
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(out.find("--no-such-flag"), std::string::npos) << out;
+  }
+  {
+    const auto [rc, out] =
+        run({bin("comap-slave"), "--id", "x", "--replya", "y"}, path("flag2.log"));
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(out.find("--replya"), std::string::npos) << out;
+  }
+  {
+    std::ofstream(path("bad_fleet.yaml")) << "fleet: x\nrobots:\n  - id: a\n    colour: red\n";
+    std::vector<std::string> argv = {bin("comap-master"), "--fleet", path("bad_fleet.yaml"),
+                                     "--store", path("bad.db")};
+    for (const auto& f : domain_.flags()) argv.push_back(f);
+    const auto [rc, out] = run(argv, path("fleet.log"));
+    EXPECT_NE(rc, 0);
+    EXPECT_NE(out.find("colour"), std::string::npos) << out;
+    EXPECT_NE(out.find(":4"), std::string::npos) << "the line is named: " << out;
+  }
+}
+
+}  // namespace
+}  // namespace comap::testing_support
