@@ -29,4 +29,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
   add_executable(comap-bench ${bench_sources})
   target_link_libraries(comap-bench PRIVATE comap_master comap_slave comap_sim comap_dds
     comap_common comap_common_pcl benchmark::benchmark nlohmann_json::nlohmann_json CLI11::CLI11)
+  target_compile_definitions(comap-bench PRIVATE COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
+    COMAP_SHARED_DATA="${COMAP_SHARED_DATA}" COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
+  target_include_directories(comap-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

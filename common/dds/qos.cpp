@@ -9,9 +9,11 @@ Qos make() { return Qos(dds_create_qos()); }
 Qos scan_qos() {
   Qos q = make();
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  // Keep-last 1 *per instance* keeps every scan (each is its own instance) and, unlike
-  // keep-all, lets Cyclone drop an unregistered instance from the transient-local history.
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  // Keep-all for reliable delivery; the durability service keeps the last sample of each
+  // instance (each scan is its own instance), so an unregistered, i.e. acknowledged, scan
+  // leaves the transient-local history. Keep-last history would do that too but costs
+  // ten times the throughput in Cyclone 0.10.
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                               DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
@@ -42,7 +44,7 @@ Qos status_qos(double lease_seconds) {
 Qos latched_qos() {
   Qos q = make();
   dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
   dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
   return q;
 }

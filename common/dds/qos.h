@@ -14,10 +14,10 @@ using Qos = std::unique_ptr<dds_qos_t, QosDeleter>;
 // comap/scan: reliable, transient-local with a durability-service history, so a
 // (re)started master receives every scan its slaves still hold; the slave unregisters a
 // scan's instance once the master acknowledged it, which frees it from the writer's history.
-// History is keep-last 1 per instance, and every scan is its own instance, so nothing is
-// ever replaced: DESIGN.md's keep-all, but an unregistered (acknowledged) scan really leaves
-// the history, which keep-all does not do in Cyclone 0.10. A write may block up to
-// `max_blocking` while a 150 KB scan drains; it never silently drops.
+// History keep-all; the durability-service history is keep-last 1 per instance (each scan
+// is its own instance), so an unregistered (acknowledged) scan really leaves the
+// transient-local history, which keep-all there does not do in Cyclone 0.10. A write may
+// block up to `max_blocking` while a 150 KB scan drains; it never silently drops.
 Qos scan_qos();
 // comap/scan_ack and comap/map_request / comap/map_reply: reliable, keep-all, volatile.
 Qos reliable_qos();

@@ -12,6 +12,7 @@
 #include "dds/cdr.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
+#include "dds/large_samples.h"
 #include "dds/scan_convert.h"
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
@@ -236,6 +237,7 @@ class Master {
 
 int main(int argc, char** argv) {
   dds::ShutdownSignal shutdown;  // first: every later thread inherits the blocked signals
+  dds::tune_allocator_for_large_samples();
   CLI::App app{"comap-master: registers and fuses the slaves' scans into the global map"};
   dds::DomainOptions domain;
   std::string store_path = "comap-master.db", fleet_path;

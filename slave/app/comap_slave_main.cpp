@@ -11,6 +11,7 @@
 
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
+#include "dds/large_samples.h"
 #include "dds/scan_convert.h"
 #include "dds/scan_log.h"
 #include "dds/shutdown.h"
@@ -204,6 +205,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
 
 int main(int argc, char** argv) {
   dds::ShutdownSignal shutdown;  // first: every later thread inherits the blocked signals
+  dds::tune_allocator_for_large_samples();
   CLI::App app{"comap-slave: publishes one robot's range scans to the master"};
   dds::DomainOptions domain;
   SlaveOptions options;
