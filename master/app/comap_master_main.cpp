@@ -248,6 +248,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--voxel-size", voxel_size, "map voxel size in metres (default: from range noise)")
       ->check(CLI::PositiveNumber);
+  bool check_config = false;
+  app.add_flag("--check-config", check_config,
+               "load the fleet config and DDS profile, join the domain, print them and exit");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -262,6 +265,12 @@ int main(int argc, char** argv) {
       spdlog::warn("no --fleet given: scans from any well-formed robot id are accepted");
     }
     if (voxel_size <= 0) voxel_size = map::VoxelMap::voxel_size_for(range_noise);
+    if (check_config) {
+      dds::Participant participant(domain);
+      std::printf("{\"ok\": true, \"domain\": %d, \"robots\": %zu, \"voxel_size\": %.4f}\n",
+                  static_cast<int>(domain.domain_id), limits.allowed_robots.size(), voxel_size);
+      return 0;
+    }
     master::ScanStore store(store_path);
     map::VoxelMap map(voxel_size);
     master::ScanIngest ingest(store, limits, map);
