@@ -16,9 +16,12 @@
 // rotation angle phi and each column's fan angle theta are estimated so that
 //     p_sensor = beam_point(|p|, theta[col], phi[row])        (range/range_image.h)
 // reproduces the points; `FanFit` reports how well. For the rotating SICK of the 3DTK sample
-// data the axis is 3DTK x, theta = 0 .. 179.5 deg in 0.5 deg steps (beam 0 lies on the axis),
-// and the sensor frame is p_sensor = (x3, -y3, z3) / 100, i.e. T_robot_sensor rotates sensor
-// x -> robot -y (right), sensor y -> robot -z (down), sensor z -> robot x (forward).
+// data: 226 scan lines of 360 points (the fan restarts every 360 points, so 81,360 points
+// are 226 x 360, not 360 lines of 226); the axis is 3DTK x, theta = 0 .. 179.5 deg in 0.5 deg
+// steps (beam 0 lies on the axis), phi = 41.3 .. 157.6 deg in 0.517 deg steps, and the sensor
+// frame is p_sensor = (x3, -y3, z3) / 100, i.e. T_robot_sensor turns sensor x -> robot -y
+// (right), sensor y -> robot -z (down), sensor z -> robot x (forward). The beam model
+// reproduces those points to 3 um rms (40 um at worst): RangeImage needs no extension.
 //
 // Missing returns: (0,0,0), ranges below `min_range` and beyond `max_range` (the SICK
 // reports 32.77 m for no echo) become range 0.
