@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "dds/bounded_string.h"
+
 namespace comap::dds {
 
 namespace {
@@ -19,12 +21,6 @@ template <typename Seq>
 auto copy_out(const Seq& seq) {
   using T = std::remove_pointer_t<decltype(seq._buffer)>;
   return std::vector<std::remove_const_t<T>>(seq._buffer, seq._buffer + seq._length);
-}
-
-void copy_string(char* dst, std::size_t capacity, const std::string& src) {
-  const std::size_t n = std::min(capacity - 1, src.size());
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
 }
 
 }  // namespace
@@ -66,7 +62,7 @@ std::uint16_t range_to_mm(float metres) {
 
 WireScan::WireScan(const scan::ScanRecord& record)
     : beam_angles_(record.image.beam_angles), row_angles_(record.image.row_angles) {
-  copy_string(msg_.robot_id, sizeof msg_.robot_id, record.robot_id);
+  copy_bounded(msg_.robot_id, record.robot_id);
   msg_.seq = record.seq;
   msg_.stamp = to_nanoseconds(record.stamp);
   msg_.T_world_robot = to_wire(record.T_world_robot);
@@ -81,7 +77,7 @@ WireScan::WireScan(const scan::ScanRecord& record)
   features_.reserve(record.features.size());
   for (const auto& f : record.features) {
     comap_msg_Feature w{};
-    copy_string(w.feature_class, sizeof w.feature_class, f.feature_class);
+    copy_bounded(w.feature_class, f.feature_class);
     for (int i = 0; i < 3; ++i) {
       w.centre[i] = f.centre[i];
       w.normal[i] = f.normal[i];

@@ -9,6 +9,7 @@
 #include <deque>
 #include <thread>
 
+#include "dds/bounded_string.h"
 #include "dds/cdr.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
@@ -25,13 +26,6 @@ namespace {
 using namespace comap;
 
 std::int64_t wall_ns() { return to_nanoseconds(comap::now()); }
-
-template <std::size_t N>
-void copy_string(char (&dst)[N], const std::string& src) {
-  const std::size_t n = std::min(N - 1, src.size());
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
-}
 
 // Publish-to-fused latency of the recent scans, for stats and benchmarks.
 class LatencyWindow {
@@ -122,7 +116,7 @@ class Master {
     for (std::size_t i = 0; i < outcomes.size(); ++i) {
       const auto& o = outcomes[i];
       comap_msg_ScanAck ack{};
-      copy_string(ack.robot_id, o.robot_id);
+      dds::copy_bounded(ack.robot_id, o.robot_id);
       ack.seq = o.seq;
       switch (o.status) {
         case master::IngestStatus::stored:
@@ -134,7 +128,7 @@ class Master {
           break;
         case master::IngestStatus::rejected:
           ack.status = comap_msg_ACK_REJECTED;
-          copy_string(ack.reason, o.reason + ": " + o.detail);
+          dds::copy_bounded(ack.reason, o.reason + ": " + o.detail);
           ++rejected_total_;
           spdlog::warn("rejected scan {}#{}: {} ({})", o.robot_id, o.seq, o.reason, o.detail);
           break;
@@ -188,7 +182,7 @@ class Master {
 
   void reply_error(const char* request_id, const std::string& message) {
     comap_msg_MapReply reply{};
-    copy_string(reply.request_id, request_id);
+    dds::copy_bounded(reply.request_id, request_id);
     reply.chunk_count = 1;
     reply.ok = false;
     const std::string json = nlohmann::json{{"error", message}}.dump();
@@ -208,7 +202,7 @@ class Master {
       for (std::size_t i = begin; i < end; ++i)
         xyz.insert(xyz.end(), {points[i].x(), points[i].y(), points[i].z()});
       comap_msg_MapReply reply{};
-      copy_string(reply.request_id, request_id);
+      dds::copy_bounded(reply.request_id, request_id);
       reply.chunk_index = static_cast<std::uint32_t>(c);
       reply.chunk_count = static_cast<std::uint32_t>(chunks);
       reply.ok = true;

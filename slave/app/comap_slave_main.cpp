@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "dds/bounded_string.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
 #include "dds/large_samples.h"
@@ -24,13 +25,6 @@ namespace {
 
 using namespace comap;
 using Steady = std::chrono::steady_clock;
-
-template <std::size_t N>
-void copy_string(char (&dst)[N], const std::string& src) {
-  const std::size_t n = std::min(N - 1, src.size());
-  std::memcpy(dst, src.data(), n);
-  dst[n] = '\0';
-}
 
 // One scan ready to publish: either a sample decoded from a log or a simulated record.
 struct OutgoingScan {
@@ -129,7 +123,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
 
   auto send_status = [&] {
     comap_msg_SlaveStatus s{};
-    copy_string(s.robot_id, options.robot_id);
+    dds::copy_bounded(s.robot_id, options.robot_id);
     s.stamp = to_nanoseconds(comap::now());
     s.T_world_robot = last_pose;
     s.state =
@@ -148,7 +142,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
         break;
       }
       comap_msg_Scan& msg = scan->msg();
-      copy_string(msg.robot_id, options.robot_id);  // a log may be replayed as any robot
+      dds::copy_bounded(msg.robot_id, options.robot_id);  // a log may be replayed as any robot
       scans.write(msg);
       outbox.published(msg.seq);
       last_pose = msg.T_world_robot;
@@ -170,7 +164,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
                      ack.reason);
       // Acknowledged: release it from the writer's transient-local history.
       comap_msg_Scan key{};
-      copy_string(key.robot_id, options.robot_id);
+      dds::copy_bounded(key.robot_id, options.robot_id);
       key.seq = ack.seq;
       scans.unregister(key);
       const auto done = outbox.stored() + outbox.duplicates() + outbox.rejected();

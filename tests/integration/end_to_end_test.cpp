@@ -74,6 +74,15 @@ class EndToEnd : public ::testing::Test {
     return rc == 0 ? json::parse(out.substr(out.find("{"))) : json::object();
   }
 
+  // Each slave finishes (every scan acknowledged) with status 0.
+  void wait_for_slaves(std::vector<std::unique_ptr<ChildProcess>>& slaves) {
+    for (std::size_t i = 0; i < slaves.size(); ++i) {
+      const auto rc = slaves[i]->wait_for(seconds(90));
+      ASSERT_TRUE(rc.has_value()) << robots_[i] << " did not finish:\n" << slaves[i]->output();
+      EXPECT_EQ(*rc, 0) << slaves[i]->output();
+    }
+  }
+
   json report(const std::string& robot) {
     std::ifstream in(path(robot + ".json"));
     return json::parse(in);
@@ -102,11 +111,8 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   auto master = start_master("master.log");
   std::vector<std::unique_ptr<ChildProcess>> slaves;
   for (const auto& r : robots_) slaves.push_back(start_slave(r));
-  for (std::size_t i = 0; i < slaves.size(); ++i) {
-    const auto rc = slaves[i]->wait_for(seconds(90));
-    ASSERT_TRUE(rc.has_value()) << robots_[i] << " did not finish:\n" << slaves[i]->output();
-    EXPECT_EQ(*rc, 0) << slaves[i]->output();
-  }
+  wait_for_slaves(slaves);
+  if (HasFatalFailure()) return;
   // Every scan acknowledged exactly once, as stored, and none left pending.
   for (const auto& r : robots_) {
     const json rep = report(r);
@@ -166,11 +172,8 @@ TEST_F(EndToEnd, MasterKilledMidReplayLosesNoScanAndFusesNoneTwice) {
   std::this_thread::sleep_for(milliseconds(500));
   master = start_master("master-2.log");
 
-  for (std::size_t i = 0; i < slaves.size(); ++i) {
-    const auto rc = slaves[i]->wait_for(seconds(90));
-    ASSERT_TRUE(rc.has_value()) << robots_[i] << " did not finish:\n" << slaves[i]->output();
-    EXPECT_EQ(*rc, 0) << slaves[i]->output();
-  }
+  wait_for_slaves(slaves);
+  if (HasFatalFailure()) return;
   for (const auto& r : robots_) {
     const json rep = report(r);
     // Each scan completed once: stored by the first or second master, or found already
