@@ -18,10 +18,11 @@
 // edge is longer than edge_factor times the larger point spacing, plus the noise term).
 // On a surface facing the sensor the points are r * alpha apart; a surface seen at incidence
 // angle beta stretches that by 1 / cos(beta), so edge_factor = 3 keeps surfaces up to
-// acos(1/3) = 70.5 deg from the beam and drops grazing ones and edges across depth jumps
-// (which look like surfaces seen almost edge-on). The noise term keeps close surfaces whose
-// point spacing is below the range noise. A triangle with a missing or invalid corner
-// (range 0, negative, NaN) is never made.
+// acos(1/3) = 70.5 deg from the beam (up to ~76 deg where the slope runs oblique to the grid)
+// and drops grazing ones and edges across depth jumps (which look like surfaces seen almost
+// edge-on). The noise term keeps close surfaces whose point spacing is below the range noise;
+// there (RoSi: below ~1 m along a row) it also lets steeper surfaces through, up to ~82 deg. A
+// triangle with a missing or invalid corner (range 0, negative, NaN) is never made.
 //
 // The rotation axis. All rows meet at theta = 0 (and theta = pi). A beam on the axis
 // (|sin theta| below a quarter of the beam step) is the same ray in every row: its returns in
