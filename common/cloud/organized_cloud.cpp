@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace comap::pcl_bridge {
 
@@ -10,20 +11,28 @@ pcl::PointCloud<pcl::PointXYZI> to_organized_cloud(const range::RangeImage& imag
                                         static_cast<std::uint32_t>(image.rows));
   cloud.is_dense = false;
   const float nan = std::numeric_limits<float>::quiet_NaN();
+  // sin/cos once per column and once per row, as in range::to_points.
+  std::vector<float> cos_theta(image.cols), sin_theta(image.cols);
+  for (int c = 0; c < image.cols; ++c) {
+    cos_theta[c] = std::cos(image.beam_angles[c]);
+    sin_theta[c] = std::sin(image.beam_angles[c]);
+  }
   for (int r = 0; r < image.rows; ++r) {
+    const float cp = std::cos(image.row_angles[r]);
+    const float sp = std::sin(image.row_angles[r]);
     for (int c = 0; c < image.cols; ++c) {
       auto& p = cloud.at(c, r);
-      const float d = image.range(r, c);
       const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
+      const float d = image.ranges[i];
       p.intensity = image.intensities.empty() ? 0.0f : image.intensities[i];
       if (!(d > 0.0f) || !std::isfinite(d)) {
         p.x = p.y = p.z = nan;
         continue;
       }
-      const Eigen::Vector3f q = range::beam_point(d, image.beam_angles[c], image.row_angles[r]);
-      p.x = q.x();
-      p.y = q.y();
-      p.z = q.z();
+      const float lateral = d * sin_theta[c];
+      p.x = d * cos_theta[c];
+      p.y = lateral * cp;
+      p.z = lateral * sp;
     }
   }
   return cloud;

@@ -74,6 +74,8 @@ WireScan::WireScan(const scan::ScanRecord& record)
   std::transform(record.image.ranges.begin(), record.image.ranges.end(), ranges_mm_.begin(),
                  range_to_mm);
   intensities_ = record.image.intensities;
+  colours_rgb_ = record.image.colours_rgb;
+  colour_seen_ = record.image.colour_seen;
   features_.reserve(record.features.size());
   for (const auto& f : record.features) {
     comap_msg_Feature w{};
@@ -93,6 +95,8 @@ WireScan::WireScan(const scan::ScanRecord& record)
   point_to(msg_.image.row_angles, row_angles_);
   point_to(msg_.image.ranges_mm, ranges_mm_);
   point_to(msg_.image.intensities, intensities_);
+  point_to(msg_.image.colours_rgb, colours_rgb_);
+  point_to(msg_.image.colour_seen, colour_seen_);
   point_to(msg_.features, features_);
 }
 
@@ -113,6 +117,8 @@ scan::ScanRecord from_wire(const comap_msg_Scan& msg) {
   for (std::uint32_t i = 0; i < msg.image.ranges_mm._length; ++i)
     image.ranges[i] = msg.image.ranges_mm._buffer[i] * 0.001f;
   image.intensities = copy_out(msg.image.intensities);
+  image.colours_rgb = copy_out(msg.image.colours_rgb);
+  image.colour_seen = copy_out(msg.image.colour_seen);
   record.features.reserve(msg.features._length);
   for (std::uint32_t k = 0; k < msg.features._length; ++k) {
     const comap_msg_Feature& w = msg.features._buffer[k];

@@ -29,7 +29,7 @@ class WireScan {
   comap_msg_Scan msg_{};
   std::vector<float> beam_angles_, row_angles_;
   std::vector<std::uint16_t> ranges_mm_;
-  std::vector<std::uint8_t> intensities_;
+  std::vector<std::uint8_t> intensities_, colours_rgb_, colour_seen_;
   std::vector<comap_msg_Feature> features_;
 };
 

@@ -9,7 +9,9 @@ bool RangeImage::is_consistent() const {
   const auto n = static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols);
   return beam_angles.size() == static_cast<std::size_t>(cols) &&
          row_angles.size() == static_cast<std::size_t>(rows) && ranges.size() == n &&
-         (intensities.empty() || intensities.size() == n);
+         (intensities.empty() || intensities.size() == n) &&
+         ((colours_rgb.empty() && colour_seen.empty()) ||
+          (colours_rgb.size() == 3 * n && colour_seen.size() == n));
 }
 
 RangeImage RosiModel::empty_image() const {

@@ -15,10 +15,14 @@ struct RangeImage {
   std::vector<float> row_angles;          // phi per row, rad
   std::vector<float> ranges;              // rows*cols, row-major, metres, 0 = no return
   std::vector<std::uint8_t> intensities;  // empty or rows*cols
+  // Texture from the slave's camera projected onto the image: empty, or rows*cols RGB
+  // triples plus a rows*cols mask (1 = the camera saw this return, 0 = intensity only).
+  std::vector<std::uint8_t> colours_rgb;
+  std::vector<std::uint8_t> colour_seen;
 
   float range(int row, int col) const { return ranges[static_cast<std::size_t>(row) * cols + col]; }
   std::size_t size() const { return ranges.size(); }
-  // Sizes agree with rows x cols; intensities are absent or complete.
+  // Sizes agree with rows x cols; intensities and colours are absent or complete.
   bool is_consistent() const;
 };
 
