@@ -36,7 +36,7 @@
 #include "cloud/organized_cloud.h"
 #include "import_3dtk.h"
 #include "range/range_image.h"
-#include "row_triangulation.h"
+#include "range/row_triangulation.h"
 
 namespace {
 
@@ -119,7 +119,7 @@ std::string shared_data() {
 struct Cloud {
   std::string name;
   RangeImage image;
-  comap::slave::TriangulationOptions options;
+  comap::range::TriangulationOptions options;
   float max_angle_step = 0.0f;  // rad, for PCL's single threshold
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz;
 };
@@ -170,7 +170,7 @@ bool skip_if_absent(benchmark::State& state, const Cloud* cloud) {
 void BM_ComapRowTriangulation(benchmark::State& state, int which) {
   const Cloud* cloud = cloud_for(which);
   if (skip_if_absent(state, cloud)) return;
-  comap::slave::RowTriangulator triangulator(cloud->options);
+  comap::range::RowTriangulator triangulator(cloud->options);
   comap::mesh::Mesh mesh;
   for (auto _ : state) {
     triangulator.triangulate(cloud->image, mesh);
@@ -187,7 +187,7 @@ void BM_ComapRowTriangulationFresh(benchmark::State& state, int which) {
   if (skip_if_absent(state, cloud)) return;
   std::size_t triangles = 0;
   for (auto _ : state) {
-    const comap::mesh::Mesh mesh = comap::slave::triangulate_rows(cloud->image, cloud->options);
+    const comap::mesh::Mesh mesh = comap::range::triangulate_rows(cloud->image, cloud->options);
     triangles = mesh.triangles.size();
     benchmark::DoNotOptimize(triangles);
   }

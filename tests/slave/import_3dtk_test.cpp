@@ -11,7 +11,7 @@
 #include <string>
 
 #include "mesh/mesh_io.h"
-#include "row_triangulation.h"
+#include "range/row_triangulation.h"
 
 namespace comap::slave {
 namespace {
@@ -218,7 +218,7 @@ TEST_P(Real3dtk, TriangulatesWithoutBridgingAndExportsAMeshThatReadsBack) {
   const Scan3dtk scan = load_3dtk_scan(path_);
   const double dtheta = scan.fit.theta_step_deg * kDeg;
   const double dphi = scan.fit.phi_step_max_deg * kDeg;
-  RowTriangulator triangulator;
+  range::RowTriangulator triangulator;
   mesh::Mesh mesh;
   triangulator.triangulate(scan.image, mesh);
   const auto start = std::chrono::steady_clock::now();
@@ -227,10 +227,10 @@ TEST_P(Real3dtk, TriangulatesWithoutBridgingAndExportsAMeshThatReadsBack) {
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
       kRuns;
-  const TriangulationOptions& options = triangulator.options();
+  const range::TriangulationOptions& options = triangulator.options();
   const double noise_term = options.noise_factor * options.range_noise;
   const MeshStats stats = measure(mesh, dtheta, dphi, noise_term);
-  TriangulationOptions geometric = options;
+  range::TriangulationOptions geometric = options;
   geometric.noise_factor = 0.0f;
   const MeshStats strict = measure(triangulate_rows(scan.image, geometric), dtheta, dphi, 0.0);
   std::printf(

@@ -45,7 +45,7 @@
 #include "mesh/mesh.h"
 #include "range/range_image.h"
 
-namespace comap::slave {
+namespace comap::range {
 
 struct TriangulationOptions {
   float edge_factor = 3.0f;     // k: allowed stretch of the point spacing (1/cos of incidence)
@@ -89,4 +89,4 @@ class RowTriangulator {
 mesh::Mesh triangulate_rows(const range::RangeImage& image,
                             const TriangulationOptions& options = {});
 
-}  // namespace comap::slave
+}  // namespace comap::range

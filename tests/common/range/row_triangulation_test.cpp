@@ -1,4 +1,4 @@
-#include "row_triangulation.h"
+#include "range/row_triangulation.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <limits>
 #include <random>
 
-namespace comap::slave {
+namespace comap::range {
 namespace {
 
 using Eigen::Vector3f;
@@ -328,4 +328,4 @@ TEST(RowTriangulation, IntensitiesBecomeGreyColours) {
 }
 
 }  // namespace
-}  // namespace comap::slave
+}  // namespace comap::range

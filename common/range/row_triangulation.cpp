@@ -1,4 +1,4 @@
-#include "row_triangulation.h"
+#include "range/row_triangulation.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace comap::slave {
+namespace comap::range {
 namespace {
 
 constexpr float kMaxFloat = std::numeric_limits<float>::max();
@@ -554,4 +554,4 @@ mesh::Mesh triangulate_rows(const range::RangeImage& image, const TriangulationO
   return mesh;
 }
 
-}  // namespace comap::slave
+}  // namespace comap::range
