@@ -98,6 +98,12 @@ WireScan::WireScan(const scan::ScanRecord& record)
   point_to(msg_.image.colours_rgb, colours_rgb_);
   point_to(msg_.image.colour_seen, colour_seen_);
   point_to(msg_.features, features_);
+  if (record.mesh_recipe) {
+    msg_.mesh.edge_factor = record.mesh_recipe->edge_factor;
+    msg_.mesh.range_noise = record.mesh_recipe->range_noise;
+    msg_.mesh.noise_factor = record.mesh_recipe->noise_factor;
+    msg_.mesh.close_half_turn = record.mesh_recipe->close_half_turn;
+  }
 }
 
 scan::ScanRecord from_wire(const comap_msg_Scan& msg) {
@@ -131,6 +137,14 @@ scan::ScanRecord from_wire(const comap_msg_Scan& msg) {
     f.size = Eigen::Vector2d(w.size[0], w.size[1]);
     f.confidence = w.confidence;
     record.features.push_back(f);
+  }
+  if (msg.mesh.edge_factor > 0) {
+    range::TriangulationOptions recipe;
+    recipe.edge_factor = msg.mesh.edge_factor;
+    recipe.range_noise = msg.mesh.range_noise;
+    recipe.noise_factor = msg.mesh.noise_factor;
+    recipe.close_half_turn = msg.mesh.close_half_turn;
+    record.mesh_recipe = recipe;
   }
   return record;
 }

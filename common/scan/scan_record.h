@@ -1,14 +1,15 @@
 #pragma once
 // One slave scan as the cores see it: the range image with the pose estimate it was taken at.
+#include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Geometry>
-
 #include "geometry/pose.h"
 #include "range/range_image.h"
+#include "range/row_triangulation.h"
 #include "time/stamp.h"
 
 namespace comap::scan {
@@ -33,6 +34,9 @@ struct ScanRecord {
   Eigen::Isometry3d T_robot_sensor = Eigen::Isometry3d::Identity();
   range::RangeImage image;
   std::vector<Feature> features;
+  // The slave's triangulation parameters: the master rebuilds exactly its mesh (none: the
+  // slave did not mesh this scan).
+  std::optional<range::TriangulationOptions> mesh_recipe;
 
   Eigen::Isometry3d T_world_sensor() const { return T_world_robot * T_robot_sensor; }
 };

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstring>
 #include <deque>
+#include <functional>
 #include <thread>
 
 #include "dds/bounded_string.h"
@@ -19,6 +20,7 @@
 #include "dds/waitset.h"
 #include "fleet_config.h"
 #include "map_report.h"
+#include "mesh_fusion.h"
 #include "scan_ingest.h"
 
 namespace {
@@ -54,8 +56,9 @@ class LatencyWindow {
 
 class Master {
  public:
+  using Decode = std::function<scan::ScanRecord(const std::vector<std::uint8_t>&)>;
   Master(const dds::DomainOptions& domain, master::ScanStore& store, master::ScanIngest& ingest,
-         map::VoxelMap& map)
+         map::VoxelMap& map, Decode decode)
       : participant_(domain),
         scans_(participant_, dds::scan_qos()),
         acks_(participant_, dds::reliable_qos()),
@@ -64,7 +67,8 @@ class Master {
         waitset_(participant_),
         store_(store),
         ingest_(ingest),
-        map_(map) {
+        map_(map),
+        decode_(std::move(decode)) {
     waitset_.attach_data(scans_.get());
     waitset_.attach_data(requests_.get());
   }
@@ -169,15 +173,73 @@ class Master {
         reply(request.request_id, "{}", map_.points_in_box(lo, hi));
         return;
       }
-      case comap_msg_QUERY_EXPORT:
+      case comap_msg_QUERY_EXPORT: {
+        const auto filter = nlohmann::json::parse(request.filter[0] ? request.filter : "{}");
+        if (filter.value("mesh", false)) return reply_mesh(request.request_id);
         reply(request.request_id, "{}", map_.points());
         return;
+      }
       case comap_msg_QUERY_LANDMARKS:
         // The landmark map is built from the master's stereo camera; none is extracted yet.
         reply(request.request_id, "[]", {});
         return;
     }
     reply_error(request.request_id, "unknown query kind " + std::to_string(request.query));
+  }
+
+  // The fused mesh is rebuilt from the store on request: each scan's mesh comes from its range
+  // image and the slave's triangulation parameters, so nothing but the scans is kept.
+  void reply_mesh(const char* request_id) {
+    master::MeshFusion fusion;
+    std::size_t without_recipe = 0;
+    store_.for_each([&](const master::StoredScan& stored) {
+      if (!fusion.add(decode_(stored.payload))) ++without_recipe;
+    });
+    const mesh::Mesh& m = fusion.mesh();
+    const std::string json = nlohmann::json{
+        {"scans", fusion.scans()},
+        {"scans_without_mesh", without_recipe},
+        {"vertices", m.vertices.size()},
+        {"triangles",
+         m.triangles.size()}}.dump();
+    const std::size_t vertex_chunk = comap_msg_MAX_REPLY_POINTS;
+    const std::size_t triangle_chunk = comap_msg_MAX_REPLY_TRIANGLES;
+    const std::size_t chunks =
+        std::max<std::size_t>({1, (m.vertices.size() + vertex_chunk - 1) / vertex_chunk,
+                               (m.triangles.size() + triangle_chunk - 1) / triangle_chunk});
+    std::vector<float> xyz;
+    std::vector<std::uint8_t> rgb;
+    std::vector<std::uint32_t> tri;
+    for (std::size_t c = 0; c < chunks; ++c) {
+      xyz.clear();
+      rgb.clear();
+      tri.clear();
+      for (std::size_t i = c * vertex_chunk;
+           i < std::min(m.vertices.size(), (c + 1) * vertex_chunk); ++i) {
+        xyz.insert(xyz.end(), {m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()});
+        rgb.insert(rgb.end(), m.colours[i].begin(), m.colours[i].end());
+      }
+      for (std::size_t i = c * triangle_chunk;
+           i < std::min(m.triangles.size(), (c + 1) * triangle_chunk); ++i)
+        tri.insert(tri.end(), m.triangles[i].begin(), m.triangles[i].end());
+      comap_msg_MapReply reply{};
+      dds::copy_bounded(reply.request_id, request_id);
+      reply.chunk_index = static_cast<std::uint32_t>(c);
+      reply.chunk_count = static_cast<std::uint32_t>(chunks);
+      reply.ok = true;
+      reply.json = const_cast<char*>(json.c_str());
+      point_to(reply.points_xyz, xyz);
+      point_to(reply.colours_rgb, rgb);
+      point_to(reply.triangles, tri);
+      replies_.write(reply);
+    }
+  }
+
+  template <typename Seq, typename T>
+  static void point_to(Seq& seq, std::vector<T>& data) {
+    seq._buffer = data.empty() ? nullptr : data.data();
+    seq._length = seq._maximum = static_cast<std::uint32_t>(data.size());
+    seq._release = false;
   }
 
   void reply_error(const char* request_id, const std::string& message) {
@@ -207,8 +269,7 @@ class Master {
       reply.chunk_count = static_cast<std::uint32_t>(chunks);
       reply.ok = true;
       reply.json = const_cast<char*>(json.c_str());
-      reply.points_xyz._buffer = xyz.data();
-      reply.points_xyz._length = reply.points_xyz._maximum = static_cast<std::uint32_t>(xyz.size());
+      point_to(reply.points_xyz, xyz);
       replies_.write(reply);
     }
   }
@@ -223,6 +284,7 @@ class Master {
   master::ScanStore& store_;
   master::ScanIngest& ingest_;
   map::VoxelMap& map_;
+  Decode decode_;
   LatencyWindow latency_;
   std::uint64_t rejected_total_ = 0;
 };
@@ -268,13 +330,14 @@ int main(int argc, char** argv) {
     master::ScanStore store(store_path);
     map::VoxelMap map(voxel_size);
     master::ScanIngest ingest(store, limits, map);
-    const auto reloaded = ingest.reload([](const std::vector<std::uint8_t>& payload) {
+    const auto decode = [](const std::vector<std::uint8_t>& payload) {
       auto msg = dds::decode_cdr_as<comap_msg_Scan>(payload, &comap_msg_Scan_desc);
       return dds::from_wire(*msg);
-    });
+    };
+    const auto reloaded = ingest.reload(decode);
     spdlog::info("store {}: {} scans reloaded, {} voxels (voxel size {:.3f} m)", store_path,
                  reloaded, map.size(), voxel_size);
-    Master master(domain, store, ingest, map);
+    Master master(domain, store, ingest, map, decode);
     spdlog::info("listening on domain {}", domain.domain_id);
     master.run(shutdown);
     spdlog::info("shutting down: {} scans fused, {} voxels", ingest.scans_fused(), map.size());

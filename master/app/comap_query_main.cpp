@@ -16,6 +16,7 @@
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
 #include "dds/waitset.h"
+#include "mesh/mesh_io.h"
 
 namespace {
 
@@ -26,6 +27,7 @@ struct Answer {
   bool ok = false;
   std::string json;
   std::vector<Eigen::Vector3f> points;
+  mesh::Mesh mesh;  // mesh exports: vertices with colours and triangles
 };
 
 std::string new_request_id() {
@@ -53,7 +55,12 @@ Answer ask(const dds::DomainOptions& domain, comap_msg_MapRequest request, doubl
   const std::string id = new_request_id();
   std::snprintf(request.request_id, sizeof request.request_id, "%s", id.c_str());
   requests.write(request);
-  std::map<std::uint32_t, std::vector<float>> chunks;
+  struct Chunk {
+    std::vector<float> xyz;
+    std::vector<std::uint8_t> rgb;
+    std::vector<std::uint32_t> triangles;
+  };
+  std::map<std::uint32_t, Chunk> chunks;
   std::uint32_t expected = 0;
   Answer answer;
   while (expected == 0 || chunks.size() < expected) {
@@ -64,14 +71,45 @@ Answer ask(const dds::DomainOptions& domain, comap_msg_MapRequest request, doubl
       expected = reply.chunk_count;
       answer.ok = reply.ok;
       answer.json = reply.json ? reply.json : "";
-      chunks[reply.chunk_index].assign(reply.points_xyz._buffer,
-                                       reply.points_xyz._buffer + reply.points_xyz._length);
+      Chunk& chunk = chunks[reply.chunk_index];
+      chunk.xyz.assign(reply.points_xyz._buffer,
+                       reply.points_xyz._buffer + reply.points_xyz._length);
+      chunk.rgb.assign(reply.colours_rgb._buffer,
+                       reply.colours_rgb._buffer + reply.colours_rgb._length);
+      chunk.triangles.assign(reply.triangles._buffer,
+                             reply.triangles._buffer + reply.triangles._length);
     });
   }
-  for (const auto& [index, xyz] : chunks)
-    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3)
-      answer.points.emplace_back(xyz[i], xyz[i + 1], xyz[i + 2]);
+  for (const auto& [index, chunk] : chunks) {
+    for (std::size_t i = 0; i + 2 < chunk.xyz.size(); i += 3)
+      answer.points.emplace_back(chunk.xyz[i], chunk.xyz[i + 1], chunk.xyz[i + 2]);
+    for (std::size_t i = 0; i + 2 < chunk.rgb.size(); i += 3)
+      answer.mesh.colours.push_back({chunk.rgb[i], chunk.rgb[i + 1], chunk.rgb[i + 2]});
+    for (std::size_t i = 0; i + 2 < chunk.triangles.size(); i += 3)
+      answer.mesh.triangles.push_back(
+          {chunk.triangles[i], chunk.triangles[i + 1], chunk.triangles[i + 2]});
+  }
   return answer;
+}
+
+int finish_mesh(Answer& answer, const std::string& out) {
+  if (!answer.ok) {
+    std::fprintf(stderr, "comap-query: master refused: %s\n", answer.json.c_str());
+    return 1;
+  }
+  answer.mesh.vertices = std::move(answer.points);
+  if (!answer.mesh.is_consistent())
+    throw std::runtime_error("the master's mesh reply is inconsistent (chunks lost or mixed)");
+  const bool obj = out.size() > 4 &&
+                   (out.substr(out.size() - 4) == ".obj" || out.substr(out.size() - 4) == ".OBJ");
+  if (obj)
+    mesh::write_obj_file(out, answer.mesh);
+  else
+    mesh::write_ply_file(out, answer.mesh);
+  auto info = nlohmann::json::parse(answer.json);
+  info["out"] = out;
+  std::cout << info.dump() << "\n";
+  return 0;
 }
 
 int finish(const Answer& answer, const std::string& out) {
@@ -107,7 +145,9 @@ int main(int argc, char** argv) {
   bbox->add_option("--max", hi, "X Y Z")->expected(3)->required();
   bbox->add_option("--out", out, "output .ply or .pcd")->required();
   auto* exp = app.add_subcommand("export", "the whole fused map, written to a file");
-  exp->add_option("--out", out, "output .ply or .pcd")->required();
+  bool want_mesh = false;
+  exp->add_option("--out", out, "output .ply or .pcd (points), .ply or .obj (--mesh)")->required();
+  exp->add_flag("--mesh", want_mesh, "the fused textured mesh of all scans instead of the points");
   auto* landmarks = app.add_subcommand("landmarks", "the master's landmark map (JSON)");
   CLI11_PARSE(app, argc, argv);
 
@@ -128,6 +168,15 @@ int main(int argc, char** argv) {
         request.min_corner[i] = lo[i];
         request.max_corner[i] = hi[i];
       }
+    } else if (exp->parsed() && want_mesh) {
+      const auto dot = out.find_last_of('.');
+      const std::string ext = dot == std::string::npos ? "" : out.substr(dot + 1);
+      if (ext != "ply" && ext != "obj" && ext != "PLY" && ext != "OBJ")
+        throw std::invalid_argument("--out '" + out + "': a mesh is written as .ply or .obj");
+      request.query = comap_msg_QUERY_EXPORT;
+      std::snprintf(request.filter, sizeof request.filter, "{\"mesh\": true}");
+      Answer answer = ask(domain, request, timeout);
+      return finish_mesh(answer, out);
     } else if (exp->parsed()) {
       check_extension(out);
       request.query = comap_msg_QUERY_EXPORT;

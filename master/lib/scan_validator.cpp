@@ -57,7 +57,7 @@ const std::vector<RejectReason>& reject_reasons() {
       RejectReason::bad_size,       RejectReason::non_finite,
       RejectReason::non_rigid_pose, RejectReason::pose_out_of_bounds,
       RejectReason::bad_covariance, RejectReason::range_out_of_bounds,
-      RejectReason::empty_scan,
+      RejectReason::empty_scan,     RejectReason::bad_mesh_recipe,
   };
   return all;
 }
@@ -82,6 +82,8 @@ std::string_view reject_reason_name(RejectReason reason) {
       return "range_out_of_bounds";
     case RejectReason::empty_scan:
       return "empty_scan";
+    case RejectReason::bad_mesh_recipe:
+      return "bad_mesh_recipe";
   }
   return "unknown";
 }
@@ -136,6 +138,11 @@ std::optional<Rejection> validate_scan(const scan::ScanRecord& scan,
   if (!image.intensities.empty() && image.intensities.size() != n)
     return reject(R::bad_size, format("intensities.size() = %zu, rows x cols = %zu",
                                       image.intensities.size(), n));
+  const bool has_colours = !image.colours_rgb.empty() || !image.colour_seen.empty();
+  if (has_colours && (image.colours_rgb.size() != 3 * n || image.colour_seen.size() != n))
+    return reject(R::bad_size, format("colours_rgb.size() = %zu, colour_seen.size() = %zu, "
+                                      "rows x cols = %zu",
+                                      image.colours_rgb.size(), image.colour_seen.size(), n));
 
   // Poses and covariance.
   if (auto bad = first_non_finite(scan.T_world_robot.matrix(), "T_world_robot"))
@@ -184,6 +191,19 @@ std::optional<Rejection> validate_scan(const scan::ScanRecord& scan,
                   std::isfinite(f.confidence);
     for (const auto& corner : f.corners) finite = finite && corner.allFinite();
     if (!finite) return reject(R::non_finite, format("features[%zu] has a non-finite value", i));
+  }
+
+  // The mesh recipe the master rebuilds the slave's mesh with.
+  if (const auto& m = scan.mesh_recipe) {
+    const bool finite = std::isfinite(m->edge_factor) && std::isfinite(m->range_noise) &&
+                        std::isfinite(m->noise_factor);
+    if (!finite) return reject(R::non_finite, "mesh recipe has a non-finite value");
+    if (!(m->edge_factor >= 1.0f && m->edge_factor <= 50.0f) ||
+        !(m->range_noise > 0.0f && m->range_noise <= 1.0f) ||
+        !(m->noise_factor >= 0.0f && m->noise_factor <= 100.0f))
+      return reject(R::bad_mesh_recipe,
+                    format("mesh recipe edge_factor %g, range_noise %g, noise_factor %g",
+                           m->edge_factor, m->range_noise, m->noise_factor));
   }
 
   // Angles, then ranges in one pass.

@@ -23,6 +23,7 @@ enum class RejectReason {
   bad_covariance,       // not symmetric, or a negative variance
   range_out_of_bounds,  // a range below 0 or above max_range
   empty_scan,           // no valid return at all
+  bad_mesh_recipe,      // triangulation parameters that are non-finite or out of range
 };
 
 // The stable snake_case name ("bad_size", ...): counter keys and log fields.

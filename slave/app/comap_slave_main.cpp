@@ -17,6 +17,7 @@
 #include "dds/scan_log.h"
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
+#include "range/row_triangulation.h"
 #include "rosi_simulator.h"
 #include "scan_outbox.h"
 #include "scenario.h"
@@ -99,6 +100,7 @@ struct SlaveOptions {
   bool exit_when_done = false;
   double status_period = 1.0;
   std::string report_path;  // JSON summary of the acknowledgements, written at exit
+  range::TriangulationOptions triangulation;  // the row-ordered mesh of each scan
 };
 
 int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, ScanSource& source,
@@ -143,6 +145,13 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
       }
       comap_msg_Scan& msg = scan->msg();
       dds::copy_bounded(msg.robot_id, options.robot_id);  // a log may be replayed as any robot
+      if (msg.mesh.edge_factor == 0) {
+        // Send how this slave meshes the scan, so the master rebuilds exactly that mesh.
+        msg.mesh.edge_factor = options.triangulation.edge_factor;
+        msg.mesh.range_noise = options.triangulation.range_noise;
+        msg.mesh.noise_factor = options.triangulation.noise_factor;
+        msg.mesh.close_half_turn = options.triangulation.close_half_turn;
+      }
       scans.write(msg);
       outbox.published(msg.seq);
       last_pose = msg.T_world_robot;
@@ -218,6 +227,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
+  app.add_option("--mesh-edge-factor", options.triangulation.edge_factor,
+                 "triangulation: allowed stretch of the point spacing (see row_triangulation.h)")
+      ->check(CLI::Range(1.0, 50.0));
   app.add_option("--report", options.report_path,
                  "write a JSON summary of the acknowledgements here");
   CLI11_PARSE(app, argc, argv);

@@ -8,6 +8,7 @@
 
 #include "dds/scan_log.h"
 #include "integration/process.h"
+#include "mesh/mesh_io.h"
 
 namespace comap::testing_support {
 namespace {
@@ -146,6 +147,37 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
       query({"bbox", "--min", "0", "0", "0", "--max", "5", "5", "2", "--out", path("box.pcd")});
   EXPECT_GT(box["points"].get<int>(), 0);
   EXPECT_LT(box["points"].get<int>(), exported["points"].get<int>());
+
+  // The fused mesh: every scan's row-ordered mesh, rebuilt by the master from the slave's
+  // triangulation parameters, in the world frame.
+  const json mesh_info = query({"export", "--mesh", "--out", path("mesh.ply")});
+  EXPECT_EQ(mesh_info["scans"], total_);
+  EXPECT_EQ(mesh_info["scans_without_mesh"], 0);
+  const mesh::Mesh fused = mesh::read_ply_file(path("mesh.ply"));
+  EXPECT_EQ(fused.vertices.size(), mesh_info["vertices"].get<std::size_t>());
+  EXPECT_EQ(fused.triangles.size(), mesh_info["triangles"].get<std::size_t>());
+  EXPECT_GT(fused.triangles.size(), fused.vertices.size());  // about two per vertex
+  EXPECT_TRUE(fused.is_consistent());
+  EXPECT_EQ(fused.colours.size(), fused.vertices.size());
+  const auto [mesh_rc, mesh_eval] = run({bin("comap-sim"), "eval", "--map", path("mesh.ply"),
+                                         "--scenario", source_path("sim/scenarios/office.yaml")},
+                                        path("mesh-eval.log"));
+  ASSERT_EQ(mesh_rc, 0) << mesh_eval;
+  const json mesh_quality = json::parse(mesh_eval.substr(mesh_eval.find('{')));
+  std::cout << "mesh vertices quality: " << mesh_quality.dump() << "\n";
+  // Raw returns (not voxel means): within the range noise of the true surfaces.
+  EXPECT_LT(mesh_quality["rms"].get<double>(), 2 * kRangeNoise);
+
+  // The same queries work with Cyclone configured the way its users expect: CYCLONEDDS_URI.
+  {
+    setenv("CYCLONEDDS_URI", ("file://" + source_path("deployments/cyclone/loopback.xml")).c_str(),
+           1);
+    const auto [rc_env, out_env] = run(
+        {bin("comap-query"), "--domain", std::to_string(domain_.id()), "stats"}, path("env.log"));
+    unsetenv("CYCLONEDDS_URI");
+    ASSERT_EQ(rc_env, 0) << out_env;
+    EXPECT_EQ(json::parse(out_env.substr(out_env.find('{')))["scans"], total_);
+  }
 
   master->signal(SIGINT);
   const auto master_rc = master->wait_for(seconds(15));

@@ -57,9 +57,9 @@ TEST(ScanValidator, AValidScanPasses) {
 
 TEST(ScanValidator, ReasonNamesAreStableSnakeCaseAndComplete) {
   const std::vector<std::string_view> expected = {
-      "unknown_robot",  "oversized",           "bad_size",
-      "non_finite",     "non_rigid_pose",      "pose_out_of_bounds",
-      "bad_covariance", "range_out_of_bounds", "empty_scan"};
+      "unknown_robot",  "oversized",          "bad_size",       "non_finite",
+      "non_rigid_pose", "pose_out_of_bounds", "bad_covariance", "range_out_of_bounds",
+      "empty_scan",     "bad_mesh_recipe"};
   EXPECT_EQ(reject_reason_names(), expected);
   ASSERT_EQ(reject_reasons().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
@@ -105,6 +105,24 @@ std::vector<Corruption> corruptions() {
                    l = {};
                  },
                  RR::unknown_robot, "not a well-formed"},
+      Corruption{"mesh_edge_factor_zero",
+                 [](S& s, L&) {
+                   s.mesh_recipe = comap::range::TriangulationOptions{};
+                   s.mesh_recipe->edge_factor = 0.0f;
+                 },
+                 RR::bad_mesh_recipe, "edge_factor 0"},
+      Corruption{"mesh_noise_nan",
+                 [](S& s, L&) {
+                   s.mesh_recipe = comap::range::TriangulationOptions{};
+                   s.mesh_recipe->range_noise = kNan;
+                 },
+                 RR::non_finite, "mesh recipe"},
+      Corruption{"colours_short",
+                 [](S& s, L&) {
+                   s.image.colours_rgb.assign(s.image.size() * 3 - 3, 0);
+                   s.image.colour_seen.assign(s.image.size(), 0);
+                 },
+                 RR::bad_size, "colours"},
       Corruption{"too_many_rows", [](S& s, L&) { s.image.rows = 5000; }, RR::oversized,
                  "rows = 5000"},
       Corruption{"too_many_points", [](S&, L& l) { l.max_points = 10000; }, RR::oversized,
