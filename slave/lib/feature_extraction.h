@@ -1,0 +1,119 @@
+#pragma once
+// Geometric features (doors, fire extinguishers, ...) from a textured RoSi range image: the
+// paper's Algorithm 1 (segmentation) and Algorithm 2 (classification).
+//
+// Algorithm 1, regions. Region growing on the colour registered to the range image
+// (range_texture.h): a region starts at any unlabelled return the camera saw and takes a
+// 4-neighbour in the range image grid (along the row, across rows, and across the half-turn
+// seam: the row after the last is the first one mirrored) when
+//   - the two returns lie on one surface: |p_a - p_b| <= edge_factor * r * alpha +
+//     edge_noise, alpha the angle between the beams (as in the row triangulation), so regions
+//     do not leak across depth jumps, and
+//   - its colour is near the region's running mean (chromaticity within chroma_tolerance,
+//     brightness log ratio within brightness_tolerance; feature_model.h).
+// Regions of fewer than min_pixels returns are dropped. Each region's points get a plane
+// (least squares), its normal turned towards the sensor; the view angle is the angle between
+// that normal and the direction from the region to the sensor. The region is measured in the
+// plane's own frame, which is the side view rotated to the front: v is the world's up
+// projected into the plane, u = v x n is "right" as seen from the sensor. Each edge (left,
+// right, bottom, top) is the median, over the region's boundary returns near that side, of
+// the midpoint between the boundary return and where its outside neighbour's beam meets the
+// plane (a sub-sample estimate: the true edge lies between the two); boundaries against a
+// nearer surface (an occluder) or a return the camera did not see are not edges and are
+// skipped. Then, when every model is upright, a region is rejected if it is not vertical
+// (tilt), wider than tall, or seen too obliquely. Only the regions left are worth texture
+// (keep_feature_texture).
+//
+// Algorithm 2, classification. Each region is fitted to the stored models
+// (feature_model.h): colour, flatness, width and height within the size tolerance, height /
+// width within the ratio threshold, distance within the model's range (doors 2..8 m). The
+// best model that passes everything makes a feature; otherwise the region is rejected with
+// the reason of the model that passed the most checks.
+//
+// Features are world-anchored (T_world_sensor): centre of the front face, normal towards the
+// sensor, corners top-left, top-right, bottom-right, bottom-left as seen from the sensor,
+// size (width, height) and a confidence in 0..1 (1 = model size and colour exactly, with all
+// four edges observed).
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "feature_model.h"
+#include "range/range_image.h"
+#include "scan/scan_record.h"
+
+namespace comap::slave {
+
+struct ExtractionOptions {
+  float chroma_tolerance = 0.05f;      // region growing: to the region's mean chromaticity
+  float brightness_tolerance = 0.30f;  // region growing: |ln| brightness ratio to the mean
+  float edge_factor = 3.0f;            // range continuity, as in the triangulation
+  float edge_noise = 0.02f;            // metres
+  int min_pixels = 20;                 // smaller regions are dropped
+  double max_tilt_deg = 15.0;          // upright models: plane normal within this of level
+  double max_view_angle_deg = 70.0;    // plane normal vs viewing direction
+};
+
+enum class Rejection : std::uint8_t {
+  none,             // accepted
+  not_upright,      // plane not vertical (Algorithm 1)
+  wider_than_tall,  // (Algorithm 1)
+  grazing_view,     // view angle above max_view_angle_deg (Algorithm 1)
+  no_colour_match,  // no model has the region's colour
+  not_planar,       // plane rms above the model's max_plane_rms
+  size,             // width or height outside the model's size tolerance
+  ratio,            // height / width outside the model's ratio threshold
+  distance,         // outside the model's accepted distances
+};
+const char* to_string(Rejection rejection);
+
+// One region that reached measurement, accepted or not.
+struct RegionReport {
+  int label = -1;  // in ExtractionResult::region_of_pixel
+  int pixels = 0;
+  std::array<std::uint8_t, 3> mean_rgb{0, 0, 0};
+  Rejection rejection = Rejection::none;
+  std::string model;   // the model accepted, or the one that came closest ("" if none)
+  std::string detail;  // what failed, with the numbers
+  double width = 0.0, height = 0.0;  // in the plane frame, metres
+  double distance = 0.0;             // sensor to centre, metres
+  double view_angle = 0.0;           // rad
+  double plane_rms = 0.0;            // metres
+  int edges_observed = 0;            // sides (of 4) measured from boundary returns
+  Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
+};
+
+struct ExtractionResult {
+  std::vector<scan::Feature> features;
+  std::vector<RegionReport> accepted;  // one per feature, same order
+  std::vector<RegionReport> rejected;
+  std::vector<std::int32_t> region_of_pixel;  // rows*cols: region label, -1 for none
+  int small_regions = 0;                      // regions below min_pixels
+};
+
+class FeatureExtractor {
+ public:
+  // Throws std::invalid_argument for an empty model list.
+  FeatureExtractor(std::vector<FeatureModel> models, const ExtractionOptions& options = {});
+
+  // Features of one textured image (a range image without colours gives none). Throws
+  // std::invalid_argument for an inconsistent image.
+  ExtractionResult extract(const range::RangeImage& image,
+                           const Eigen::Isometry3d& T_world_sensor) const;
+
+  const std::vector<FeatureModel>& models() const { return models_; }
+  const ExtractionOptions& options() const { return options_; }
+
+ private:
+  std::vector<FeatureModel> models_;
+  ExtractionOptions options_;
+};
+
+// "Texture only the accepted regions": keeps the camera colour of the returns of accepted
+// regions and clears it (colour_seen 0, RGB 0) everywhere else. `result` must come from
+// this image.
+void keep_feature_texture(const ExtractionResult& result, range::RangeImage& image);
+
+}  // namespace comap::slave

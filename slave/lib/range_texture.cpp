@@ -1,0 +1,233 @@
+#include "range_texture.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace comap::slave {
+
+namespace {
+
+// True when the image covers a half turn with a symmetric fan: the row after the last one
+// is the first row mirrored (column c -> cols - 1 - c), as in the row triangulation.
+bool closes_half_turn(const range::RangeImage& image) {
+  if (image.rows < 2 || image.cols < 2) return false;
+  const double step = image.row_angles[1] - image.row_angles[0];
+  if (!(std::abs(step) > 0.0)) return false;
+  const double next = image.row_angles[image.rows - 1] + step;
+  if (std::abs(next - (image.row_angles[0] + M_PI)) > 0.25 * std::abs(step)) return false;
+  for (int c = 0; c < image.cols; ++c)
+    if (std::abs(image.beam_angles[c] + image.beam_angles[image.cols - 1 - c]) > 1e-4f)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+RangeTexturer::RangeTexturer(const CameraIntrinsics& camera,
+                             const Eigen::Isometry3d& T_camera_sensor,
+                             const TextureOptions& options)
+    : camera_(camera), T_camera_sensor_(T_camera_sensor), options_(options) {
+  if (camera_.width <= 0 || camera_.height <= 0 || !(camera_.fx > 0.0) || !(camera_.fy > 0.0))
+    throw std::invalid_argument("RangeTexturer: camera size and focal lengths must be positive");
+  options_.depth_cell = std::max(1, options_.depth_cell);
+  grid_w_ = (camera_.width + options_.depth_cell - 1) / options_.depth_cell;
+  grid_h_ = (camera_.height + options_.depth_cell - 1) / options_.depth_cell;
+}
+
+// Draws one triangle (vertices in z-buffer cell units, with inverse depth) into the
+// z-buffer: every cell whose centre lies inside takes the nearer of its depth and the
+// triangle's, interpolated linearly in 1 / z (exact for a plane under perspective).
+void RangeTexturer::rasterize(float u0, float v0, float iz0, float u1, float v1, float iz1,
+                              float u2, float v2, float iz2) {
+  const float area = (u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0);
+  if (std::abs(area) < 1e-6f) return;
+  const int x_lo = std::max(0, static_cast<int>(std::floor(std::min({u0, u1, u2}) - 0.5f)));
+  const int x_hi =
+      std::min(grid_w_ - 1, static_cast<int>(std::ceil(std::max({u0, u1, u2}) - 0.5f)));
+  const int y_lo = std::max(0, static_cast<int>(std::floor(std::min({v0, v1, v2}) - 0.5f)));
+  const int y_hi =
+      std::min(grid_h_ - 1, static_cast<int>(std::ceil(std::max({v0, v1, v2}) - 0.5f)));
+  if (x_lo > x_hi || y_lo > y_hi) return;
+  const float inv_area = 1.0f / area;
+  for (int y = y_lo; y <= y_hi; ++y) {
+    const float py = y + 0.5f;
+    float* row = inv_depth_.data() + static_cast<std::size_t>(y) * grid_w_;
+    for (int x = x_lo; x <= x_hi; ++x) {
+      const float px = x + 0.5f;
+      // Barycentric weights of vertices 0, 1, 2.
+      const float w1 = ((px - u0) * (v2 - v0) - (u2 - u0) * (py - v0)) * inv_area;
+      const float w2 = ((u1 - u0) * (py - v0) - (px - u0) * (v1 - v0)) * inv_area;
+      const float w0 = 1.0f - w1 - w2;
+      constexpr float kEps = -1e-4f;
+      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
+      const float iz = w0 * iz0 + w1 * iz1 + w2 * iz2;
+      if (iz > row[x]) row[x] = iz;
+    }
+  }
+}
+
+TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& camera_image) {
+  if (!image.is_consistent())
+    throw std::invalid_argument("RangeTexturer: range image sizes are inconsistent");
+  if (camera_image.type() != CV_8UC3 && camera_image.type() != CV_8UC1)
+    throw std::invalid_argument("RangeTexturer: camera image must be CV_8UC3 (BGR) or CV_8UC1");
+  if (camera_image.cols != camera_.width || camera_image.rows != camera_.height)
+    throw std::invalid_argument("RangeTexturer: camera image size differs from the camera's");
+
+  const int rows = image.rows, cols = image.cols;
+  const std::size_t n = image.size();
+  image.colours_rgb.assign(3 * n, 0);
+  image.colour_seen.assign(n, 0);
+  u_.assign(n, 0.0f);
+  v_.assign(n, 0.0f);
+  z_.assign(n, 0.0f);
+  inv_depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, 0.0f);
+
+  // Points in the camera frame (the edge tests need them too) and their projections.
+  pc_.assign(n, Eigen::Vector3f::Zero());
+  valid_.assign(n, 0);
+  std::vector<Eigen::Vector3f>& pc = pc_;
+  std::vector<std::uint8_t>& valid = valid_;
+  std::vector<float>& cos_t = cos_t_;
+  std::vector<float>& sin_t = sin_t_;
+  cos_t.resize(cols);
+  sin_t.resize(cols);
+  for (int c = 0; c < cols; ++c) {
+    cos_t[c] = std::cos(image.beam_angles[c]);
+    sin_t[c] = std::sin(image.beam_angles[c]);
+  }
+  const Eigen::Matrix3f R = T_camera_sensor_.linear().cast<float>();
+  const Eigen::Vector3f t = T_camera_sensor_.translation().cast<float>();
+  const float fx = static_cast<float>(camera_.fx), fy = static_cast<float>(camera_.fy);
+  const float cx = static_cast<float>(camera_.cx), cy = static_cast<float>(camera_.cy);
+  const float min_depth = static_cast<float>(options_.min_depth);
+  TextureStats stats;
+  for (int r = 0; r < rows; ++r) {
+    const float cp = std::cos(image.row_angles[r]), sp = std::sin(image.row_angles[r]);
+    for (int c = 0; c < cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+      const float d = image.ranges[i];
+      if (!(d > 0.0f) || !std::isfinite(d)) continue;
+      ++stats.returns;
+      valid[i] = 1;
+      const float lateral = d * sin_t[c];
+      pc[i] = R * Eigen::Vector3f(d * cos_t[c], lateral * cp, lateral * sp) + t;
+      z_[i] = pc[i].z();
+      if (z_[i] >= min_depth) {
+        u_[i] = fx * pc[i].x() / z_[i] + cx;
+        v_[i] = fy * pc[i].y() / z_[i] + cy;
+      }
+    }
+  }
+
+  // The z-buffer: triangles of neighbouring returns on one surface, then every return's cell.
+  const float cell = static_cast<float>(options_.depth_cell);
+  const float k = static_cast<float>(options_.edge_factor);
+  const float noise = static_cast<float>(options_.edge_noise);
+  auto joined = [&](std::size_t a, std::size_t b, float alpha) {
+    const float r_max = std::max(image.ranges[a], image.ranges[b]);
+    return (pc[a] - pc[b]).norm() <= k * r_max * alpha + noise;
+  };
+  auto draw = [&](std::size_t a, std::size_t b, std::size_t c) {
+    if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
+    rasterize((u_[a] + 0.5f) / cell, (v_[a] + 0.5f) / cell, 1.0f / z_[a], (u_[b] + 0.5f) / cell,
+              (v_[b] + 0.5f) / cell, 1.0f / z_[b], (u_[c] + 0.5f) / cell, (v_[c] + 0.5f) / cell,
+              1.0f / z_[c]);
+  };
+  // The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
+  // (cb0, cb1) of row rb; dphi the angle between the rows.
+  auto quad = [&](int ra, int ca, int rb, int cb0, int cb1, float dphi) {
+    const std::size_t a = static_cast<std::size_t>(ra) * cols + ca, b = a + 1;
+    const std::size_t c = static_cast<std::size_t>(rb) * cols + cb0;
+    const std::size_t d = static_cast<std::size_t>(rb) * cols + cb1;
+    const float along = std::abs(image.beam_angles[ca + 1] - image.beam_angles[ca]);
+    const float across_a = std::abs(sin_t[ca]) * dphi, across_b = std::abs(sin_t[ca + 1]) * dphi;
+    const float diagonal = std::max({along, across_a, across_b});
+    const bool ab = valid[a] && valid[b] && joined(a, b, along);
+    const bool cd = valid[c] && valid[d] && joined(c, d, along);
+    const bool ac = valid[a] && valid[c] && joined(a, c, across_a);
+    const bool bd = valid[b] && valid[d] && joined(b, d, across_b);
+    const bool bc = valid[b] && valid[c] && joined(b, c, diagonal);
+    if (ab && ac && bc) draw(a, b, c);
+    if (bd && cd && bc) draw(b, d, c);
+  };
+  for (int r = 0; r + 1 < rows; ++r) {
+    const float dphi = std::abs(image.row_angles[r + 1] - image.row_angles[r]);
+    for (int c = 0; c + 1 < cols; ++c) quad(r, c, r + 1, c, c + 1, dphi);
+  }
+  if (closes_half_turn(image)) {
+    const float dphi =
+        std::abs(static_cast<float>(image.row_angles[0] + M_PI - image.row_angles[rows - 1]));
+    for (int c = 0; c + 1 < cols; ++c) quad(rows - 1, c, 0, cols - 1 - c, cols - 2 - c, dphi);
+  }
+  auto cell_of = [&](std::size_t i) -> long {
+    const int x = static_cast<int>(std::floor((u_[i] + 0.5f) / cell));
+    const int y = static_cast<int>(std::floor((v_[i] + 0.5f) / cell));
+    if (x < 0 || y < 0 || x >= grid_w_ || y >= grid_h_) return -1;
+    return static_cast<long>(y) * grid_w_ + x;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!valid[i] || z_[i] < min_depth) continue;
+    const long at = cell_of(i);
+    if (at >= 0) inv_depth_[at] = std::max(inv_depth_[at], 1.0f / z_[i]);
+  }
+
+  // Colours of the returns the camera sees.
+  const float u_max = camera_.width - 0.5f, v_max = camera_.height - 0.5f;
+  const bool grey = camera_image.type() == CV_8UC1;
+  const float tol = static_cast<float>(options_.depth_tolerance);
+  const float tol_rel = static_cast<float>(options_.depth_tolerance_rel);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!valid[i]) continue;
+    const float u = u_[i], v = v_[i];
+    if (z_[i] < min_depth || !(u >= -0.5f && u <= u_max && v >= -0.5f && v <= v_max)) {
+      ++stats.outside;
+      continue;
+    }
+    const long at = cell_of(i);
+    if (at >= 0 && z_[i] > 1.0f / inv_depth_[at] + tol + tol_rel * z_[i]) {
+      ++stats.occluded;
+      continue;
+    }
+    // Bilinear between the four pixel centres around (u, v), clamped at the border.
+    const float uc = std::clamp(u, 0.0f, static_cast<float>(camera_.width - 1));
+    const float vc = std::clamp(v, 0.0f, static_cast<float>(camera_.height - 1));
+    const int x0 = std::min(static_cast<int>(uc), camera_.width - 1);
+    const int y0 = std::min(static_cast<int>(vc), camera_.height - 1);
+    const int x1 = std::min(x0 + 1, camera_.width - 1), y1 = std::min(y0 + 1, camera_.height - 1);
+    const float fu = uc - x0, fv = vc - y0;
+    const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+    std::uint8_t* out = &image.colours_rgb[3 * i];
+    if (grey) {
+      const float g = w00 * camera_image.at<std::uint8_t>(y0, x0) +
+                      w10 * camera_image.at<std::uint8_t>(y0, x1) +
+                      w01 * camera_image.at<std::uint8_t>(y1, x0) +
+                      w11 * camera_image.at<std::uint8_t>(y1, x1);
+      out[0] = out[1] = out[2] =
+          static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0f, 255.0f)));
+    } else {
+      const cv::Vec3b& p00 = camera_image.at<cv::Vec3b>(y0, x0);
+      const cv::Vec3b& p10 = camera_image.at<cv::Vec3b>(y0, x1);
+      const cv::Vec3b& p01 = camera_image.at<cv::Vec3b>(y1, x0);
+      const cv::Vec3b& p11 = camera_image.at<cv::Vec3b>(y1, x1);
+      for (int ch = 0; ch < 3; ++ch) {  // BGR in, RGB out
+        const float x = w00 * p00[ch] + w10 * p10[ch] + w01 * p01[ch] + w11 * p11[ch];
+        out[2 - ch] = static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0f, 255.0f)));
+      }
+    }
+    image.colour_seen[i] = 1;
+    ++stats.seen;
+  }
+  return stats;
+}
+
+TextureStats texture_range_image(range::RangeImage& image, const cv::Mat& camera_image,
+                                 const CameraIntrinsics& camera,
+                                 const Eigen::Isometry3d& T_camera_sensor,
+                                 const TextureOptions& options) {
+  RangeTexturer texturer(camera, T_camera_sensor, options);
+  return texturer.texture(image, camera_image);
+}
+
+}  // namespace comap::slave
