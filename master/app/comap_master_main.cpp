@@ -64,6 +64,7 @@ class Master {
         acks_(participant_, dds::reliable_qos()),
         requests_(participant_, dds::reliable_qos()),
         replies_(participant_, dds::reliable_qos()),
+        status_(participant_, dds::status_qos()),
         waitset_(participant_),
         store_(store),
         ingest_(ingest),
@@ -71,6 +72,7 @@ class Master {
         decode_(std::move(decode)) {
     waitset_.attach_data(scans_.get());
     waitset_.attach_data(requests_.get());
+    waitset_.attach_data(status_.get());
   }
 
   void run(dds::ShutdownSignal& shutdown) {
@@ -81,6 +83,7 @@ class Master {
       while (ingest_available() > 0) {
       }
       answer_requests();
+      take_status();
       const auto now = std::chrono::steady_clock::now();
       if (now - last_report > std::chrono::seconds(5)) {
         last_report = now;
@@ -142,6 +145,23 @@ class Master {
     return static_cast<int>(batch.size());
   }
 
+  // The slaves' heartbeats, kept for stats: what each slave last said and when.
+  void take_status() {
+    status_.take_each([&](const comap_msg_SlaveStatus& s, const dds_sample_info_t&) {
+      static const char* const states[] = {"idle",      "driving", "scanning",
+                                           "replaying", "done",    "fault"};
+      const auto state = static_cast<unsigned>(s.state) < 6 ? states[s.state] : "unknown";
+      slaves_[s.robot_id] = {{"state", state},
+                             {"scans_sent", s.scans_sent},
+                             {"scans_pending", s.scans_pending},
+                             {"battery", s.battery},
+                             {"position",
+                              {s.T_world_robot.translation[0], s.T_world_robot.translation[1],
+                               s.T_world_robot.translation[2]}},
+                             {"stamp_ns", s.stamp}};
+    });
+  }
+
   void answer_requests() {
     requests_.take_each([&](const comap_msg_MapRequest& request, const dds_sample_info_t&) {
       try {
@@ -160,6 +180,7 @@ class Master {
             master::map_stats(map_, ingest_.scans_per_robot(), store_.rejections());
         stats["latency_publish_to_fused"] = latency_.summary();
         stats["store"] = store_.path();
+        stats["slaves"] = slaves_;
         reply(request.request_id, stats.dump(), {});
         return;
       }
@@ -280,12 +301,14 @@ class Master {
   dds::Writer<comap_msg_ScanAck> acks_;
   dds::Reader<comap_msg_MapRequest> requests_;
   dds::Writer<comap_msg_MapReply> replies_;
+  dds::Reader<comap_msg_SlaveStatus> status_;
   dds::WaitSet waitset_;
   master::ScanStore& store_;
   master::ScanIngest& ingest_;
   map::VoxelMap& map_;
   Decode decode_;
   LatencyWindow latency_;
+  nlohmann::json slaves_ = nlohmann::json::object();
   std::uint64_t rejected_total_ = 0;
 };
 

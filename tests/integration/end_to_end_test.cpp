@@ -130,6 +130,11 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   for (const auto& r : robots_) EXPECT_EQ(stats["scans_per_robot"][r], scans_[r]);
   EXPECT_EQ(stats["rejected"], 0);
   EXPECT_EQ(stats["points"].get<std::uint64_t>(), valid_returns_in_logs());
+  // The slaves' last heartbeats (each sends a final one as it finishes).
+  for (const auto& r : robots_) {
+    EXPECT_EQ(stats["slaves"][r]["state"], "done") << stats["slaves"];
+    EXPECT_EQ(stats["slaves"][r]["scans_pending"], 0);
+  }
 
   const json exported = query({"export", "--out", path("map.ply")});
   EXPECT_EQ(exported["points"], stats["voxels"]);
