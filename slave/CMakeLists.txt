@@ -7,4 +7,5 @@ target_link_libraries(comap_slave ${COMAP_LINK_SCOPE} comap_common comap_sim ${O
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
   add_executable(comap-slave ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
   target_link_libraries(comap-slave PRIVATE comap_slave comap_dds comap_sim CLI11::CLI11 spdlog::spdlog)
+  target_compile_definitions(comap-slave PRIVATE COMAP_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 endif()

@@ -11,7 +11,9 @@
 #include "dds/scan_log.h"
 #include "map_eval.h"
 #include "rosi_simulator.h"
+#include "scan_processor.h"
 #include "scenario.h"
+#include "simulated_camera.h"
 
 namespace {
 
@@ -22,15 +24,19 @@ namespace fs = std::filesystem;
 constexpr std::int64_t kScenarioEpochNs = 1'767'225'600'000'000'000;  // 2026-01-01T00:00:00Z
 
 int record(const std::string& scenario_path, const std::string& out_dir,
-           const std::vector<std::string>& only) {
+           const std::vector<std::string>& only, const std::string& models_path, bool with_camera) {
   const sim::Scenario scenario = sim::load_scenario(scenario_path);
   const sim::World world = sim::load_scenario_world(scenario);
+  // Each scan is processed as the slave would: camera texture, features, mesh recipe.
+  slave::ScanProcessor processor(slave::load_feature_models(models_path),
+                                 slave::SlaveCamera::above_scanner());
   fs::create_directories(out_dir);
   nlohmann::json summary = nlohmann::json::array();
   for (const auto& robot : scenario.robots) {
     if (!only.empty() && std::find(only.begin(), only.end(), robot.id) == only.end()) continue;
     const std::string path = (fs::path(out_dir) / (robot.id + ".mcap")).string();
     const std::string tmp = path + ".partial";
+    std::size_t features = 0;
     {
       dds::ScanLogWriter log(tmp);
       std::uint32_t seq = 0;
@@ -41,9 +47,15 @@ int record(const std::string& scenario_path, const std::string& out_dir,
         record.stamp = from_nanoseconds(kScenarioEpochNs) + station.stamp_offset;
         record.T_world_robot = station.T_world_robot_estimate;
         record.T_robot_sensor = robot.T_robot_sensor;
-        record.image =
-            sim::simulate_scan(world, scenario.rosi, station.T_world_robot * robot.T_robot_sensor,
-                               scenario.scan_noise, station.scan_seed);
+        const Eigen::Isometry3d T_world_sensor = station.T_world_robot * robot.T_robot_sensor;
+        record.image = sim::simulate_scan(world, scenario.rosi, T_world_sensor, scenario.scan_noise,
+                                          station.scan_seed);
+        const cv::Mat image = with_camera
+                                  ? slave::simulate_camera_image(world, processor.camera(),
+                                                                 T_world_sensor, station.scan_seed)
+                                  : cv::Mat();
+        processor.process(record, with_camera ? &image : nullptr);
+        features += record.features.size();
         log.write(record);
       }
       log.close();
@@ -52,6 +64,7 @@ int record(const std::string& scenario_path, const std::string& out_dir,
     summary.push_back({{"robot", robot.id},
                        {"log", path},
                        {"scans", dds::count_scans(path)},
+                       {"features", features},
                        {"bytes", fs::file_size(path)}});
   }
   std::cout << summary.dump(2) << "\n";
@@ -117,6 +130,11 @@ int main(int argc, char** argv) {
   rec->add_option("--scenario", scenario, "scenario YAML")->required()->check(CLI::ExistingFile);
   rec->add_option("--out", out_dir, "output folder (one ROBOT.mcap each)");
   rec->add_option("--robot", robots, "record only these robots");
+  std::string models = COMAP_SOURCE_ROOT "/slave/models/features.yaml";
+  bool no_camera = false;
+  rec->add_option("--feature-models", models, "the slave's feature models (YAML)")
+      ->check(CLI::ExistingFile);
+  rec->add_flag("--no-camera", no_camera, "no slave camera: no texture, no features");
   auto* ev =
       app.add_subcommand("eval", "RMS distance to the true surfaces and completeness of a map");
   ev->add_option("--map", map_path, "map file (.ply or .pcd)")
@@ -130,7 +148,7 @@ int main(int argc, char** argv) {
   inf->add_option("--log", log_path, "MCAP scan log")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   try {
-    if (rec->parsed()) return record(scenario, out_dir, robots);
+    if (rec->parsed()) return record(scenario, out_dir, robots, models, !no_camera);
     if (ev->parsed()) {
       if (world_path.empty() && scenario.empty()) {
         std::fprintf(stderr, "comap-sim eval: give --world or --scenario\n");

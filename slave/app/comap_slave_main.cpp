@@ -20,7 +20,9 @@
 #include "range/row_triangulation.h"
 #include "rosi_simulator.h"
 #include "scan_outbox.h"
+#include "scan_processor.h"
 #include "scenario.h"
+#include "simulated_camera.h"
 
 namespace {
 
@@ -60,8 +62,10 @@ class ReplaySource : public ScanSource {
 
 class SimSource : public ScanSource {
  public:
-  SimSource(const std::string& scenario_path, const std::string& robot_id)
-      : scenario_(sim::load_scenario(scenario_path)),
+  SimSource(const std::string& scenario_path, const std::string& robot_id,
+            const std::string& models_path)
+      : processor_(slave::load_feature_models(models_path), slave::SlaveCamera::above_scanner()),
+        scenario_(sim::load_scenario(scenario_path)),
         world_(sim::load_scenario_world(scenario_)),
         robot_(scenario_.robot(robot_id)),
         stations_(sim::robot_stations(scenario_, robot_)),
@@ -75,9 +79,13 @@ class SimSource : public ScanSource {
     record.stamp = start_ + station.stamp_offset;
     record.T_world_robot = station.T_world_robot_estimate;
     record.T_robot_sensor = robot_.T_robot_sensor;
-    record.image =
-        sim::simulate_scan(world_, scenario_.rosi, station.T_world_robot * robot_.T_robot_sensor,
-                           scenario_.scan_noise, station.scan_seed);
+    const Eigen::Isometry3d T_world_sensor = station.T_world_robot * robot_.T_robot_sensor;
+    record.image = sim::simulate_scan(world_, scenario_.rosi, T_world_sensor, scenario_.scan_noise,
+                                      station.scan_seed);
+    // The simulated camera beside the scanner; texture, features and mesh recipe as a slave.
+    const cv::Mat image = slave::simulate_camera_image(world_, processor_.camera(), T_world_sensor,
+                                                       station.scan_seed);
+    processor_.process(record, &image);
     OutgoingScan out;
     out.wire = std::make_unique<dds::WireScan>(record);
     return out;
@@ -85,6 +93,7 @@ class SimSource : public ScanSource {
   std::size_t total() const override { return stations_.size(); }
 
  private:
+  slave::ScanProcessor processor_;
   sim::Scenario scenario_;
   sim::World world_;
   sim::RobotSpec robot_;
@@ -227,6 +236,9 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
+  std::string models = COMAP_SOURCE_ROOT "/slave/models/features.yaml";
+  app.add_option("--feature-models", models, "feature models for --sim (YAML)")
+      ->check(CLI::ExistingFile);
   app.add_option("--mesh-edge-factor", options.triangulation.edge_factor,
                  "triangulation: allowed stretch of the point spacing (see row_triangulation.h)")
       ->check(CLI::Range(1.0, 50.0));
@@ -242,7 +254,7 @@ int main(int argc, char** argv) {
     if (!replay.empty())
       source = std::make_unique<ReplaySource>(replay);
     else
-      source = std::make_unique<SimSource>(scenario, options.robot_id);
+      source = std::make_unique<SimSource>(scenario, options.robot_id, models);
   } catch (const std::exception& e) {
     spdlog::error("{}: {}", options.robot_id, e.what());
     return 2;
