@@ -8,6 +8,8 @@
 #include <cstring>
 #include <deque>
 #include <functional>
+#include <mutex>
+#include <optional>
 #include <thread>
 
 #include "dds/bounded_string.h"
@@ -19,6 +21,7 @@
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
 #include "fleet_config.h"
+#include "landmarks/knowledge_base.h"
 #include "map_report.h"
 #include "mesh_fusion.h"
 #include "scan_ingest.h"
@@ -200,10 +203,24 @@ class Master {
         reply(request.request_id, "{}", map_.points());
         return;
       }
-      case comap_msg_QUERY_LANDMARKS:
-        // The landmark map is built from the master's stereo camera; none is extracted yet.
-        reply(request.request_id, "[]", {});
+      case comap_msg_QUERY_LANDMARKS: {
+        // {"class": "door", "near": [x, y, z], "radius": r}, every key optional.
+        const auto filter = nlohmann::json::parse(request.filter[0] ? request.filter : "{}");
+        std::optional<Eigen::Vector3d> near;
+        if (filter.contains("near")) {
+          const auto& p = filter.at("near");
+          near =
+              Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
+        }
+        std::vector<master::landmarks::LandmarkPatch> found;
+        {
+          std::lock_guard<std::mutex> lock(landmarks_mutex_);
+          found = knowledge_.query(filter.value("class", std::string()), near,
+                                   filter.value("radius", 0.0));
+        }
+        reply(request.request_id, master::landmarks::to_json(found).dump(), {});
         return;
+      }
     }
     reply_error(request.request_id, "unknown query kind " + std::to_string(request.query));
   }
@@ -308,6 +325,9 @@ class Master {
   map::VoxelMap& map_;
   Decode decode_;
   LatencyWindow latency_;
+  // The landmark map from the master's own stereo camera (filled by the extraction thread).
+  std::mutex landmarks_mutex_;
+  master::landmarks::KnowledgeBase knowledge_;
   nlohmann::json slaves_ = nlohmann::json::object();
   std::uint64_t rejected_total_ = 0;
 };

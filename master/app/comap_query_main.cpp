@@ -149,6 +149,13 @@ int main(int argc, char** argv) {
   exp->add_option("--out", out, "output .ply or .pcd (points), .ply or .obj (--mesh)")->required();
   exp->add_flag("--mesh", want_mesh, "the fused textured mesh of all scans instead of the points");
   auto* landmarks = app.add_subcommand("landmarks", "the master's landmark map (JSON)");
+  std::string landmark_class;
+  std::vector<double> near;
+  double radius = 0;
+  landmarks->add_option("--class", landmark_class, "only this class (door, fire_extinguisher)");
+  landmarks->add_option("--near", near, "X Y Z: only landmarks within --radius of this point")
+      ->expected(3);
+  landmarks->add_option("--radius", radius, "metres, with --near")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   auto check_extension = [](const std::string& path) {
@@ -182,6 +189,16 @@ int main(int argc, char** argv) {
       request.query = comap_msg_QUERY_EXPORT;
     } else if (landmarks->parsed()) {
       request.query = comap_msg_QUERY_LANDMARKS;
+      if (!near.empty() && radius <= 0) throw std::invalid_argument("--near needs --radius");
+      nlohmann::json filter = nlohmann::json::object();
+      if (!landmark_class.empty()) filter["class"] = landmark_class;
+      if (!near.empty()) {
+        filter["near"] = near;
+        filter["radius"] = radius;
+      }
+      const std::string text = filter.dump();
+      if (text.size() >= sizeof request.filter) throw std::invalid_argument("filter too long");
+      std::snprintf(request.filter, sizeof request.filter, "%s", text.c_str());
     }
     return finish(ask(domain, request, timeout), out);
   } catch (const std::exception& e) {
