@@ -3,7 +3,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "cloud/cloud_io.h"
@@ -103,6 +105,75 @@ int eval(const std::string& map_path, const std::string& world_path,
   return 0;
 }
 
+// Landmarks a map found (comap-query landmarks JSON) against the world's doors and
+// extinguishers: each truth matched to the nearest found landmark of its class in the gate.
+int eval_landmarks(const std::string& landmarks_path, const sim::World& world, double gate) {
+  std::ifstream in(landmarks_path);
+  if (!in) throw std::runtime_error("cannot read '" + landmarks_path + "'");
+  const nlohmann::json found = nlohmann::json::parse(in);
+  if (!found.is_array()) throw std::runtime_error(landmarks_path + ": expected a JSON array");
+  struct Truth {
+    std::string name, cls;
+    Eigen::Vector3d centre;
+  };
+  std::vector<Truth> truths;
+  const auto& spec = world.spec();
+  for (const auto& d : spec.doors)
+    truths.push_back({d.name, "door", d.face_centre(spec.floor.height)});
+  for (const auto& e : spec.extinguishers)
+    truths.push_back({e.name, "fire_extinguisher", e.base + Eigen::Vector3d(0, 0, e.height / 2)});
+  std::vector<bool> used(found.size(), false);
+  nlohmann::json per_class = nlohmann::json::object();
+  nlohmann::json matches = nlohmann::json::array();
+  std::map<std::string, std::vector<double>> errors;
+  for (const auto& t : truths) {
+    auto& c = per_class[t.cls];
+    if (c.is_null())
+      c = {{"truth", 0}, {"found", 0}, {"false_positives", 0}, {"missed", nlohmann::json::array()}};
+    c["truth"] = c.value("truth", 0) + 1;
+    int best = -1;
+    double best_d = gate;
+    for (std::size_t i = 0; i < found.size(); ++i) {
+      if (used[i] || found[i].value("class", "") != t.cls) continue;
+      const auto& p = found[i]["position"];
+      const double d = (Eigen::Vector3d(p[0], p[1], p[2]) - t.centre).norm();
+      if (d < best_d) best_d = d, best = static_cast<int>(i);
+    }
+    if (best < 0) {
+      c["missed"].push_back(t.name);
+      continue;
+    }
+    used[best] = true;
+    errors[t.cls].push_back(best_d);
+    matches.push_back({{"truth", t.name},
+                       {"class", t.cls},
+                       {"landmark_id", found[best]["id"]},
+                       {"centre_error", best_d},
+                       {"observations", found[best]["observations"]}});
+  }
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    const std::string cls = found[i].value("class", "");
+    auto& c = per_class[cls];
+    if (c.is_null())
+      c = {{"truth", 0}, {"found", 0}, {"false_positives", 0}, {"missed", nlohmann::json::array()}};
+    c["found"] = c.value("found", 0) + 1;
+    if (!used[i]) c["false_positives"] = c.value("false_positives", 0) + 1;
+  }
+  for (auto& [cls, e] : errors) {
+    std::sort(e.begin(), e.end());
+    per_class[cls]["matched"] = e.size();
+    per_class[cls]["centre_error_median"] = e[e.size() / 2];
+    per_class[cls]["centre_error_max"] = e.back();
+  }
+  std::cout << nlohmann::json{{"landmarks", landmarks_path},
+                              {"gate", gate},
+                              {"per_class", per_class},
+                              {"matches", matches}}
+                   .dump(2)
+            << "\n";
+  return 0;
+}
+
 int info(const std::string& log_path) {
   dds::ScanLogReader reader(log_path);
   nlohmann::json scans = nlohmann::json::array();
@@ -144,6 +215,16 @@ int main(int argc, char** argv) {
   ev->add_option("--scenario", scenario,
                  "scenario YAML: completeness counts only what its stations could see")
       ->check(CLI::ExistingFile);
+  auto* evl = app.add_subcommand("eval-landmarks", "a landmark map against the world's landmarks");
+  std::string landmarks_path;
+  double gate = 0.5;
+  evl->add_option("--landmarks", landmarks_path, "JSON from comap-query landmarks")
+      ->required()
+      ->check(CLI::ExistingFile);
+  evl->add_option("--world", world_path, "world YAML")->check(CLI::ExistingFile);
+  evl->add_option("--scenario", scenario, "scenario YAML (its world)")->check(CLI::ExistingFile);
+  evl->add_option("--gate", gate, "metres: a truth matches a landmark this close")
+      ->check(CLI::PositiveNumber);
   auto* inf = app.add_subcommand("info", "list the scans in a log");
   inf->add_option("--log", log_path, "MCAP scan log")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
@@ -155,6 +236,16 @@ int main(int argc, char** argv) {
         return 2;
       }
       return eval(map_path, world_path, scenario);
+    }
+    if (evl->parsed()) {
+      if (world_path.empty() && scenario.empty()) {
+        std::fprintf(stderr, "comap-sim eval-landmarks: give --world or --scenario\n");
+        return 2;
+      }
+      const sim::World world = world_path.empty()
+                                   ? sim::load_scenario_world(sim::load_scenario(scenario))
+                                   : sim::load_world(world_path);
+      return eval_landmarks(landmarks_path, world, gate);
     }
     if (inf->parsed()) return info(log_path);
   } catch (const std::exception& e) {
