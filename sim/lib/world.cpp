@@ -166,6 +166,45 @@ const char* to_string(SurfaceKind kind) {
   return "unknown";
 }
 
+const char* to_string(Decal::Type type) {
+  switch (type) {
+    case Decal::Type::poster:
+      return "poster";
+    case Decal::Type::window:
+      return "window";
+  }
+  return "unknown";
+}
+
+std::array<Eigen::Vector3d, 4> Decal::corners() const {
+  const Eigen::Vector3d u = right() * (size.x() / 2), up(0, 0, size.y() / 2);
+  return {centre - u - up, centre + u - up, centre + u + up, centre - u + up};
+}
+
+Eigen::Vector2d Decal::face_coordinates(const Eigen::Vector3d& p) const {
+  return {(p - centre).dot(right()), p.z() - centre.z()};
+}
+
+bool Decal::on_frame(const Eigen::Vector2d& uv) const {
+  if (!has_frame) return false;
+  const double hw = size.x() / 2, hh = size.y() / 2, half_bar = kFrameWidth / 4;
+  return std::abs(uv.x()) > hw - kFrameWidth || std::abs(uv.y()) > hh - kFrameWidth ||
+         std::abs(uv.x()) < half_bar || std::abs(uv.y()) < half_bar;
+}
+
+bool Decal::covers(const Eigen::Vector3d& point, const Eigen::Vector3d& n) const {
+  constexpr double kOnFace = 2e-3;
+  if (n.x() * normal.x() + n.y() * normal.y() < 0.999) return false;
+  const Eigen::Vector3d rel = point - centre;
+  return std::abs(rel.x() * normal.x() + rel.y() * normal.y()) <= kOnFace &&
+         std::abs(rel.z()) <= size.y() / 2 &&
+         std::abs(rel.x() * normal.y() - rel.y() * normal.x()) <= size.x() / 2;
+}
+
+const Material& Decal::material_at(const Eigen::Vector3d& point) const {
+  return on_frame(face_coordinates(point)) ? frame : material;
+}
+
 std::array<Eigen::Vector3d, 4> Door::corners(double floor_height) const {
   const Eigen::Vector2d u = right_of(normal) * (width / 2);
   const Eigen::Vector2d front = centre + normal * (wall_thickness / 2 + kLeafProud);
@@ -204,6 +243,12 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
   for (std::size_t i = 0; i < s.furniture.size(); ++i) {
     const Furniture& f = s.furniture[i];
     require(f.size.minCoeff() > 0.0, "bad furniture '" + f.name + "'");
+    if (f.cylinder) {
+      require(f.size.x() == f.size.y(), "furniture '" + f.name + "': a cylinder is round");
+      add_cylinder({f.centre.x(), f.centre.y(), f.base}, f.size.x() / 2, f.size.z(), f.material,
+                   SurfaceKind::furniture, static_cast<int>(i));
+      continue;
+    }
     add_box({f.centre.x(), f.centre.y(), f.base + f.size.z() / 2}, f.size / 2, f.yaw, f.material,
             SurfaceKind::furniture, static_cast<int>(i));
   }
@@ -247,6 +292,38 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
                  static_cast<int>(i));
   }
   build_grid();
+
+  // Each decal lies flat on a wall or furniture face: rays from 5 cm in front of its centre
+  // and of its (1 mm inset) corners meet that face square on, with nothing in between.
+  for (const Decal& d : s.decals) {
+    require(d.size.minCoeff() > 0.0 && std::abs(d.normal.norm() - 1.0) < 1e-6,
+            "bad decal '" + d.name + "'");
+    const Eigen::Vector3d n(d.normal.x(), d.normal.y(), 0.0);
+    const Eigen::Vector3d u = d.right(), up = Eigen::Vector3d::UnitZ();
+    const double a = d.size.x() / 2 - 1e-3, b = d.size.y() / 2 - 1e-3;
+    for (const Eigen::Vector3d& p :
+         {d.centre, Eigen::Vector3d(d.centre - a * u - b * up),
+          Eigen::Vector3d(d.centre + a * u - b * up), Eigen::Vector3d(d.centre + a * u + b * up),
+          Eigen::Vector3d(d.centre - a * u + b * up)}) {
+      constexpr double kStandOff = 0.05;
+      const auto hit = raycast(p + kStandOff * n, -n, 2 * kStandOff);
+      require(hit && std::abs(hit->distance - kStandOff) < 1e-3 && hit->normal.dot(n) > 0.999 &&
+                  (hit->kind == SurfaceKind::wall || hit->kind == SurfaceKind::furniture),
+              "decal '" + d.name + "' does not lie flat on a wall or furniture face");
+    }
+  }
+}
+
+bool World::intersect(const Primitive& primitive, const Eigen::Vector3d& origin,
+                      const Eigen::Vector3d& unit_dir, const Eigen::Vector3d& inv_d, double t_max,
+                      double& t, Eigen::Vector3d& normal) {
+  return sim::intersect(primitive, origin, unit_dir, inv_d, t_max, t, normal);
+}
+
+int World::decal_at(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const {
+  for (std::size_t i = 0; i < spec_.decals.size(); ++i)
+    if (spec_.decals[i].covers(point, normal)) return static_cast<int>(i);
+  return -1;
 }
 
 void World::add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw,
@@ -419,6 +496,15 @@ std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3
     hit.colour = p.colour;
     hit.kind = p.kind;
     hit.element = p.element;
+    if (!spec_.decals.empty() && !p.cylinder &&
+        (p.kind == SurfaceKind::wall || p.kind == SurfaceKind::furniture)) {
+      hit.decal = decal_at(hit.point, hit.normal);
+      if (hit.decal >= 0) {
+        const Material& m = spec_.decals[hit.decal].material_at(hit.point);
+        hit.reflectivity = m.reflectivity;
+        hit.colour = m.colour;
+      }
+    }
   } else {
     const Plane& plane = plane_kind == SurfaceKind::floor ? spec_.floor : spec_.ceiling;
     hit.reflectivity = plane.material.reflectivity;
@@ -660,9 +746,23 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     Furniture b;
     b.name = f.text("name");
     b.centre = f.vec2("centre");
-    b.size = f.vec3("size");
-    if (b.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
-    b.yaw = f.number("yaw_deg", 0.0) * M_PI / 180.0;
+    const std::string shape = f.text("shape", "box");
+    if (shape == "cylinder") {
+      for (const char* key : {"size", "yaw_deg"})
+        if (f.has(key))
+          f.fail_key(key, std::string("a cylinder takes 'radius' and 'height', not '") + key + "'");
+      const double radius = f.positive("radius");
+      b.size = Eigen::Vector3d(2 * radius, 2 * radius, f.positive("height"));
+      b.cylinder = true;
+    } else if (shape == "box") {
+      for (const char* key : {"radius", "height"})
+        if (f.has(key)) f.fail_key(key, std::string("a box takes 'size', not '") + key + "'");
+      b.size = f.vec3("size");
+      if (b.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
+      b.yaw = f.number("yaw_deg", 0.0) * M_PI / 180.0;
+    } else {
+      f.fail_key("shape", "key 'shape' must be 'box' or 'cylinder'");
+    }
     b.base = f.number("base", spec.floor.height);
     b.material = materials.get(f, "material");
     f.finish();
@@ -705,12 +805,46 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
     f.finish();
     spec.extinguishers.push_back(x);
   }
+
+  for (const YAML::Node& item : optional_list(top, "decals")) {
+    Fields f(item, source, item_name(item, "decal", spec.decals.size()));
+    Decal d;
+    d.name = f.text("name");
+    const std::string type = f.text("type");
+    if (type == "poster") {
+      d.type = Decal::Type::poster;
+    } else if (type == "window") {
+      d.type = Decal::Type::window;
+    } else {
+      f.fail_key("type", "key 'type' must be 'poster' or 'window'");
+    }
+    d.centre = f.vec3("centre");
+    const Eigen::Vector2d n = f.vec2("normal");
+    if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
+    d.normal = n.normalized();
+    d.size = f.vec2("size");
+    if (d.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
+    d.material = materials.get(f, "material");
+    if (f.has("frame_material")) {
+      d.has_frame = true;
+      d.frame = materials.get(f, "frame_material");
+      if (d.size.minCoeff() <= 3 * Decal::kFrameWidth)
+        f.fail_key("size", "a framed decal must be wider and taller than three frame widths");
+    }
+    f.finish();
+    spec.decals.push_back(d);
+  }
   top.finish();
   return spec;
 }
 
 World parse_world(const std::string& yaml_text, const std::string& source_name) {
-  return World(parse_world_spec(yaml_text, source_name));
+  WorldSpec spec = parse_world_spec(yaml_text, source_name);
+  try {
+    return World(std::move(spec));
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(source_name + ": " + e.what());
+  }
 }
 
 World load_world(const std::string& path) { return parse_world(read_text_file(path), path); }

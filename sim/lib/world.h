@@ -1,7 +1,8 @@
 #pragma once
 // The simulated office floor: floor and ceiling planes over a rectangular footprint, walls
-// and furniture as boxes, closed doors set into walls, fire extinguishers as upright
-// cylinders. Every surface carries a material (colour for cameras, reflectivity for laser
+// and furniture as boxes (furniture may also be an upright cylinder: a bin), closed doors set
+// into walls, fire extinguishers as upright cylinders, and flat decals (posters, windows) on
+// wall faces. Every surface carries a material (colour for cameras, reflectivity for laser
 // intensity). The world answers rays (the simulated RoSi, visibility), point-to-surface
 // distances and surface samples (map evaluation).
 //
@@ -47,6 +48,7 @@ struct Wall {
 };
 
 // A box of furniture (desk, cabinet): footprint centre, size, yaw about z, standing at base.
+// Or an upright cylinder (a bin): size = (2 radius, 2 radius, height), yaw unused.
 struct Furniture {
   std::string name;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -54,6 +56,7 @@ struct Furniture {
   double yaw = 0.0;                                // rad
   double base = 0.0;                               // z of the bottom face
   Material material;
+  bool cylinder = false;
 };
 
 // A closed door set into a wall: a leaf spanning the wall (1 cm proud of both faces), a
@@ -94,6 +97,39 @@ struct Extinguisher {
   Material material;
 };
 
+// A flat rectangle on a wall (or furniture) face: a poster or a window. It changes only how
+// the face looks (colour, laser reflectivity), not its geometry: rays still stop at the face,
+// and Hit::decal names the decal. A window with a frame material has a frame of
+// kFrameWidth around it and a cross of glazing bars in the frame's material.
+struct Decal {
+  enum class Type : std::uint8_t { poster, window };
+  std::string name;
+  Type type = Type::poster;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();   // on the face
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  // horizontal, unit, out of the face
+  Eigen::Vector2d size = Eigen::Vector2d::Ones();     // width (horizontal), height
+  Material material;
+  bool has_frame = false;
+  Material frame;
+
+  static constexpr double kFrameWidth = 0.05;
+
+  // Horizontal unit vector along the face, to the right as seen from the front.
+  Eigen::Vector3d right() const { return {normal.y(), -normal.x(), 0.0}; }
+  // Corners: bottom-left, bottom-right, top-right, top-left as seen from the front.
+  std::array<Eigen::Vector3d, 4> corners() const;
+  // Face coordinates of a point (right of the centre, above the centre), metres.
+  Eigen::Vector2d face_coordinates(const Eigen::Vector3d& p) const;
+  // True when face coordinates (right, up) fall on the frame or a glazing bar.
+  bool on_frame(const Eigen::Vector2d& face_uv) const;
+  // True when a surface point with its outward normal lies on the decal (within 2 mm of its
+  // plane, facing its way).
+  bool covers(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
+  // The material seen at a covered point (the frame's on the frame, else the decal's).
+  const Material& material_at(const Eigen::Vector3d& point) const;
+};
+const char* to_string(Decal::Type type);
+
 // Everything a world file says, as plain data; World builds its ray index from it.
 struct WorldSpec {
   std::string name;
@@ -105,6 +141,7 @@ struct WorldSpec {
   std::vector<Furniture> furniture;
   std::vector<Door> doors;
   std::vector<Extinguisher> extinguishers;
+  std::vector<Decal> decals;
 };
 
 enum class SurfaceKind : std::uint8_t {
@@ -129,6 +166,7 @@ struct Hit {
   Rgb colour;
   SurfaceKind kind = SurfaceKind::floor;
   int element = -1;
+  int decal = -1;  // index into spec().decals when the point lies on one (colour is its own)
 };
 
 // A point on a visible (not buried) surface, for evaluation.
@@ -142,7 +180,7 @@ struct SurfacePoint {
 class World {
  public:
   // Throws std::invalid_argument on impossible geometry (non-positive sizes, ceiling not
-  // above floor, empty footprint).
+  // above floor, empty footprint, a decal not lying flat on a wall or furniture face).
   explicit World(WorldSpec spec);
 
   const WorldSpec& spec() const { return spec_; }
@@ -181,6 +219,15 @@ class World {
     Rgb colour;
   };
   std::size_t num_primitives() const { return primitives_.size(); }
+  const std::vector<Primitive>& primitives() const { return primitives_; }
+
+  // The ray's entering hit of one primitive at kMinT < t < t_max, with the outward normal;
+  // the test raycast makes per primitive (inv_d = d.cwiseInverse()).
+  static bool intersect(const Primitive& primitive, const Eigen::Vector3d& origin,
+                        const Eigen::Vector3d& unit_dir, const Eigen::Vector3d& inv_d, double t_max,
+                        double& t, Eigen::Vector3d& normal);
+  // The decal under a surface point with its outward normal (wall and furniture faces), or -1.
+  int decal_at(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
 
  private:
   void add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw,
@@ -202,7 +249,8 @@ class World {
 
 // Loading: `load_world` reads a file; `parse_world` reads YAML text, naming `source_name`
 // in errors. Both throw ConfigError (yaml_fields.h): unknown keys, missing required keys,
-// bad values and unknown material names, each with `file:line:col`.
+// bad values and unknown material names, each with `file:line:col`, and impossible geometry
+// (a decal off any wall) naming the file and the element.
 World load_world(const std::string& path);
 World parse_world(const std::string& yaml_text, const std::string& source_name);
 WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name);

@@ -1,6 +1,9 @@
 # An office floor of 20 m x 10 m with a 2.6 m ceiling: an east-west corridor (y 4..6) and
 # four rooms off it, closed doors of several colours with frames, fire extinguishers and
-# some furniture. The footprint is the inside of the outer walls; the outer walls' outside
+# some furniture. Distractors for the camera's landmark detector: a door-sized green locker
+# and a red bin in the corridor, a red bin in room B, door-coloured posters, a red sign above
+# an extinguisher and windows in the outer walls (posters, sign and windows are decals: they
+# colour a wall face without changing its geometry). The footprint is the inside of the outer walls; the outer walls' outside
 # faces are not part of the world's surface.
 #
 #   y=10 +-----------------+------------------------------+
@@ -33,6 +36,11 @@ materials:
   frame_dark:       {colour: [60, 60, 60], reflectivity: 0.20}
   steel:            {colour: [200, 200, 205], reflectivity: 0.90}
   extinguisher_red: {colour: [200, 20, 20], reflectivity: 0.55}
+  bin_red:          {colour: [190, 30, 28], reflectivity: 0.45}
+  poster_red:       {colour: [172, 44, 50], reflectivity: 0.40}
+  poster_blue:      {colour: [45, 80, 165], reflectivity: 0.35}
+  sign_red:         {colour: [205, 35, 30], reflectivity: 0.45}
+  glass:            {colour: [205, 222, 242], reflectivity: 0.10}
 
 floor: {height: 0.0, material: carpet}
 ceiling: {height: 2.6, material: ceiling_tile}
@@ -95,3 +103,30 @@ furniture:
   - {name: cabinet-d, centre: [19.7, 8.0], size: [0.5, 1.2, 1.9], material: steel_grey}
   - {name: desk-d, centre: [16.0, 9.3], size: [1.6, 0.8, 0.75], material: laminate}
   - {name: crate-d, centre: [10.0, 9.5], size: [0.6, 0.6, 0.6], yaw_deg: 15, material: black_plastic}
+  # Distractors: a door-sized locker in a door colour, red bins (short, wide cylinders).
+  - {name: locker-corridor, centre: [8.8, 5.775], size: [0.9, 0.45, 2.0], material: door_green}
+  - {name: bin-corridor, shape: cylinder, centre: [6.25, 4.20], radius: 0.17, height: 0.45,
+     material: bin_red}
+  - {name: bin-b, shape: cylinder, centre: [18.6, 0.35], radius: 0.17, height: 0.45,
+     material: bin_red}
+
+decals:
+  # Door-coloured posters, a red fire-safety sign above ext-1, windows in the outer walls.
+  - {name: poster-corridor, type: poster, centre: [6.2, 6.0, 1.45], normal: [0, -1],
+     size: [0.6, 0.85], material: poster_red}
+  - {name: poster-b, type: poster, centre: [17.0, 3.88, 1.4], normal: [0, -1], size: [0.7, 1.0],
+     material: poster_blue}
+  - {name: sign-ext-1, type: poster, centre: [2.5, 4.0, 1.2], normal: [0, 1], size: [0.22, 0.28],
+     material: sign_red}
+  - {name: window-a, type: window, centre: [0.0, 1.2, 1.5], normal: [1, 0], size: [1.4, 1.2],
+     material: glass, frame_material: frame_white}
+  - {name: window-b, type: window, centre: [20.0, 1.6, 1.5], normal: [-1, 0], size: [1.4, 1.2],
+     material: glass, frame_material: frame_white}
+  - {name: window-c, type: window, centre: [0.0, 8.0, 1.5], normal: [1, 0], size: [1.2, 1.2],
+     material: glass, frame_material: frame_white}
+  - {name: window-d, type: window, centre: [20.0, 9.25, 1.5], normal: [-1, 0], size: [1.0, 1.2],
+     material: glass, frame_material: frame_white}
+  - {name: window-b-south, type: window, centre: [15.5, 0.0, 1.5], normal: [0, 1],
+     size: [1.4, 1.2], material: glass, frame_material: frame_white}
+  - {name: window-corridor, type: window, centre: [20.0, 5.0, 1.5], normal: [-1, 0],
+     size: [1.0, 1.3], material: glass, frame_material: frame_white}

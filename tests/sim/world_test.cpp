@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "test_worlds.h"
 #include "yaml_fields.h"
@@ -264,6 +265,176 @@ TEST(World, RejectsImpossibleGeometry) {
   EXPECT_NO_THROW(World{spec});
   spec.walls.push_back(Wall{"w", {0, 0}, {0, 0}, 0.1, 0.0, {}});
   EXPECT_THROW(World{spec}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace comap::sim
+
+namespace comap::sim {
+namespace {
+
+// The test room with a bin, a poster on the west wall and a framed window on the south wall.
+const std::string kDecorated =
+    testing::kRoomYaml +
+    R"(  - {name: bin, shape: cylinder, centre: [8.0, 1.0], radius: 0.2, height: 0.4, material: red}
+decals:
+  - {name: poster, type: poster, centre: [0.0, 3.0, 1.5], normal: [1, 0], size: [0.6, 0.8],
+     material: red}
+  - {name: window, type: window, centre: [5.0, 0.0, 1.6], normal: [0, 1], size: [1.2, 1.0],
+     material: white, frame_material: dark}
+)";
+
+TEST(WorldDecor, CylinderFurnitureAndDecalsParse) {
+  const World world = parse_world(kDecorated, "decorated.yaml");
+  const WorldSpec& s = world.spec();
+  ASSERT_EQ(s.furniture.size(), 2u);
+  EXPECT_TRUE(s.furniture[1].cylinder);
+  EXPECT_TRUE(s.furniture[1].size.isApprox(Eigen::Vector3d(0.4, 0.4, 0.4)));
+  ASSERT_EQ(s.decals.size(), 2u);
+  EXPECT_EQ(s.decals[0].type, Decal::Type::poster);
+  EXPECT_FALSE(s.decals[0].has_frame);
+  EXPECT_EQ(s.decals[1].type, Decal::Type::window);
+  EXPECT_TRUE(s.decals[1].has_frame);
+  EXPECT_EQ(s.decals[1].frame.name, "dark");
+  EXPECT_STREQ(to_string(Decal::Type::window), "window");
+  // One more primitive (the bin); decals add no geometry.
+  EXPECT_EQ(world.num_primitives(), 4u + 6u + 1u + 1u + 1u);
+  // Corners: bottom-left, bottom-right, top-right, top-left seen from the front (+x).
+  const auto c = s.decals[0].corners();
+  EXPECT_TRUE(c[0].isApprox(Eigen::Vector3d(0.0, 3.3, 1.1)));
+  EXPECT_TRUE(c[2].isApprox(Eigen::Vector3d(0.0, 2.7, 1.9)));
+}
+
+TEST(WorldDecor, BinIsAnUprightCylinder) {
+  const World world = parse_world(kDecorated, "decorated.yaml");
+  const auto side = world.raycast({8.0, 3.0, 0.2}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(side);
+  EXPECT_EQ(side->kind, SurfaceKind::furniture);
+  EXPECT_EQ(side->element, 1);
+  EXPECT_NEAR(side->distance, 1.8, 1e-9);
+  EXPECT_EQ(side->decal, -1);
+  const auto over = world.raycast({8.0, 3.0, 0.5}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(over);
+  EXPECT_EQ(over->kind, SurfaceKind::wall);
+  EXPECT_NEAR(world.distance_to_surface({8.0, 1.4, 0.3}), 0.2, 1e-12);
+  EXPECT_TRUE(world.inside_solid({8.0, 1.1, 0.2}));
+}
+
+TEST(WorldDecor, DecalsColourTheWallButKeepItsGeometry) {
+  const World plain = parse_world(testing::kRoomYaml, "room.yaml");
+  const World world = parse_world(kDecorated, "decorated.yaml");
+  // On the poster: the wall's distance and normal, the poster's colour and reflectivity.
+  const auto poster = world.raycast({4.0, 3.1, 1.6}, {-1, 0, 0}, 20.0);
+  const auto wall = plain.raycast({4.0, 3.1, 1.6}, {-1, 0, 0}, 20.0);
+  ASSERT_TRUE(poster && wall);
+  EXPECT_EQ(poster->kind, SurfaceKind::wall);
+  EXPECT_EQ(poster->element, wall->element);
+  EXPECT_DOUBLE_EQ(poster->distance, wall->distance);
+  EXPECT_EQ(poster->decal, 0);
+  EXPECT_EQ(poster->colour, (Rgb{200, 0, 0}));
+  EXPECT_DOUBLE_EQ(poster->reflectivity, 0.3);
+  EXPECT_EQ(wall->decal, -1);
+  // Beside the poster, and on the wall's other (outside) face: plain wall.
+  const auto beside = world.raycast({4.0, 3.4, 1.6}, {-1, 0, 0}, 20.0);
+  ASSERT_TRUE(beside);
+  EXPECT_EQ(beside->decal, -1);
+  EXPECT_EQ(beside->colour, (Rgb{250, 250, 250}));
+  const auto outside = world.raycast({-1.0, 3.0, 1.5}, {1, 0, 0}, 20.0);
+  ASSERT_TRUE(outside);
+  EXPECT_EQ(outside->decal, -1);
+  // The window: glass in the middle of a pane, the frame at its edge and on the cross.
+  const auto glass = world.raycast({4.7, 2.0, 1.85}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(glass);
+  EXPECT_EQ(glass->decal, 1);
+  EXPECT_EQ(glass->colour, (Rgb{250, 250, 250}));
+  const auto frame = world.raycast({5.58, 2.0, 1.85}, {0, -1, 0}, 20.0);
+  const auto bar = world.raycast({5.0, 2.0, 1.85}, {0, -1, 0}, 20.0);
+  ASSERT_TRUE(frame && bar);
+  EXPECT_EQ(frame->colour, (Rgb{10, 10, 10}));
+  EXPECT_EQ(bar->colour, (Rgb{10, 10, 10}));
+  EXPECT_DOUBLE_EQ(bar->reflectivity, 0.05);
+}
+
+TEST(WorldDecor, BadShapesAndDecalsAreErrors) {
+  const auto error = [](const std::string& yaml) {
+    try {
+      parse_world(yaml, "bad.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto with = [](const std::string& from, const std::string& to) {
+    std::string text = kDecorated;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  EXPECT_THAT(error(with("shape: cylinder,", "shape: cone,")), HasSubstr("'box' or 'cylinder'"));
+  EXPECT_THAT(error(with("radius: 0.2,", "size: [1, 1, 1],")),
+              HasSubstr("a cylinder takes 'radius' and 'height', not 'size'"));
+  EXPECT_THAT(
+      error(with("size: [0.6, 0.4, 0.5], yaw_deg: 30,", "size: [0.6, 0.4, 0.5], radius: 1,")),
+      HasSubstr("a box takes 'size', not 'radius'"));
+  EXPECT_THAT(error(with("type: poster", "type: mural")), HasSubstr("'poster' or 'window'"));
+  EXPECT_THAT(error(with("type: poster,", "type: poster, colour: [1, 2, 3],")),
+              HasSubstr("unknown key 'colour'"));
+  EXPECT_THAT(error(with("material: red}\n  - {name: window", "}\n  - {name: window")),
+              HasSubstr("missing required key 'material'"));
+  // Off the wall (floating 10 cm in front of it), or hanging past the wall's top, or over
+  // the door's proud frame: not flat on a face.
+  EXPECT_THAT(error(with("centre: [0.0, 3.0, 1.5]", "centre: [0.1, 3.0, 1.5]")),
+              HasSubstr("decal 'poster' does not lie flat on a wall or furniture face"));
+  EXPECT_THAT(error(with("centre: [0.0, 3.0, 1.5]", "centre: [0.0, 3.0, 2.8]")),
+              HasSubstr("bad.yaml: world: decal 'poster' does not lie flat"));
+  EXPECT_THAT(error(with("centre: [5.0, 0.0, 1.6], normal: [0, 1]",
+                         "centre: [10.0, 2.6, 1.6], normal: [-1, 0]")),
+              HasSubstr("decal 'window' does not lie flat"));
+  EXPECT_THAT(error(with("size: [1.2, 1.0]", "size: [0.12, 1.0]")),
+              HasSubstr("wider and taller than three frame widths"));
+}
+
+// The office's distractors change only the rays that meet them: every ray of every RoSi
+// station that misses them hits the same surface, at the same distance, in the same colour
+// as in the office without them.
+TEST(WorldDecor, OfficeDistractorsChangeOnlyTheirOwnRays) {
+  const std::string path = std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml";
+  const WorldSpec full = parse_world_spec(read_text_file(path), path);
+  WorldSpec bare = full;
+  bare.decals.clear();
+  const std::set<std::string> added = {"locker-corridor", "bin-corridor", "bin-b"};
+  bare.furniture.erase(std::remove_if(bare.furniture.begin(), bare.furniture.end(),
+                                      [&](const Furniture& f) { return added.count(f.name) > 0; }),
+                       bare.furniture.end());
+  ASSERT_EQ(bare.furniture.size() + added.size(), full.furniture.size());
+  const World with(full), without(bare);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ux(0.3, 19.7), uy(0.3, 9.7), uz(0.2, 2.4), a(-1, 1);
+  int same = 0, changed = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d o(ux(rng), uy(rng), uz(rng));
+    if (with.inside_solid(o)) continue;
+    const Eigen::Vector3d d = Eigen::Vector3d(a(rng), a(rng), a(rng)).normalized();
+    const auto h1 = with.raycast(o, d, 8.0);
+    const auto h0 = without.raycast(o, d, 8.0);
+    const bool new_object =
+        h1 && (h1->decal >= 0 || (h1->kind == SurfaceKind::furniture &&
+                                  added.count(full.furniture[h1->element].name) > 0));
+    if (new_object) {
+      ++changed;
+      continue;
+    }
+    ASSERT_EQ(h0.has_value(), h1.has_value()) << i;
+    if (!h1) continue;
+    ++same;
+    ASSERT_EQ(h1->kind, h0->kind) << i;
+    ASSERT_EQ(h1->element, h0->element) << i;
+    ASSERT_EQ(h1->distance, h0->distance) << i;
+    ASSERT_EQ(h1->colour, h0->colour) << i;
+    ASSERT_EQ(h1->reflectivity, h0->reflectivity) << i;
+  }
+  EXPECT_GT(same, 15000);
+  EXPECT_GT(changed, 50);
 }
 
 }  // namespace
