@@ -47,11 +47,16 @@ inline std::int32_t decal_label(int decal) { return (0x7f << 20) | (decal + 1); 
 // Everything one ray-cast pass gives at once (one trace per pixel for all three images).
 struct RenderedView {
   cv::Mat image;   // CV_8UC3 BGR, as render_image
-  cv::Mat depth;   // CV_32F, as render_depth
-  cv::Mat labels;  // CV_32S, surface_label / decal_label, 0 where nothing is hit
+  cv::Mat depth;   // CV_32F, as render_depth (empty unless asked for)
+  cv::Mat labels;  // CV_32S, surface_label / decal_label, 0 where nothing is hit (likewise)
+};
+// Which of depth and labels to fill (the image always is); skipping saves memory traffic.
+struct ViewParts {
+  bool depth = true;
+  bool labels = true;
 };
 RenderedView render_view(const World& world, const PinholeCamera& camera,
                          const Eigen::Isometry3d& T_world_camera, const RenderOptions& options,
-                         std::uint64_t seed, double max_range = 20.0);
+                         std::uint64_t seed, double max_range = 20.0, ViewParts parts = {});
 
 }  // namespace comap::sim

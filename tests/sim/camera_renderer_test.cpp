@@ -1,0 +1,221 @@
+#include "camera_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "camera.h"
+#include "test_worlds.h"
+
+namespace comap::sim {
+namespace {
+
+using testing::kRoomYaml;
+
+// A camera at `eye` looking along horizontal `forward` (upright: image x = right, y = down).
+Eigen::Isometry3d looking(const Eigen::Vector3d& eye, const Eigen::Vector3d& forward) {
+  const Eigen::Vector3d z = forward.normalized();
+  const Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ()).normalized();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = y;
+  T.linear().col(2) = z;
+  T.translation() = eye;
+  return T;
+}
+
+cv::Scalar mean_in(const cv::Mat& image, const cv::Rect& r) { return cv::mean(image(r)); }
+
+TEST(PinholeCamera, ProjectAndRayRoundTrip) {
+  const PinholeCamera cam;
+  EXPECT_TRUE(cam.project({0, 0, 3}).isApprox(Eigen::Vector2d(319.5, 239.5)));
+  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(639, 479),
+                                    Eigen::Vector2d(100.25, 400.75), Eigen::Vector2d(319.5, 12)}) {
+    const Eigen::Vector3d r = cam.ray(uv.x(), uv.y());
+    EXPECT_NEAR(r.norm(), 1.0, 1e-12);
+    EXPECT_GT(r.z(), 0.0);
+    EXPECT_LT((cam.project(4.2 * r) - uv).norm(), 1e-9);
+  }
+  const Eigen::Vector3d p(0.7, -0.3, 2.5);
+  EXPECT_LT((cam.ray(cam.project(p).x(), cam.project(p).y()) - p.normalized()).norm(), 1e-12);
+  EXPECT_TRUE(cam.in_image({0, 0}));
+  EXPECT_TRUE(cam.in_image({639.4, 479.4}));
+  EXPECT_FALSE(cam.in_image({639.6, 10}));
+  EXPECT_FALSE(cam.in_image({10, -0.6}));
+  const cv::Matx33d K = cam.K();
+  EXPECT_DOUBLE_EQ(K(0, 0), 525.0);
+  EXPECT_DOUBLE_EQ(K(0, 2), 319.5);
+  EXPECT_DOUBLE_EQ(K(1, 2), 239.5);
+  EXPECT_DOUBLE_EQ(K(2, 2), 1.0);
+}
+
+class RoomCamera : public ::testing::Test {
+ protected:
+  World world = parse_world(kRoomYaml, "room.yaml");
+  PinholeCamera cam;
+};
+
+TEST_F(RoomCamera, WallAtKnownDepth) {
+  // Facing the west wall (x = 0) square on from x = 5: every wall pixel is at depth 5.
+  const Eigen::Isometry3d T = looking({5.0, 3.0, 1.5}, {-1, 0, 0});
+  const cv::Mat depth = render_depth(world, cam, T);
+  ASSERT_EQ(depth.type(), CV_32F);
+  ASSERT_EQ(depth.rows, 480);
+  ASSERT_EQ(depth.cols, 640);
+  EXPECT_NEAR(depth.at<float>(240, 320), 5.0f, 1e-5);
+  const RenderedView view = render_view(world, cam, T, RenderOptions{}, 1);
+  const std::int32_t west = surface_label(SurfaceKind::wall, 2);
+  int wall_pixels = 0;
+  for (int r = 0; r < depth.rows; ++r)
+    for (int c = 0; c < depth.cols; ++c) {
+      EXPECT_FLOAT_EQ(view.depth.at<float>(r, c), depth.at<float>(r, c));
+      if (view.labels.at<std::int32_t>(r, c) != west) continue;
+      ++wall_pixels;
+      ASSERT_NEAR(depth.at<float>(r, c), 5.0f, 1e-4) << r << "," << c;
+    }
+  // The wall fills the middle band between floor and ceiling.
+  EXPECT_GT(wall_pixels, 640 * 200);
+  // Beyond max_range nothing is hit.
+  const cv::Mat short_range = render_depth(world, cam, T, 4.0);
+  EXPECT_EQ(short_range.at<float>(240, 320), 0.0f);
+}
+
+TEST_F(RoomCamera, DepthAgreesWithWorldRaycast) {
+  const Eigen::Isometry3d T = looking({2.0, 1.0, 1.2}, {1.0, 0.6, 0.0});
+  const cv::Mat depth = render_depth(world, cam, T);
+  for (int r = 0; r < cam.height; r += 7)
+    for (int c = 0; c < cam.width; c += 5) {
+      const Eigen::Vector3d dc = cam.ray(c, r);
+      const auto hit = world.raycast(T.translation(), T.linear() * dc, 20.0);
+      ASSERT_TRUE(hit);
+      ASSERT_NEAR(depth.at<float>(r, c), hit->distance * dc.z(), 1e-4) << r << "," << c;
+    }
+}
+
+TEST_F(RoomCamera, DoorStraightAheadAtItsProjectedBoxInItsColour) {
+  // The door leaf faces west at x = 9.99, y 2.5..3.5, z 0..2; the camera 4 m before it.
+  const Eigen::Isometry3d T = looking({6.0, 3.0, 1.0}, {1, 0, 0});
+  const Eigen::Isometry3d T_cw = T.inverse();
+  const Door& door = world.spec().doors[0];
+  const auto corners = door.corners(0.0);  // bottom-left, bottom-right, top-right, top-left
+  const Eigen::Vector2d tl = cam.project(T_cw * corners[3]);
+  const Eigen::Vector2d br = cam.project(T_cw * corners[1]);
+  EXPECT_NEAR(tl.x(), 319.5 - 525.0 * 0.5 / 3.99, 1e-9);
+  EXPECT_NEAR(tl.y(), 239.5 - 525.0 * 1.0 / 3.99, 1e-9);
+  const RenderedView view = render_view(world, cam, T, RenderOptions{}, 7);
+  // Inside the projected leaf (3 px in from its edges): the leaf, red.
+  const cv::Rect leaf(
+      cv::Point(static_cast<int>(std::ceil(tl.x())) + 3, static_cast<int>(std::ceil(tl.y())) + 3),
+      cv::Point(static_cast<int>(std::floor(br.x())) - 3,
+                static_cast<int>(std::floor(br.y())) - 3));
+  int on_leaf = 0, total = 0;
+  for (int r = leaf.y; r < leaf.y + leaf.height; ++r)
+    for (int c = leaf.x; c < leaf.x + leaf.width; ++c) {
+      const std::int32_t l = view.labels.at<std::int32_t>(r, c);
+      ++total;
+      on_leaf += l == surface_label(SurfaceKind::door_leaf, 0) ||
+                 l == surface_label(SurfaceKind::door_handle, 0);
+    }
+  EXPECT_EQ(on_leaf, total);
+  const cv::Scalar bgr = mean_in(view.image, leaf);
+  EXPECT_GT(bgr[2], 90.0);           // red (200, 0, 0) in daylight
+  EXPECT_LT(bgr[1], 0.25 * bgr[2]);  // little green
+  EXPECT_LT(bgr[0], 0.25 * bgr[2]);  // little blue
+  // Just outside the leaf: the white frame (6 cm = 7.9 px wide), then the white wall.
+  const int frame_col = static_cast<int>(std::floor(tl.x())) - 4;
+  EXPECT_EQ(view.labels.at<std::int32_t>(240, frame_col),
+            surface_label(SurfaceKind::door_frame, 0));
+  const cv::Scalar wall = mean_in(view.image, cv::Rect(frame_col - 40, 200, 20, 40));
+  EXPECT_GT(wall[1], 130.0);
+  EXPECT_NEAR(wall[2], wall[1], 25.0);
+  // The leaf's vertical edges: the column of the colour change is the projected edge.
+  for (const int r : {150, 240, 330}) {
+    const int left_edge = static_cast<int>(std::ceil(tl.x()));
+    EXPECT_EQ(view.labels.at<std::int32_t>(r, left_edge), surface_label(SurfaceKind::door_leaf, 0));
+    EXPECT_NE(view.labels.at<std::int32_t>(r, left_edge - 1),
+              surface_label(SurfaceKind::door_leaf, 0));
+  }
+}
+
+TEST_F(RoomCamera, DeterministicPerSeed) {
+  const Eigen::Isometry3d T = looking({3.0, 2.0, 1.3}, {1, 0.3, 0});
+  const RenderOptions options;
+  const cv::Mat a = render_image(world, cam, T, options, 42);
+  const cv::Mat b = render_image(world, cam, T, options, 42);
+  const cv::Mat c = render_image(world, cam, T, options, 43);
+  ASSERT_EQ(a.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0.0);
+  // Only the noise differs: about sigma * sqrt(2) per channel.
+  cv::Mat diff;
+  cv::absdiff(a, c, diff);
+  EXPECT_LT(cv::mean(diff)[0], 4.0);
+  // Without noise two seeds give the same image.
+  RenderOptions clean;
+  clean.noise_sigma = 0.0;
+  EXPECT_EQ(cv::norm(render_image(world, cam, T, clean, 1), render_image(world, cam, T, clean, 2),
+                     cv::NORM_INF),
+            0.0);
+}
+
+TEST_F(RoomCamera, NightIsDarkerAndWarmer) {
+  const Eigen::Isometry3d T = looking({2.0, 3.0, 1.3}, {1, 0, 0});
+  RenderOptions day, night;
+  night.lighting = Lighting::night;
+  const cv::Scalar d = cv::mean(render_image(world, cam, T, day, 5));
+  const cv::Scalar n = cv::mean(render_image(world, cam, T, night, 5));
+  const double day_grey = (d[0] + d[1] + d[2]) / 3, night_grey = (n[0] + n[1] + n[2]) / 3;
+  std::cout << "[ light ] mean BGR day " << d << ", night " << n << "\n";
+  EXPECT_GT(day_grey, 100.0);
+  EXPECT_LT(night_grey, 0.6 * day_grey);
+  EXPECT_GT(night_grey, 10.0);
+  EXPECT_GT(n[2] / n[0], 1.2 * d[2] / d[0]);  // red over blue: warmer
+}
+
+TEST_F(RoomCamera, TexturesAddClutter) {
+  const Eigen::Isometry3d T = looking({5.0, 3.0, 1.5}, {-1, 0, 0});
+  RenderOptions plain, textured;
+  plain.textures = false;
+  plain.noise_sigma = textured.noise_sigma = 0.0;
+  const cv::Rect wall(200, 150, 240, 120);
+  cv::Scalar m, s_plain, s_tex;
+  cv::meanStdDev(render_image(world, cam, T, plain, 1)(wall), m, s_plain);
+  cv::meanStdDev(render_image(world, cam, T, textured, 1)(wall), m, s_tex);
+  EXPECT_LT(s_plain[1], 3.0);
+  EXPECT_GT(s_tex[1], s_plain[1] + 1.0);
+}
+
+TEST(OfficeCamera, RenderTime) {
+  const World world = load_world(std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml");
+  const PinholeCamera cam;
+  // Down the corridor, into a room, at a door.
+  const Eigen::Isometry3d views[] = {
+      looking({0.8, 5.0, 1.2}, {1, 0, 0}), looking({19.0, 4.6, 1.2}, {-1, 0.15, 0}),
+      looking({11.0, 1.0, 1.2}, {1, 0.4, 0}), looking({3.0, 8.5, 1.2}, {0.5, -1, 0})};
+  for (const Lighting lighting : {Lighting::day, Lighting::night}) {
+    RenderOptions options;
+    options.lighting = lighting;
+    render_image(world, cam, views[0], options, 0);  // warm up
+    const auto start = std::chrono::steady_clock::now();
+    int n = 0;
+    for (int rep = 0; rep < 2; ++rep)
+      for (const auto& T : views) {
+        const cv::Mat image = render_image(world, cam, T, options, n++);
+        ASSERT_EQ(image.cols, 640);
+      }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count() /
+        n;
+    std::cout << "[ timing ] office " << to_string(lighting) << ": " << ms
+              << " ms per 640x480 image\n";
+    // Generous bound for loaded machines; the target on one idle core is < 60 ms.
+    EXPECT_LT(ms, 400.0);
+  }
+}
+
+}  // namespace
+}  // namespace comap::sim
