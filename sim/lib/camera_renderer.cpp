@@ -289,10 +289,10 @@ class Lights {
         const Eigen::Vector2d c = centre(i, j);
         // A panel over a wall or a tall cabinet does not exist.
         if (world.inside_solid({c.x(), c.y(), z_ - 0.01})) continue;
-        const bool lit_at_night = (i + j) % 2 == 0;
+        // At night every other panel is lit (at most 64, the width of a visibility mask).
+        const bool lit_at_night = (i + j) % 2 == 0 && night_lamps_.size() < 64;
         state_[static_cast<std::size_t>(j) * nx_ + i] = lit_at_night ? 2 : 1;
-        if (lit_at_night && night_lamps_.size() < 64)
-          night_lamps_.push_back(Eigen::Vector3d(c.x(), c.y(), z_ - 0.02));
+        if (lit_at_night) night_lamps_.push_back(Eigen::Vector3d(c.x(), c.y(), z_ - 0.02));
       }
     if (night_) {
       // Full-height walls stop lamp light (2D: a lamp lights the room it hangs in).

@@ -8,8 +8,12 @@
 // ceiling lamp panel lit; by night a dim ambient and a few ceiling lamps (a sparse subset of
 // the same panels) whose light, warm in tint, falls off with distance and stays inside the
 // room (full-height walls stop it), with twice the sensor noise. Lamp panels sit on a
-// regular grid over the footprint, derived from the world, so both lighting modes are pure
-// functions of the world.
+// regular grid over the footprint (about 3.5 m apart), derived from the world, so both
+// lighting modes are pure functions of the world. Windows glow by day and are dark by night.
+// No shadows other than walls stopping lamp light. One ray per pixel through its centre,
+// then mild vignetting, a slight optical blur (3x3, sigma 0.55 px) and the noise. Textures:
+// plaster blotches and stipple with a dark skirting board on walls, 0.5 m carpet tiles,
+// 0.6 m ceiling tiles, faint grain on furniture and door leaves.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <opencv2/core.hpp>
