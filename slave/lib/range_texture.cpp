@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace comap::slave {
 
@@ -37,33 +38,48 @@ RangeTexturer::RangeTexturer(const CameraIntrinsics& camera,
 
 // Draws one triangle (vertices in z-buffer cell units, with inverse depth) into the
 // z-buffer: every cell whose centre lies inside takes the nearer of its depth and the
-// triangle's, interpolated linearly in 1 / z (exact for a plane under perspective).
+// triangle's, interpolated linearly in 1 / z (exact for a plane under perspective). Works
+// row by row: the barycentric weights are linear in x, so each row's span of covered cells
+// is solved for, then filled with stepped depth.
 void RangeTexturer::rasterize(float u0, float v0, float iz0, float u1, float v1, float iz1,
                               float u2, float v2, float iz2) {
   const float area = (u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0);
   if (std::abs(area) < 1e-6f) return;
-  const int x_lo = std::max(0, static_cast<int>(std::floor(std::min({u0, u1, u2}) - 0.5f)));
-  const int x_hi =
-      std::min(grid_w_ - 1, static_cast<int>(std::ceil(std::max({u0, u1, u2}) - 0.5f)));
-  const int y_lo = std::max(0, static_cast<int>(std::floor(std::min({v0, v1, v2}) - 0.5f)));
+  const int y_lo = std::max(0, static_cast<int>(std::ceil(std::min({v0, v1, v2}) - 0.5f)));
   const int y_hi =
-      std::min(grid_h_ - 1, static_cast<int>(std::ceil(std::max({v0, v1, v2}) - 0.5f)));
-  if (x_lo > x_hi || y_lo > y_hi) return;
+      std::min(grid_h_ - 1, static_cast<int>(std::floor(std::max({v0, v1, v2}) - 0.5f)));
+  const float x_min = std::min({u0, u1, u2}), x_max = std::max({u0, u1, u2});
+  if (y_lo > y_hi || x_max < 0.5f || x_min > grid_w_ - 0.5f) return;
+  // w1 = a1 x + b1(y), w2 = a2 x + b2(y), w0 = 1 - w1 - w2.
   const float inv_area = 1.0f / area;
+  const float a1 = (v2 - v0) * inv_area, a2 = -(v1 - v0) * inv_area, a0 = -a1 - a2;
+  const float d1 = iz1 - iz0, d2 = iz2 - iz0;
+  const float slope = a1 * d1 + a2 * d2;  // d(1/z)/dx
+  constexpr float kEps = 1e-4f;
   for (int y = y_lo; y <= y_hi; ++y) {
     const float py = y + 0.5f;
-    float* row = inv_depth_.data() + static_cast<std::size_t>(y) * grid_w_;
-    for (int x = x_lo; x <= x_hi; ++x) {
-      const float px = x + 0.5f;
-      // Barycentric weights of vertices 0, 1, 2.
-      const float w1 = ((px - u0) * (v2 - v0) - (u2 - u0) * (py - v0)) * inv_area;
-      const float w2 = ((u1 - u0) * (py - v0) - (px - u0) * (v1 - v0)) * inv_area;
-      const float w0 = 1.0f - w1 - w2;
-      constexpr float kEps = -1e-4f;
-      if (w0 < kEps || w1 < kEps || w2 < kEps) continue;
-      const float iz = w0 * iz0 + w1 * iz1 + w2 * iz2;
-      if (iz > row[x]) row[x] = iz;
+    const float b1 = (-u0 * (v2 - v0) - (u2 - u0) * (py - v0)) * inv_area;
+    const float b2 = ((u1 - u0) * (py - v0) + u0 * (v1 - v0)) * inv_area;
+    const float b0 = 1.0f - b1 - b2;
+    float lo = x_min, hi = x_max;  // the span of px with every weight >= -kEps
+    bool empty = false;
+    for (const auto& [a, b] : {std::pair{a0, b0}, std::pair{a1, b1}, std::pair{a2, b2}}) {
+      if (std::abs(a) < 1e-12f) {
+        if (b < -kEps) empty = true;
+      } else if (a > 0.0f) {
+        lo = std::max(lo, (-kEps - b) / a);
+      } else {
+        hi = std::min(hi, (-kEps - b) / a);
+      }
     }
+    if (empty) continue;
+    const int x_lo = std::max(0, static_cast<int>(std::ceil(lo - 0.5f)));
+    const int x_hi = std::min(grid_w_ - 1, static_cast<int>(std::floor(hi - 0.5f)));
+    if (x_lo > x_hi) continue;
+    float* row = inv_depth_.data() + static_cast<std::size_t>(y) * grid_w_;
+    const float px0 = x_lo + 0.5f;
+    float iz = iz0 + (a1 * px0 + b1) * d1 + (a2 * px0 + b2) * d2;
+    for (int x = x_lo; x <= x_hi; ++x, iz += slope) row[x] = std::max(row[x], iz);
   }
 }
 
@@ -82,13 +98,14 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
   u_.assign(n, 0.0f);
   v_.assign(n, 0.0f);
   z_.assign(n, 0.0f);
+  slope_.assign(n, 0.0f);
   inv_depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, 0.0f);
 
   // Points in the camera frame (the edge tests need them too) and their projections.
   pc_.assign(n, Eigen::Vector3f::Zero());
   valid_.assign(n, 0);
   std::vector<Eigen::Vector3f>& pc = pc_;
-  std::vector<std::uint8_t>& valid = valid_;
+  std::vector<std::uint32_t>& valid = valid_;  // not a char type: no aliasing reloads
   std::vector<float>& cos_t = cos_t_;
   std::vector<float>& sin_t = sin_t_;
   cos_t.resize(cols);
@@ -121,13 +138,25 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
     }
   }
 
-  // The z-buffer: triangles of neighbouring returns on one surface, then every return's cell.
+  // The z-buffer: triangles of neighbouring returns on one surface, then the cell of every
+  // return joined to a neighbour.
   const float cell = static_cast<float>(options_.depth_cell);
   const float k = static_cast<float>(options_.edge_factor);
   const float noise = static_cast<float>(options_.edge_noise);
+  // Two returns on one surface; their depth slope in the image (camera depth per pixel)
+  // widens both returns' occlusion tolerance, as a cell's depth is taken at its centre.
   auto joined = [&](std::size_t a, std::size_t b, float alpha) {
-    const float r_max = std::max(image.ranges[a], image.ranges[b]);
-    return (pc[a] - pc[b]).norm() <= k * r_max * alpha + noise;
+    const float limit = k * std::max(image.ranges[a], image.ranges[b]) * alpha + noise;
+    if ((pc[a] - pc[b]).squaredNorm() > limit * limit) return false;
+    if (z_[a] >= min_depth && z_[b] >= min_depth) {
+      const float du = u_[a] - u_[b], dv = v_[a] - v_[b];
+      const float slope = std::abs(z_[a] - z_[b]) / std::max(1.0f, std::sqrt(du * du + dv * dv));
+      slope_[a] = std::max(slope_[a], slope);
+      slope_[b] = std::max(slope_[b], slope);
+    }
+    valid[a] |= 2;  // on a surface with a neighbour
+    valid[b] |= 2;
+    return true;
   };
   auto draw = [&](std::size_t a, std::size_t b, std::size_t c) {
     if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
@@ -168,7 +197,9 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
     return static_cast<long>(y) * grid_w_ + x;
   };
   for (std::size_t i = 0; i < n; ++i) {
-    if (!valid[i] || z_[i] < min_depth) continue;
+    // A return without any neighbour on its surface (grazing, or a sliver) does not occlude:
+    // its extent is unknown, and at grazing incidence it would hide its own surface.
+    if (!(valid[i] & 2) || z_[i] < min_depth) continue;
     const long at = cell_of(i);
     if (at >= 0) inv_depth_[at] = std::max(inv_depth_[at], 1.0f / z_[i]);
   }
@@ -186,7 +217,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
       continue;
     }
     const long at = cell_of(i);
-    if (at >= 0 && z_[i] > 1.0f / inv_depth_[at] + tol + tol_rel * z_[i]) {
+    if (at >= 0 && z_[i] > 1.0f / inv_depth_[at] + tol + tol_rel * z_[i] + slope_[i] * cell) {
       ++stats.occluded;
       continue;
     }
@@ -204,8 +235,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
                       w10 * camera_image.at<std::uint8_t>(y0, x1) +
                       w01 * camera_image.at<std::uint8_t>(y1, x0) +
                       w11 * camera_image.at<std::uint8_t>(y1, x1);
-      out[0] = out[1] = out[2] =
-          static_cast<std::uint8_t>(std::lround(std::clamp(g, 0.0f, 255.0f)));
+      out[0] = out[1] = out[2] = static_cast<std::uint8_t>(std::clamp(g, 0.0f, 255.0f) + 0.5f);
     } else {
       const cv::Vec3b& p00 = camera_image.at<cv::Vec3b>(y0, x0);
       const cv::Vec3b& p10 = camera_image.at<cv::Vec3b>(y0, x1);
@@ -213,7 +243,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& cam
       const cv::Vec3b& p11 = camera_image.at<cv::Vec3b>(y1, x1);
       for (int ch = 0; ch < 3; ++ch) {  // BGR in, RGB out
         const float x = w00 * p00[ch] + w10 * p10[ch] + w01 * p01[ch] + w11 * p11[ch];
-        out[2 - ch] = static_cast<std::uint8_t>(std::lround(std::clamp(x, 0.0f, 255.0f)));
+        out[2 - ch] = static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
       }
     }
     image.colour_seen[i] = 1;

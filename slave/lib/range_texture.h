@@ -12,9 +12,12 @@
 //     rasterized from the scan itself: the triangles of neighbouring returns (the rows'
 //     order, and the half-turn seam, as in the row triangulation) that lie on one surface
 //     (edge no longer than edge_factor * r * alpha + edge_noise, alpha the beam step) are
-//     drawn with perspective-correct depth, and every return also marks its own cell. A
+//     drawn with perspective-correct depth, and every return with a neighbour on its
+//     surface also marks its own cell (a lone return, e.g. at grazing incidence, does not). A
 //     return deeper than its cell's nearest depth by more than depth_tolerance +
-//     depth_tolerance_rel * z is occluded.
+//     depth_tolerance_rel * z + slope * depth_cell is occluded, slope being the depth change
+//     per image pixel of its own surface (from its neighbours on that surface: a surface
+//     seen obliquely changes depth within one cell).
 // Surfaces the scanner does not see (beyond its fan, missing returns) cannot occlude.
 //
 // Convention. The range image stores colours as RGB triples (colours_rgb[3 i + 0] = red) and
@@ -80,8 +83,9 @@ class RangeTexturer {
   int grid_w_ = 0, grid_h_ = 0;
   std::vector<float> inv_depth_;      // per z-buffer cell: 1 / nearest depth (0 = empty)
   std::vector<float> u_, v_, z_;      // per pixel: projection and camera depth
+  std::vector<float> slope_;          // per pixel: depth change per image pixel
   std::vector<Eigen::Vector3f> pc_;   // per pixel: point in the camera frame
-  std::vector<std::uint8_t> valid_;   // per pixel: a valid return
+  std::vector<std::uint32_t> valid_;  // per pixel: 1 a valid return, | 2 joined to a neighbour
   std::vector<float> cos_t_, sin_t_;  // per column
 };
 

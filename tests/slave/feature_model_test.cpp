@@ -77,8 +77,9 @@ TEST(FeatureModels, ShippedModelsCoverTheOfficeDoorsAndExtinguishers) {
     const RobustColour frame = robust_colour(f.r, f.g, f.b);
     for (const FeatureModel& m : models)
       if (m.colour ==
-          std::array<std::uint8_t, 3>{d.leaf.colour.r, d.leaf.colour.g, d.leaf.colour.b})
+          std::array<std::uint8_t, 3>{d.leaf.colour.r, d.leaf.colour.g, d.leaf.colour.b}) {
         EXPECT_FALSE(m.colour_matches(frame)) << d.name << " frame vs " << m.name;
+      }
   }
 }
 
