@@ -23,6 +23,8 @@ const char* to_string(Rejection rejection) {
       return "no_colour_match";
     case Rejection::not_planar:
       return "not_planar";
+    case Rejection::not_flush:
+      return "not_flush";
     case Rejection::size:
       return "size";
     case Rejection::ratio:
@@ -123,6 +125,8 @@ struct Measured {
   double view_angle = 0.0;
   double distance = 0.0;
   int edges_observed = 0;
+  int around = 0;        // returns just outside the left, right and top edges
+  int around_flush = 0;  // of which in the region's plane
   RobustColour colour;
   std::array<std::uint8_t, 3> mean_rgb{0, 0, 0};
 
@@ -171,6 +175,11 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
   if (s.rms > m.max_plane_rms)
     return fail(Rejection::not_planar,
                 format("plane rms %.3f m (max %.3f)", s.rms, m.max_plane_rms));
+  ++fit.level;
+  if (m.flush && s.around > 0 && s.around_flush < o.min_flush_share * s.around)
+    return fail(Rejection::not_flush,
+                format("%d of %d returns around it within %.2f m of its plane (min %.0f%%)",
+                       s.around_flush, s.around, o.flush_tolerance, 100.0 * o.min_flush_share));
   ++fit.level;
   const double ew = (w - m.size.x()) / m.size_tolerance.x();
   const double eh = (h - m.size.y()) / m.size_tolerance.y();
@@ -275,8 +284,9 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
 
   const Eigen::Matrix3d R_ws = T_world_sensor.linear();
   const Eigen::Vector3d up = R_ws.transpose() * Eigen::Vector3d::UnitZ();
-  std::vector<double> sides[4];  // left, right, bottom, top: midpoints
-  std::vector<double> inner[4];  // the boundary return's coordinate, same order
+  std::vector<double> sides[4];      // left, right, bottom, top: midpoints
+  std::vector<double> inner[4];      // the boundary return's coordinate, same order
+  std::vector<signed char> flat[4];  // outside return in the plane: 1, off it: 0, none: -1
   std::vector<double> lengths;
   std::vector<std::uint8_t> keep(regions.size(), 0);
 
@@ -337,6 +347,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     // the plane; the edge lies between the two.
     for (auto& v : sides) v.clear();
     for (auto& v : inner) v.clear();
+    for (auto& v : flat) v.clear();
     lengths.clear();
     const double plane_d = s.n.dot(s.centroid);  // < 0: the plane faces the sensor
     for (int q = span.begin; q < span.end; ++q) {
@@ -359,14 +370,20 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
         const double ao = pout.dot(s.u), bo = pout.dot(s.v);
         const double da = ao - ai, db = bo - bi;
         lengths.push_back(std::hypot(da, db));
+        const signed char in_plane =
+            valid[o]
+                ? std::abs(s.n.dot(points[o].cast<double>()) - plane_d) <= options_.flush_tolerance
+                : -1;
         if (std::abs(da) >= std::abs(db)) {
           const int side = da < 0.0 ? 0 : 1;
           sides[side].push_back(0.5 * (ai + ao));
           inner[side].push_back(ai);
+          flat[side].push_back(in_plane);
         } else {
           const int side = db < 0.0 ? 2 : 3;
           sides[side].push_back(0.5 * (bi + bo));
           inner[side].push_back(bi);
+          flat[side].push_back(in_plane);
         }
       }
     }
@@ -379,8 +396,13 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
       const bool low = side % 2 == 0;
       for (std::size_t p = 0; p < sides[side].size(); ++p) {
         const double in = inner[side][p];
-        if (low ? in <= extreme[side] + band : in >= extreme[side] - band)
+        if (low ? in <= extreme[side] + band : in >= extreme[side] - band) {
           near.push_back(sides[side][p]);
+          if (side != 2 && flat[side][p] >= 0) {  // the bottom may stand on the floor
+            ++s.around;
+            s.around_flush += flat[side][p];
+          }
+        }
       }
       if (near.size() >= 3) {
         edge[side] = median(near);

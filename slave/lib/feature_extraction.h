@@ -25,8 +25,11 @@
 // (keep_feature_texture).
 //
 // Algorithm 2, classification. Each region is fitted to the stored models
-// (feature_model.h): colour, flatness, width and height within the size tolerance, height /
-// width within the ratio threshold, distance within the model's range (doors 2..8 m). The
+// (feature_model.h): colour, flatness, for flush models (a door set into its wall) the
+// surface just outside the left, right and top edges in the region's plane (at least
+// min_flush_share of those returns within flush_tolerance: a door-sized, door-coloured
+// cabinet stands out of the wall behind it), width and height within the size tolerance,
+// height / width within the ratio threshold, distance within the model's range. The
 // best model that passes everything makes a feature; otherwise the region is rejected with
 // the reason of the model that passed the most checks.
 //
@@ -54,6 +57,8 @@ struct ExtractionOptions {
   int min_pixels = 20;                 // smaller regions are dropped
   double max_tilt_deg = 15.0;          // upright models: plane normal within this of level
   double max_view_angle_deg = 70.0;    // plane normal vs viewing direction
+  double flush_tolerance = 0.10;       // flush models: surface around within this of the plane
+  double min_flush_share = 0.5;        // ... for at least this share of the returns around
 };
 
 enum class Rejection : std::uint8_t {
@@ -63,6 +68,7 @@ enum class Rejection : std::uint8_t {
   grazing_view,     // view angle above max_view_angle_deg (Algorithm 1)
   no_colour_match,  // no model has the region's colour
   not_planar,       // plane rms above the model's max_plane_rms
+  not_flush,        // a flush model (a door in its wall) standing out of its surroundings
   size,             // width or height outside the model's size tolerance
   ratio,            // height / width outside the model's ratio threshold
   distance,         // outside the model's accepted distances
@@ -82,6 +88,7 @@ struct RegionReport {
   double view_angle = 0.0;           // rad
   double plane_rms = 0.0;            // metres
   int edges_observed = 0;            // sides (of 4) measured from boundary returns
+  int around = 0, around_flush = 0;  // returns outside the left/right/top edges; in the plane
   Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
 };
 

@@ -21,6 +21,16 @@ namespace {
 
 using sim::Fields;
 
+bool boolean(Fields& f, const char* key, bool fallback) {
+  const YAML::Node value = f.optional_node(key);
+  if (!value) return fallback;
+  try {
+    if (value.IsScalar()) return value.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  f.fail(value, std::string("key '") + key + "' must be true or false");
+}
+
 FeatureModel parse_model(const YAML::Node& node, const std::string& source) {
   const std::string what = node.IsMap() && node["name"] && node["name"].IsScalar()
                                ? "model " + node["name"].Scalar()
@@ -60,16 +70,8 @@ FeatureModel parse_model(const YAML::Node& node, const std::string& source) {
   }
   m.max_plane_rms = f.positive_or("max_plane_rms", m.max_plane_rms);
 
-  if (const YAML::Node up = f.optional_node("upright")) {
-    bool value = true;
-    try {
-      if (!up.IsScalar()) throw YAML::Exception(up.Mark(), "not a scalar");
-      value = up.as<bool>();
-    } catch (const YAML::Exception&) {
-      f.fail(up, "key 'upright' must be true or false");
-    }
-    m.upright = value;
-  }
+  m.upright = boolean(f, "upright", m.upright);
+  m.flush = boolean(f, "flush", m.flush);
   f.finish();
   return m;
 }

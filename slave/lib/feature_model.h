@@ -23,6 +23,7 @@
 //       distance: [2.0, 8.0]           # accepted sensor-to-centre distance, metres
 //       max_plane_rms: 0.02            # flatness of the region's points about their plane, m
 //       upright: true                  # stands vertical, taller than wide
+//       flush: false                   # set into a wall: the surface around lies in its plane
 #include <Eigen/Core>
 #include <array>
 #include <cmath>
@@ -66,6 +67,7 @@ struct FeatureModel {
   double max_distance = 8.0;
   double max_plane_rms = 0.02;
   bool upright = true;
+  bool flush = false;
 
   RobustColour robust() const { return robust_colour(colour[0], colour[1], colour[2]); }
   bool colour_matches(const RobustColour& c) const;

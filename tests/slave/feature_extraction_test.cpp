@@ -219,6 +219,24 @@ TEST(FeatureExtraction, WideBandIsRejectedAsWiderThanTall) {
   EXPECT_NEAR(region->height, 0.5, 0.05);
 }
 
+TEST(FeatureExtraction, DoorSizedCabinetIsNotADoor) {
+  // A red cabinet of a door's size standing 0.45 m out of the south wall, seen head on: its
+  // front looks like the door model, but the wall around it is 0.45 m behind.
+  const std::string cabinet =
+      "furniture:\n  - {name: cabinet, centre: [12.0, 0.225], size: [0.9, 0.45, 2.05], "
+      "material: red}\n";
+  const Eigen::Vector3d face(12.0, 0.45, 1.025);
+  const Scene s = scan_of(hall_yaml(cabinet), looking_at({12.0, 4.5, 0.6}, face));
+  const ExtractionResult result =
+      FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
+  EXPECT_TRUE(result.features.empty());
+  const RegionReport* region = region_near(result, face);
+  ASSERT_NE(region, nullptr);
+  EXPECT_EQ(region->rejection, Rejection::not_flush) << region->detail;
+  EXPECT_NEAR(region->width, 0.9, 0.05);
+  EXPECT_NEAR(region->height, 2.05, 0.05);
+}
+
 TEST(FeatureExtraction, ExtinguisherIsFound) {
   const std::string extinguisher =
       "extinguishers:\n  - {name: ext, base: [6.0, 0.10, 0.3], radius: 0.08, height: 0.55, "

@@ -48,6 +48,7 @@ TEST(FeatureModels, ShippedFileLoads) {
       EXPECT_NEAR(m.min_distance, 2.0, 0.15) << m.name;
       EXPECT_NEAR(m.max_distance, 8.0, 0.15) << m.name;
       EXPECT_TRUE(m.upright);
+      EXPECT_TRUE(m.flush);
     }
   }
   EXPECT_GE(doors, 5);
@@ -94,6 +95,8 @@ TEST(FeatureModels, DefaultsFillOptionalKeys) {
   EXPECT_DOUBLE_EQ(m.min_distance, 2.0);
   EXPECT_DOUBLE_EQ(m.max_distance, 8.0);
   EXPECT_TRUE(m.upright);
+  EXPECT_FALSE(m.flush);
+  EXPECT_TRUE(parse_feature_models(with_line("flush: true"), "x")[0].flush);
   const FeatureModel flat =
       parse_feature_models(with_line("upright: false") + "    distance: [0.5, 3]\n", "x")[0];
   EXPECT_FALSE(flat.upright);
@@ -119,6 +122,7 @@ TEST(FeatureModels, BadValuesAreRejected) {
   EXPECT_THAT(error_of(with_line("size_tolerance: [1.0, 0.1]")), HasSubstr("below the size"));
   EXPECT_THAT(error_of(with_line("distance: [8, 2]")), HasSubstr("0 <= min < max"));
   EXPECT_THAT(error_of(with_line("upright: maybe")), HasSubstr("true or false"));
+  EXPECT_THAT(error_of(with_line("flush: [1]")), HasSubstr("key 'flush' must be true or false"));
   EXPECT_THAT(error_of(with_line("ratio_threshold: -1")), HasSubstr("must be > 0"));
   EXPECT_THAT(error_of(with_line("chroma_tolerance: x")), HasSubstr("must be a number"));
   std::string yaml = kOneModel;
