@@ -8,5 +8,6 @@ const char* status_omgidl_schema();
 const char* task_omgidl_schema();
 const char* landmark_omgidl_schema();
 const char* map_omgidl_schema();
+const char* stereo_omgidl_schema();
 
 }  // namespace comap::dds

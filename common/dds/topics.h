@@ -5,6 +5,7 @@
 #include "map.h"
 #include "scan.h"
 #include "status.h"
+#include "stereo.h"
 #include "task.h"
 
 namespace comap::dds {
@@ -26,6 +27,7 @@ COMAP_TOPIC(comap_msg_Task, "comap/task");
 COMAP_TOPIC(comap_msg_Landmark, "comap/landmarks");
 COMAP_TOPIC(comap_msg_MapRequest, "comap/map_request");
 COMAP_TOPIC(comap_msg_MapReply, "comap/map_reply");
+COMAP_TOPIC(comap_msg_StereoFrame, "comap/stereo");
 
 #undef COMAP_TOPIC
 

@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "cloud/cloud_io.h"
+#include "dds/bounded_string.h"
+#include "dds/cdr_log.h"
 #include "dds/scan_convert.h"
 #include "dds/scan_log.h"
 #include "map_eval.h"
@@ -16,6 +18,7 @@
 #include "scan_processor.h"
 #include "scenario.h"
 #include "simulated_camera.h"
+#include "stereo_renderer.h"
 
 namespace {
 
@@ -174,6 +177,74 @@ int eval_landmarks(const std::string& landmarks_path, const sim::World& world, d
   return 0;
 }
 
+nlohmann::json truth_json(const sim::LandmarkTruth& t) {
+  nlohmann::json corners = nlohmann::json::array();
+  for (const auto& c : t.corners_world) corners.push_back({c.x(), c.y(), c.z()});
+  return {{"class", t.landmark_class},
+          {"element", t.element},
+          {"centre", {t.centre_world.x(), t.centre_world.y(), t.centre_world.z()}},
+          {"normal", {t.normal_world.x(), t.normal_world.y(), t.normal_world.z()}},
+          {"corners", corners},
+          {"size", {t.size.x(), t.size.y()}},
+          {"visible_left", t.visible_left},
+          {"visible_right", t.visible_right},
+          {"distance", t.distance}};
+}
+
+void fill_image(comap_msg_Image& out, const cv::Mat& bgr, std::vector<std::uint8_t>& storage) {
+  storage.assign(bgr.datastart, bgr.dataend);
+  out.width = static_cast<std::uint16_t>(bgr.cols);
+  out.height = static_cast<std::uint16_t>(bgr.rows);
+  dds::copy_bounded(out.encoding, "bgr8");
+  out.data._buffer = storage.data();
+  out.data._length = out.data._maximum = static_cast<std::uint32_t>(storage.size());
+  out.data._release = false;
+}
+
+// The master's stereo stream: frames from landmark survey poses, alternating day and night.
+int record_stereo(const std::string& scenario_path, const std::string& out_path, int frames,
+                  std::uint64_t seed) {
+  const sim::Scenario scenario = sim::load_scenario(scenario_path);
+  const sim::World world = sim::load_scenario_world(scenario);
+  const sim::StereoRig rig;
+  const auto poses = sim::landmark_survey_poses(world, frames, seed);
+  const std::string tmp = out_path + ".partial";
+  {
+    dds::CdrLogWriter<comap_msg_StereoFrame> log(tmp);
+    std::vector<std::uint8_t> left, right;
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      sim::RenderOptions options;
+      options.lighting = i % 2 ? sim::Lighting::night : sim::Lighting::day;
+      const sim::StereoFrame frame = sim::render_stereo(world, rig, poses[i], options, seed + i);
+      comap_msg_StereoFrame msg{};
+      dds::copy_bounded(msg.robot_id, "master");
+      msg.seq = static_cast<std::uint32_t>(i);
+      msg.stamp = kScenarioEpochNs + static_cast<std::int64_t>(i) * 100'000'000;  // 10 Hz
+      msg.T_world_left = dds::to_wire(frame.T_world_left);
+      msg.fx = rig.camera.fx;
+      msg.fy = rig.camera.fy;
+      msg.cx = rig.camera.cx;
+      msg.cy = rig.camera.cy;
+      msg.baseline = rig.baseline;
+      fill_image(msg.left, frame.left, left);
+      fill_image(msg.right, frame.right, right);
+      nlohmann::json truth = nlohmann::json::array();
+      for (const auto& t : frame.truth) truth.push_back(truth_json(t));
+      const std::string text = truth.dump();
+      msg.truth_json = const_cast<char*>(text.c_str());
+      log.write(msg, msg.stamp);
+    }
+    log.close();
+  }
+  fs::rename(tmp, out_path);
+  std::cout << nlohmann::json{{"log", out_path},
+                              {"frames", poses.size()},
+                              {"bytes", fs::file_size(out_path)}}
+                   .dump(2)
+            << "\n";
+  return 0;
+}
+
 int info(const std::string& log_path) {
   dds::ScanLogReader reader(log_path);
   nlohmann::json scans = nlohmann::json::array();
@@ -225,6 +296,17 @@ int main(int argc, char** argv) {
   evl->add_option("--scenario", scenario, "scenario YAML (its world)")->check(CLI::ExistingFile);
   evl->add_option("--gate", gate, "metres: a truth matches a landmark this close")
       ->check(CLI::PositiveNumber);
+  auto* rst = app.add_subcommand("record-stereo", "record the master's simulated stereo stream");
+  std::string stereo_out = "stereo.mcap";
+  int frames = 20;
+  std::uint64_t seed = 1;
+  rst->add_option("--scenario", scenario, "scenario YAML (its world)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rst->add_option("--out", stereo_out, "output MCAP file");
+  rst->add_option("--frames", frames, "stereo pairs (half day, half night)")
+      ->check(CLI::PositiveNumber);
+  rst->add_option("--seed", seed, "survey poses and sensor noise");
   auto* inf = app.add_subcommand("info", "list the scans in a log");
   inf->add_option("--log", log_path, "MCAP scan log")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
@@ -247,6 +329,7 @@ int main(int argc, char** argv) {
                                    : sim::load_world(world_path);
       return eval_landmarks(landmarks_path, world, gate);
     }
+    if (rst->parsed()) return record_stereo(scenario, stereo_out, frames, seed);
     if (inf->parsed()) return info(log_path);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "comap-sim: %s\n", e.what());
