@@ -88,7 +88,9 @@ Segmentation grow_regions(const Preprocessed& pre, const RegionGrowingOptions& o
   Segmentation seg;
   seg.scale = pre.scale;
 
-  // Cone features: chroma vector (C cos H, C sin H) and weighted V, C = S * V / 255.
+  // Cone features: chroma vector (C cos H, C sin H) and weighted V, C = S * V / 255, all
+  // times the frame's exposure gain.
+  const float gain = static_cast<float>(pre.gain);
   std::vector<float> fa(n), fb(n), fv(n);
   std::vector<std::uint8_t> edge(n);
   float cos_table[256], sin_table[256];  // OpenCV hue 0..179 in steps of 2 degrees
@@ -101,27 +103,61 @@ Segmentation grow_regions(const Preprocessed& pre, const RegionGrowingOptions& o
     const std::uint8_t* erow = pre.edges_small.ptr<std::uint8_t>(y);
     for (int x = 0; x < w; ++x) {
       const int i = y * w + x;
-      const float c = row[x][1] * row[x][2] / 255.0f;
+      const float c = gain * row[x][1] * row[x][2] / 255.0f;
       fa[i] = c * cos_table[row[x][0]];
       fb[i] = c * sin_table[row[x][0]];
-      fv[i] = options.value_weight * row[x][2];
+      fv[i] = gain * options.value_weight * row[x][2];
       edge[i] = erow[x] != 0;
     }
   }
-  const float tol2 = options.level1_tolerance * options.level1_tolerance;
+  // Tolerances never below the (amplified) noise: dark frames are noisier after the gain.
+  const float noise = gain * static_cast<float>(pre.noise_sigma);
+  const float tol1 = std::max(options.level1_tolerance, options.noise_factor * noise);
+  const float tolm = std::max(options.mean_tolerance, options.mean_noise_factor * noise);
+  seg.tolerance_used = tol1;
+  const float tol2 = tol1 * tol1;
   auto close = [&](int i, int j) {
     const float da = fa[i] - fa[j], db = fb[i] - fb[j], dv = fv[i] - fv[j];
     return da * da + db * db + dv * dv < tol2;
   };
 
-  // Level 1: union of similar non-edge 4-neighbours.
+  // Level 1: seeded growth in scan order. A pixel joins when it is no edge, close to the
+  // neighbour it is reached from and close to the region's running mean (so that a chain of
+  // small steps, e.g. blurred boundary pixels, cannot carry a region into the next one).
   UnionFind uf(n);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int i = y * w + x;
-      if (edge[i]) continue;
-      if (x + 1 < w && !edge[i + 1] && close(i, i + 1)) uf.unite(i, i + 1);
-      if (y + 1 < h && !edge[i + w] && close(i, i + w)) uf.unite(i, i + w);
+  {
+    const float mtol2 = tolm * tolm;
+    std::vector<std::uint8_t> seen(n, 0);
+    std::vector<int> stack;
+    stack.reserve(4096);
+    for (int seed = 0; seed < n; ++seed) {
+      if (edge[seed] || seen[seed]) continue;
+      seen[seed] = 1;
+      double sa = fa[seed], sb = fb[seed], sv = fv[seed];
+      int count = 1;
+      stack.clear();
+      stack.push_back(seed);
+      while (!stack.empty()) {
+        const int p = stack.back();
+        stack.pop_back();
+        const int x = p % w;
+        const int nbr[4] = {x > 0 ? p - 1 : -1, x + 1 < w ? p + 1 : -1, p >= w ? p - w : -1,
+                            p + w < n ? p + w : -1};
+        const float ma = static_cast<float>(sa / count), mb = static_cast<float>(sb / count),
+                    mv = static_cast<float>(sv / count);
+        for (int q : nbr) {
+          if (q < 0 || edge[q] || seen[q] || !close(p, q)) continue;
+          const float da = fa[q] - ma, db = fb[q] - mb, dv = fv[q] - mv;
+          if (da * da + db * db + dv * dv >= mtol2) continue;
+          seen[q] = 1;
+          uf.parent[q] = seed;
+          sa += fa[q];
+          sb += fb[q];
+          sv += fv[q];
+          ++count;
+          stack.push_back(q);
+        }
+      }
     }
   }
   std::vector<Stats> stats(n);
@@ -295,7 +331,7 @@ Segmentation grow_regions(const Preprocessed& pre, const RegionGrowingOptions& o
     r.centroid = cv::Point2f(static_cast<float>((sx[l] / area[l] + 0.5) * s),
                              static_cast<float>((sy[l] / area[l] + 0.5) * s));
     r.mean_hsv = cv::Vec3f(static_cast<float>(st.hue_deg()), static_cast<float>(st.mean_s()),
-                           static_cast<float>(st.mean_v()));
+                           static_cast<float>(std::min(255.0, st.mean_v() * pre.gain)));
     r.mean_bgr = cv::Vec3f(static_cast<float>(st.b / st.n), static_cast<float>(st.g / st.n),
                            static_cast<float>(st.r / st.n));
     r.fill =

@@ -1,9 +1,10 @@
 #pragma once
 // Multi-level region growing in HSV, bounded by edges.
 //
-// Level 1 grows regions pixel by pixel: 4-neighbours join when neither is an edge pixel and
-// their colours (HSV as a cone: chroma vector and value) differ by less than a tight
-// tolerance, so slow shading is followed but edges and colour steps stop the growth.
+// Level 1 grows regions from seeds pixel by pixel: a 4-neighbour joins when it is no edge
+// pixel, its colour (HSV as a cone: chroma vector and value) is close to the pixel it is
+// reached from and not far from the region's running mean; edges, colour steps and slow
+// drifts stop the growth, so level 1 over-segments rather than leaks.
 // Level 2 compares the gradient image with the segmentation: two adjacent regions whose
 // shared boundary carries only a weak gradient (a reflection, a light fall-off, a highlight
 // stripe) and whose mean colours agree in hue and saturation are merged; a real object
@@ -22,6 +23,9 @@ namespace comap::master::landmarks {
 struct RegionGrowingOptions {
   float level1_tolerance = 12.0f;  // neighbour colour distance (cone units, 0..255 scale)
   float value_weight = 0.5f;       // weight of V against the chroma vector in that distance
+  float mean_tolerance = 20.0f;    // distance of a joining pixel to its region's mean
+  float noise_factor = 3.0f;       // level-1 tolerance >= this times the noise
+  float mean_noise_factor = 5.0f;  // mean tolerance >= this times the noise
   // Level 2: a shared boundary is false when its mean gradient is below weak_gradient and
   // below weak_fraction of the frame's median edge gradient (night scenes are darker).
   float weak_gradient = 110.0f;
@@ -53,6 +57,7 @@ struct Segmentation {
   int level1_regions = 0;
   int false_boundaries_removed = 0;  // level-2 merges
   float weak_gradient_used = 0.0f;
+  float tolerance_used = 0.0f;  // level-1 neighbour tolerance after the noise floor
 };
 
 Segmentation grow_regions(const Preprocessed& pre, const RegionGrowingOptions& options = {});

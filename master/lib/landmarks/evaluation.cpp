@@ -1,0 +1,325 @@
+#include "landmarks/evaluation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+#include <string>
+
+#include "random.h"
+
+namespace comap::master::landmarks {
+
+namespace {
+
+const char* kClasses[] = {"door", "fire_extinguisher"};
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const double pos = q * (v.size() - 1);
+  const auto i = static_cast<std::size_t>(pos);
+  const double t = pos - i;
+  return i + 1 < v.size() ? v[i] * (1 - t) + v[i + 1] * t : v[i];
+}
+
+nlohmann::json stats(const std::vector<double>& v) {
+  nlohmann::json j;
+  j["count"] = v.size();
+  if (v.empty()) {
+    j["median"] = nullptr;
+    j["p95"] = nullptr;
+    return j;
+  }
+  j["median"] = quantile(v, 0.5);
+  j["p95"] = quantile(v, 0.95);
+  return j;
+}
+
+double iou(const cv::Rect& a, const cv::Rect& b) {
+  const double inter = (a & b).area();
+  return inter <= 0 ? 0.0 : inter / (a.area() + b.area() - inter);
+}
+
+bool countable(const sim::LandmarkTruth& t, double min_visibility) {
+  return t.visible_left >= min_visibility && t.visible_right >= min_visibility;
+}
+
+std::vector<sim::StereoFrame> render_frames(const sim::World& world, int n, std::uint64_t seed,
+                                            const sim::StereoRig& rig,
+                                            std::vector<double>* render_ms = nullptr) {
+  std::vector<sim::StereoFrame> frames;
+  const auto poses = sim::landmark_survey_poses(world, n, seed);
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    sim::RenderOptions ro;
+    ro.lighting = i % 2 == 0 ? sim::Lighting::day : sim::Lighting::night;
+    const auto t = std::chrono::steady_clock::now();
+    frames.push_back(sim::render_stereo(world, rig, poses[i], ro, sim::derive_seed(seed, i)));
+    if (render_ms)
+      render_ms->push_back(
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+  }
+  return frames;
+}
+
+}  // namespace
+
+StereoInput to_input(const sim::StereoFrame& f, const sim::StereoRig& rig) {
+  StereoInput in;
+  in.left = f.left;
+  in.right = f.right;
+  in.camera.fx = rig.camera.fx;
+  in.camera.fy = rig.camera.fy;
+  in.camera.cx = rig.camera.cx;
+  in.camera.cy = rig.camera.cy;
+  in.camera.width = rig.camera.width;
+  in.camera.height = rig.camera.height;
+  in.camera.baseline = rig.baseline;
+  in.T_world_left = f.T_world_left;
+  return in;
+}
+
+std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
+                                                 const ExtractorOptions& options,
+                                                 double min_visibility) {
+  std::vector<LabelledExample> out;
+  const Preprocessed pre = preprocess(frame.left, options.preprocess);
+  const Segmentation seg = grow_regions(pre, options.regions);
+  for (const auto& t : frame.truth) {
+    if (!countable(t, min_visibility) || t.box_left.area() <= 0) continue;
+    LabelledExample label;
+    label.landmark_class = t.landmark_class;
+    label.shape = t.landmark_class == "door" ? Shape::rectangle : Shape::cylinder;
+    label.size = t.size;
+    label.bottom_height = t.centre_world.z() - t.size.y() / 2;
+    if (auto e = observe_example(seg, t.box_left, label)) out.push_back(*e);
+  }
+  return out;
+}
+
+FeatureKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& o,
+                                int* examples_used) {
+  const sim::StereoRig rig;
+  std::vector<LabelledExample> examples;
+  for (const auto& f : render_frames(world, o.frames, sim::derive_seed(o.seed, 0x1ea2), rig)) {
+    auto e = examples_from_frame(f, o.extractor);
+    examples.insert(examples.end(), e.begin(), e.end());
+  }
+  if (examples_used) *examples_used = static_cast<int>(examples.size());
+  return learn_from_examples(examples, o.learning);
+}
+
+nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& o,
+                                  const FeatureKnowledge* given) {
+  nlohmann::json report;
+  FeatureKnowledge knowledge;
+  int learned_examples = 0;
+  if (given) {
+    knowledge = *given;
+  } else {
+    knowledge = learn_from_sim(world, o.learning, &learned_examples);
+  }
+  knowledge.min_visibility = o.min_visibility;
+  const LandmarkExtractor extractor(knowledge, o.extractor);
+  const sim::StereoRig rig;
+  std::vector<double> render_ms;
+  const auto frames =
+      render_frames(world, o.frames, sim::derive_seed(o.seed, 0xe7a1), rig, &render_ms);
+
+  struct ClassCounts {
+    int tp = 0, fp = 0, fn = 0, truths = 0, partial_accepted = 0;
+    std::vector<double> centre_err, centre_err_2_8, width_err, height_err, normal_err_deg;
+  };
+  std::map<std::string, ClassCounts> counts;
+  const CornerMethod methods[] = {CornerMethod::sojka, CornerMethod::shi_tomasi,
+                                  CornerMethod::harris};
+  std::map<std::string, std::vector<double>> corner_err;
+  std::map<std::string, int> corner_found, corner_total;
+  std::map<std::string, std::vector<double>> stage_ms;
+  std::map<std::string, int> rejections;
+  nlohmann::json false_positives = nlohmann::json::array();
+  nlohmann::json misses = nlohmann::json::array();
+  nlohmann::json hits = nlohmann::json::array();
+  int day_frames = 0, night_frames = 0;
+
+  for (std::size_t fi = 0; fi < frames.size(); ++fi) {
+    const sim::StereoFrame& f = frames[fi];
+    (f.lighting == sim::Lighting::day ? day_frames : night_frames)++;
+    const ExtractionResult res = extractor.extract(to_input(f, rig));
+    stage_ms["preprocess"].push_back(res.timings.preprocess);
+    stage_ms["dense_stereo"].push_back(res.timings.dense_stereo);
+    stage_ms["regions"].push_back(res.timings.regions);
+    stage_ms["classify"].push_back(res.timings.classify);
+    stage_ms["corners"].push_back(res.timings.corners);
+    stage_ms["extraction"].push_back(res.timings.extraction());
+    stage_ms["pipeline"].push_back(res.timings.total);
+    for (const auto& r : res.rejected) rejections[r.reason]++;
+
+    std::vector<bool> truth_used(f.truth.size(), false);
+    for (const auto& t : f.truth)
+      if (countable(t, o.min_visibility)) counts[t.landmark_class].truths++;
+    cv::Mat grey;
+    cv::cvtColor(f.left, grey, cv::COLOR_BGR2GRAY);
+    for (const DetectedLandmark& d : res.landmarks) {
+      int best = -1;
+      double best_iou = o.match_iou;
+      for (std::size_t ti = 0; ti < f.truth.size(); ++ti) {
+        if (truth_used[ti] || f.truth[ti].landmark_class != d.landmark_class) continue;
+        const double v = iou(d.box_left, f.truth[ti].box_left);
+        if (v >= best_iou) {
+          best_iou = v;
+          best = static_cast<int>(ti);
+        }
+      }
+      ClassCounts& cc = counts[d.landmark_class];
+      if (best < 0) {
+        ++cc.fp;
+        false_positives.push_back(
+            {{"frame", fi},
+             {"class", d.landmark_class},
+             {"box", {d.box_left.x, d.box_left.y, d.box_left.width, d.box_left.height}},
+             {"size", {d.size.x(), d.size.y()}},
+             {"distance", d.distance}});
+        continue;
+      }
+      truth_used[best] = true;
+      const sim::LandmarkTruth& t = f.truth[best];
+      if (!countable(t, o.min_visibility)) {
+        ++cc.partial_accepted;  // a real landmark, but seen less than required
+        continue;
+      }
+      ++cc.tp;
+      const double e = (d.centre_world - t.centre_world).norm();
+      cc.centre_err.push_back(e);
+      if (t.distance >= 2.0 && t.distance <= 8.0) cc.centre_err_2_8.push_back(e);
+      hits.push_back({{"frame", fi},
+                      {"class", d.landmark_class},
+                      {"element", t.element},
+                      {"distance", t.distance},
+                      {"centre_error", e},
+                      {"range_error", (d.centre_world - f.T_world_left.translation()).norm() -
+                                          (t.centre_world - f.T_world_left.translation()).norm()},
+                      {"size", {d.size.x(), d.size.y()}},
+                      {"surroundings", d.surroundings_used}});
+      cc.width_err.push_back(std::abs(d.size.x() - t.size.x()));
+      cc.height_err.push_back(std::abs(d.size.y() - t.size.y()));
+      cc.normal_err_deg.push_back(
+          std::acos(std::clamp(d.normal_world.dot(t.normal_world), -1.0, 1.0)) * 180.0 / M_PI);
+      if (d.landmark_class != "door") continue;
+      // Corners of the same region by each detector against the truth's leaf corners.
+      for (CornerMethod m : methods) {
+        std::array<bool, 4> found{};
+        const auto px = landmark_corners(grey, d, m, o.extractor, &found);
+        for (int i = 0; i < 4; ++i) {
+          const Eigen::Vector2d& tc = t.corners_left_px[i];
+          if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
+            continue;
+          corner_total[to_string(m)]++;
+          if (!found[i]) continue;
+          corner_found[to_string(m)]++;
+          corner_err[to_string(m)].push_back(std::hypot(px[i].x - tc.x(), px[i].y - tc.y()));
+        }
+      }
+      {
+        const auto quad = mask_quad(d.mask, d.mask_roi.tl());
+        for (int i = 0; i < 4; ++i) {
+          const Eigen::Vector2d& tc = t.corners_left_px[i];
+          if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
+            continue;
+          corner_total["region_outline"]++;
+          corner_found["region_outline"]++;
+          corner_err["region_outline"].push_back(
+              std::hypot(quad[i].x - tc.x(), quad[i].y - tc.y()));
+        }
+      }
+    }
+    for (std::size_t ti = 0; ti < f.truth.size(); ++ti) {
+      const auto& t = f.truth[ti];
+      if (truth_used[ti] || !countable(t, o.min_visibility)) continue;
+      counts[t.landmark_class].fn++;
+      // Where it was lost: no region of its outline, no candidate, or the rejection.
+      std::string lost = "segmentation";
+      double best_region = 0.0;
+      for (const cv::Rect& b : res.region_boxes)
+        best_region = std::max(best_region, iou(b, t.box_left));
+      if (best_region >= 0.5) lost = "prefilter (colour, fill, size)";
+      double best_rej = 0.5;
+      for (const auto& r : res.rejected)
+        if (iou(r.box, t.box_left) >= best_rej) {
+          best_rej = iou(r.box, t.box_left);
+          lost = r.reason;
+        }
+      misses.push_back(
+          {{"frame", fi},
+           {"lost_at", lost},
+           {"region_iou", best_region},
+           {"class", t.landmark_class},
+           {"element", t.element},
+           {"distance", t.distance},
+           {"visible", {t.visible_left, t.visible_right}},
+           {"box", {t.box_left.x, t.box_left.y, t.box_left.width, t.box_left.height}}});
+    }
+  }
+
+  report["frames"] = frames.size();
+  report["day_frames"] = day_frames;
+  report["night_frames"] = night_frames;
+  report["seed"] = o.seed;
+  report["image_size"] = {rig.camera.width, rig.camera.height};
+  report["opencv_threads"] = cv::getNumThreads();
+  report["min_visibility"] = o.min_visibility;
+  report["knowledge"] = given ? nlohmann::json("given")
+                              : nlohmann::json({{"learned_frames", o.learning.frames},
+                                                {"learned_examples", learned_examples}});
+  nlohmann::json classes;
+  for (const char* name : kClasses) {
+    const ClassCounts& c = counts[name];
+    nlohmann::json j;
+    j["truths"] = c.truths;
+    j["true_positives"] = c.tp;
+    j["false_positives"] = c.fp;
+    j["missed"] = c.fn;
+    j["accepted_below_visibility"] = c.partial_accepted;
+    j["precision"] = c.tp + c.fp > 0 ? nlohmann::json(static_cast<double>(c.tp) / (c.tp + c.fp))
+                                     : nlohmann::json(nullptr);
+    j["recall"] = c.truths > 0 ? nlohmann::json(static_cast<double>(c.tp) / c.truths)
+                               : nlohmann::json(nullptr);
+    j["centre_error_m"] = stats(c.centre_err);
+    j["centre_error_2_8m_m"] = stats(c.centre_err_2_8);
+    j["width_error_m"] = stats(c.width_err);
+    j["height_error_m"] = stats(c.height_err);
+    j["normal_error_deg"] = stats(c.normal_err_deg);
+    classes[name] = j;
+  }
+  report["classes"] = classes;
+  nlohmann::json corners;
+  for (const auto& [name, errs] : corner_err) {
+    nlohmann::json j = stats(errs);
+    j["found"] = corner_found[name];
+    j["truth_corners"] = corner_total[name];
+    corners[name] = j;
+  }
+  for (CornerMethod m : methods)
+    if (!corners.contains(to_string(m))) corners[to_string(m)] = stats({});
+  report["corner_error_px"] = corners;
+  nlohmann::json timing;
+  for (const auto& [stage, v] : stage_ms) {
+    double sum = 0;
+    for (double x : v) sum += x;
+    const double mean = v.empty() ? 0.0 : sum / v.size();
+    timing[stage] = {{"mean_ms", mean},
+                     {"p95_ms", quantile(v, 0.95)},
+                     {"fps", mean > 0 ? nlohmann::json(1000.0 / mean) : nlohmann::json(nullptr)}};
+  }
+  report["stages"] = timing;
+  report["render_ms_mean"] = render_ms.empty() ? 0.0 : quantile(render_ms, 0.5);
+  report["rejections"] = rejections;
+  report["false_positive_detail"] = false_positives;
+  report["missed_detail"] = misses;
+  report["true_positive_detail"] = hits;
+  return report;
+}
+
+}  // namespace comap::master::landmarks

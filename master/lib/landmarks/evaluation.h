@@ -1,0 +1,51 @@
+#pragma once
+// Evaluation of the landmark extractor on the simulated stereo camera: renders frames of a
+// world (half by day, half by night) from the survey poses, runs the extractor, matches
+// detections to the ground truth and reports precision/recall per class, 3D centre and
+// size errors, corner errors per corner detector and the speed of every stage, as JSON.
+// Also the learning phase on sim frames (disjoint from the evaluation's by seed).
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "landmarks/classifier.h"
+#include "landmarks/landmark_extractor.h"
+#include "stereo_renderer.h"
+#include "world.h"
+
+namespace comap::master::landmarks {
+
+// The extractor's input for one simulated frame.
+StereoInput to_input(const sim::StereoFrame& frame, const sim::StereoRig& rig);
+
+// Labelled examples from one frame: every landmark seen whole in both images (visibility
+// >= min_visibility) whose region the segmentation finds.
+std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
+                                                 const ExtractorOptions& options,
+                                                 double min_visibility = 0.9);
+
+struct SimLearningOptions {
+  int frames = 48;
+  std::uint64_t seed = 0x1ea2;  // poses and noise; keep it apart from evaluation seeds
+  LearningOptions learning;
+  ExtractorOptions extractor;
+};
+
+// The learning phase on sim frames (half day, half night): the `comap-master learn` core.
+FeatureKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& options,
+                                int* examples_used = nullptr);
+
+struct EvaluationOptions {
+  int frames = 40;
+  std::uint64_t seed = 1;
+  double min_visibility = 0.75;  // truths seen less than this are not required
+  double match_iou = 0.4;        // detection box vs truth box
+  ExtractorOptions extractor;
+  SimLearningOptions learning;  // used when no knowledge is given
+};
+
+// Knowledge: learned on sim frames with learning.seed unless given.
+nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& options,
+                                  const FeatureKnowledge* knowledge = nullptr);
+
+}  // namespace comap::master::landmarks
