@@ -10,5 +10,6 @@ foreach(tool comap-master comap-query)
     add_executable(${tool} ${CMAKE_CURRENT_SOURCE_DIR}/app/${stem}_main.cpp)
     target_link_libraries(${tool} PRIVATE comap_master comap_dds comap_common_pcl CLI11::CLI11
       nlohmann_json::nlohmann_json spdlog::spdlog)
+    target_compile_definitions(${tool} PRIVATE COMAP_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
   endif()
 endforeach()

@@ -4,16 +4,22 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstring>
 #include <deque>
+#include <filesystem>
+#include <fstream>
 #include <functional>
+#include <iostream>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <thread>
 
 #include "dds/bounded_string.h"
 #include "dds/cdr.h"
+#include "dds/cdr_log.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
 #include "dds/large_samples.h"
@@ -21,10 +27,13 @@
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
 #include "fleet_config.h"
-#include "landmarks/knowledge_base.h"
+#include "landmark_mapper.h"
+#include "landmarks/evaluation.h"
 #include "map_report.h"
 #include "mesh_fusion.h"
 #include "scan_ingest.h"
+#include "scenario.h"
+#include "stereo_renderer.h"
 
 namespace {
 
@@ -57,6 +66,62 @@ class LatencyWindow {
   std::deque<double> samples_;
 };
 
+// The master's stereo frames, one at a time; nullopt when the stream ends.
+using StereoSource = std::function<std::optional<master::landmarks::StereoInput>()>;
+
+StereoSource simulated_stereo(const std::string& scenario_path, int frames, std::uint64_t seed,
+                              double rate_hz) {
+  auto world =
+      std::make_shared<sim::World>(sim::load_scenario_world(sim::load_scenario(scenario_path)));
+  auto rig = std::make_shared<sim::StereoRig>();
+  auto poses = std::make_shared<std::vector<Eigen::Isometry3d>>(
+      sim::landmark_survey_poses(*world, frames, seed));
+  auto next = std::make_shared<std::size_t>(0);
+  auto due =
+      std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+  return [=]() -> std::optional<master::landmarks::StereoInput> {
+    if (*next >= poses->size()) return std::nullopt;
+    if (rate_hz > 0) {
+      std::this_thread::sleep_until(*due);
+      *due += std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(1.0 / rate_hz));
+    }
+    const std::size_t i = (*next)++;
+    sim::RenderOptions options;
+    options.lighting = i % 2 ? sim::Lighting::night : sim::Lighting::day;
+    auto input = master::landmarks::to_input(
+        sim::render_stereo(*world, *rig, (*poses)[i], options, seed + i), *rig);
+    input.stamp_ns = wall_ns();
+    return input;
+  };
+}
+
+StereoSource logged_stereo(const std::string& path) {
+  auto reader = std::make_shared<dds::CdrLogReader<comap_msg_StereoFrame>>(path);
+  return [reader]() -> std::optional<master::landmarks::StereoInput> {
+    auto msg = reader->next();
+    if (!msg) return std::nullopt;
+    auto image = [](const comap_msg_Image& im) {
+      if (std::string(im.encoding) != "bgr8" || im.data._length != 3u * im.width * im.height)
+        throw std::runtime_error("stereo log: image is not bgr8 of its stated size");
+      return cv::Mat(im.height, im.width, CV_8UC3, im.data._buffer).clone();
+    };
+    master::landmarks::StereoInput input;
+    input.left = image(msg->left);
+    input.right = image(msg->right);
+    input.camera.fx = msg->fx;
+    input.camera.fy = msg->fy;
+    input.camera.cx = msg->cx;
+    input.camera.cy = msg->cy;
+    input.camera.baseline = msg->baseline;
+    input.camera.width = msg->left.width;
+    input.camera.height = msg->left.height;
+    input.T_world_left = dds::from_wire(msg->T_world_left);
+    input.stamp_ns = msg->stamp;
+    return input;
+  };
+}
+
 class Master {
  public:
   using Decode = std::function<scan::ScanRecord(const std::vector<std::uint8_t>&)>;
@@ -68,6 +133,7 @@ class Master {
         requests_(participant_, dds::reliable_qos()),
         replies_(participant_, dds::reliable_qos()),
         status_(participant_, dds::status_qos()),
+        landmark_writer_(participant_, dds::latched_qos()),
         waitset_(participant_),
         store_(store),
         ingest_(ingest),
@@ -76,6 +142,31 @@ class Master {
     waitset_.attach_data(scans_.get());
     waitset_.attach_data(requests_.get());
     waitset_.attach_data(status_.get());
+  }
+
+  ~Master() {
+    stop_stereo_ = true;
+    if (stereo_thread_.joinable()) stereo_thread_.join();
+  }
+
+  // Runs the landmark extractor on the master's stereo stream on a thread of its own; each
+  // changed landmark is published on comap/landmarks.
+  void start_stereo(std::unique_ptr<master::LandmarkMapper> mapper, StereoSource source) {
+    landmarks_ = std::move(mapper);
+    stereo_thread_ = std::thread([this, source = std::move(source)]() mutable {
+      try {
+        std::uint64_t frames = 0;
+        while (!stop_stereo_) {
+          auto frame = source();
+          if (!frame) break;
+          for (const auto& patch : landmarks_->process(*frame)) publish(patch);
+          ++frames;
+        }
+        spdlog::info("stereo: {} frames, {}", frames, landmarks_->stats().dump());
+      } catch (const std::exception& e) {
+        spdlog::error("stereo landmark extraction stopped: {}", e.what());
+      }
+    });
   }
 
   void run(dds::ShutdownSignal& shutdown) {
@@ -184,6 +275,7 @@ class Master {
         stats["latency_publish_to_fused"] = latency_.summary();
         stats["store"] = store_.path();
         stats["slaves"] = slaves_;
+        stats["landmarks"] = landmarks_ ? landmarks_->stats() : nlohmann::json(nullptr);
         reply(request.request_id, stats.dump(), {});
         return;
       }
@@ -213,11 +305,9 @@ class Master {
               Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
         }
         std::vector<master::landmarks::LandmarkPatch> found;
-        {
-          std::lock_guard<std::mutex> lock(landmarks_mutex_);
-          found = knowledge_.query(filter.value("class", std::string()), near,
-                                   filter.value("radius", 0.0));
-        }
+        if (landmarks_)
+          found = landmarks_->query(filter.value("class", std::string()), near,
+                                    filter.value("radius", 0.0));
         reply(request.request_id, master::landmarks::to_json(found).dump(), {});
         return;
       }
@@ -312,6 +402,26 @@ class Master {
     }
   }
 
+  void publish(const master::landmarks::LandmarkPatch& p) {
+    comap_msg_Landmark msg{};
+    msg.landmark_id = p.id;
+    dds::copy_bounded(msg.landmark_class, p.landmark_class);
+    msg.stamp = p.last_seen_ns;
+    for (int i = 0; i < 3; ++i) {
+      msg.centre[i] = p.position[i];
+      msg.normal[i] = p.normal[i];
+      msg.colour_rgb[i] = p.colour_rgb[i];
+    }
+    for (int c = 0; c < 4; ++c)
+      for (int i = 0; i < 3; ++i) msg.corners[3 * c + i] = p.corners[c][i];
+    msg.size[0] = p.size.x();
+    msg.size[1] = p.size.y();
+    msg.visibility = static_cast<float>(p.visibility);
+    msg.observations = p.observations;
+    landmark_writer_.write(msg);
+  }
+
+  std::atomic<bool> stop_stereo_{false};
   static constexpr std::size_t kBatch = 32;
   dds::Participant participant_;
   dds::Reader<comap_msg_Scan> scans_;
@@ -325,9 +435,10 @@ class Master {
   map::VoxelMap& map_;
   Decode decode_;
   LatencyWindow latency_;
-  // The landmark map from the master's own stereo camera (filled by the extraction thread).
-  std::mutex landmarks_mutex_;
-  master::landmarks::KnowledgeBase knowledge_;
+  // The landmark map from the master's own stereo camera (filled by the stereo thread).
+  std::unique_ptr<master::LandmarkMapper> landmarks_;
+  dds::Writer<comap_msg_Landmark> landmark_writer_;
+  std::thread stereo_thread_;
   nlohmann::json slaves_ = nlohmann::json::object();
   std::uint64_t rejected_total_ = 0;
 };
@@ -350,7 +461,78 @@ int main(int argc, char** argv) {
   bool check_config = false;
   app.add_flag("--check-config", check_config,
                "load the fleet config and DDS profile, join the domain, print them and exit");
+  std::string stereo_sim, stereo_log,
+      knowledge_path = COMAP_SOURCE_ROOT "/master/models/knowledge.yaml";
+  int stereo_frames = 40;
+  std::uint64_t stereo_seed = 7;
+  double stereo_rate = 0;
+  app.add_option("--stereo-sim", stereo_sim,
+                 "landmarks from the simulated stereo camera in this scenario's world")
+      ->check(CLI::ExistingFile);
+  app.add_option("--stereo-log", stereo_log, "landmarks from a logged stereo stream (MCAP)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--stereo-frames", stereo_frames, "frames of the simulated stereo stream")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--stereo-seed", stereo_seed, "survey poses and noise of the simulated stream");
+  app.add_option("--stereo-rate", stereo_rate, "frames per second (default: as fast as it runs)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--knowledge", knowledge_path, "the learned landmark models (comap-master learn)");
+
+  // comap-master learn: the learning phase on labelled sim frames.
+  auto* learn = app.add_subcommand("learn", "learn the landmark models from labelled sim frames");
+  std::string learn_scenario = COMAP_SOURCE_ROOT "/sim/scenarios/office.yaml",
+              learn_out = "knowledge.yaml";
+  int learn_frames = 48;
+  learn->add_option("--scenario", learn_scenario, "scenario whose world is rendered")
+      ->check(CLI::ExistingFile);
+  learn->add_option("--frames", learn_frames, "labelled frames")->check(CLI::PositiveNumber);
+  learn->add_option("--out", learn_out, "knowledge file to write (YAML)");
+  // comap-master eval-landmarks: precision/recall, errors and speed on sim frames.
+  auto* eval =
+      app.add_subcommand("eval-landmarks", "evaluate the landmark extractor on sim frames");
+  int eval_frames = 40;
+  std::uint64_t eval_seed = 1;
+  eval->add_option("--frames", eval_frames, "frames (half day, half night)")
+      ->check(CLI::PositiveNumber);
+  eval->add_option("--seed", eval_seed, "poses and noise");
+  eval->add_option("--scenario", learn_scenario, "scenario whose world is rendered")
+      ->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (learn->parsed()) {
+      const sim::World world = sim::load_scenario_world(sim::load_scenario(learn_scenario));
+      master::landmarks::SimLearningOptions options;
+      options.frames = learn_frames;
+      int used = 0;
+      const auto knowledge = master::landmarks::learn_from_sim(world, options, &used);
+      master::landmarks::save_knowledge(knowledge, learn_out);
+      std::cout << nlohmann::json{{"out", learn_out},
+                                  {"frames", learn_frames},
+                                  {"examples", used},
+                                  {"classes", knowledge.classes.size()}}
+                       .dump()
+                << "\n";
+      return 0;
+    }
+    if (eval->parsed()) {
+      const sim::World world = sim::load_scenario_world(sim::load_scenario(learn_scenario));
+      master::landmarks::EvaluationOptions options;
+      options.frames = eval_frames;
+      options.seed = eval_seed;
+      std::optional<master::landmarks::FeatureKnowledge> knowledge;
+      if (std::filesystem::exists(knowledge_path))
+        knowledge = master::landmarks::load_knowledge(knowledge_path);
+      std::cout << master::landmarks::evaluate_landmarks(world, options,
+                                                         knowledge ? &*knowledge : nullptr)
+                       .dump(2)
+                << "\n";
+      return 0;
+    }
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
 
   try {
     master::ValidationLimits limits;
@@ -381,6 +563,27 @@ int main(int argc, char** argv) {
     spdlog::info("store {}: {} scans reloaded, {} voxels (voxel size {:.3f} m)", store_path,
                  reloaded, map.size(), voxel_size);
     Master master(domain, store, ingest, map, decode);
+    if (!stereo_sim.empty() || !stereo_log.empty()) {
+      master::landmarks::FeatureKnowledge knowledge;
+      if (std::filesystem::exists(knowledge_path)) {
+        knowledge = master::landmarks::load_knowledge(knowledge_path);
+      } else if (!stereo_sim.empty()) {
+        spdlog::warn("no knowledge file {}: learning the landmark models from sim frames",
+                     knowledge_path);
+        knowledge = master::landmarks::learn_from_sim(
+            sim::load_scenario_world(sim::load_scenario(stereo_sim)), {});
+      } else {
+        throw std::runtime_error("--stereo-log needs --knowledge (comap-master learn writes one)");
+      }
+      auto mapper = std::make_unique<master::LandmarkMapper>(
+          master::landmarks::LandmarkExtractor(std::move(knowledge)));
+      master.start_stereo(std::move(mapper), stereo_sim.empty()
+                                                 ? logged_stereo(stereo_log)
+                                                 : simulated_stereo(stereo_sim, stereo_frames,
+                                                                    stereo_seed, stereo_rate));
+      spdlog::info("landmarks from {}",
+                   stereo_sim.empty() ? stereo_log : "the simulated stereo camera");
+    }
     spdlog::info("listening on domain {}", domain.domain_id);
     master.run(shutdown);
     spdlog::info("shutting down: {} scans fused, {} voxels", ingest.scans_fused(), map.size());

@@ -1,0 +1,37 @@
+#pragma once
+// The master's landmark map from its own stereo camera: each frame goes through the
+// extractor and every accepted landmark updates the knowledge base (a patch per landmark,
+// not a duplicate per sighting). Thread-safe: frames arrive on one thread, queries on another.
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <vector>
+
+#include "landmarks/knowledge_base.h"
+#include "landmarks/landmark_extractor.h"
+
+namespace comap::master {
+
+class LandmarkMapper {
+ public:
+  explicit LandmarkMapper(landmarks::LandmarkExtractor extractor,
+                          landmarks::KnowledgeBaseOptions options = {});
+
+  // Extracts the frame's landmarks and merges them; returns the patches it changed.
+  std::vector<landmarks::LandmarkPatch> process(const landmarks::StereoInput& frame);
+
+  std::vector<landmarks::LandmarkPatch> query(const std::string& landmark_class,
+                                              const std::optional<Eigen::Vector3d>& near,
+                                              double radius) const;
+  // Frames, detections, patches per class and the extraction time per frame.
+  nlohmann::json stats() const;
+
+ private:
+  landmarks::LandmarkExtractor extractor_;
+  mutable std::mutex mutex_;
+  landmarks::KnowledgeBase knowledge_;
+  std::uint64_t frames_ = 0, detections_ = 0;
+  double total_ms_ = 0, extraction_ms_ = 0;
+};
+
+}  // namespace comap::master
