@@ -23,6 +23,8 @@ const char* to_string(Rejection rejection) {
       return "no_colour_match";
     case Rejection::not_planar:
       return "not_planar";
+    case Rejection::hollow:
+      return "hollow";
     case Rejection::not_flush:
       return "not_flush";
     case Rejection::size:
@@ -125,8 +127,9 @@ struct Measured {
   double view_angle = 0.0;
   double distance = 0.0;
   int edges_observed = 0;
-  int around = 0;        // returns just outside the left, right and top edges
-  int around_flush = 0;  // of which in the region's plane
+  double fill = 1.0;                   // share of the beams into the rectangle that hit the region
+  int around[4] = {0, 0, 0, 0};        // returns just outside each edge (the bottom unused)
+  int around_flush[4] = {0, 0, 0, 0};  // of which in the region's plane
   RobustColour colour;
   std::array<std::uint8_t, 3> mean_rgb{0, 0, 0};
 
@@ -167,6 +170,8 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
   fit.level = 3;
   const RobustColour mc = m.robust();
   const double dc = chroma_distance(s.colour, mc), db = brightness_log_ratio(s.colour, mc);
+  fit.score = (dc / m.chroma_tolerance) * (dc / m.chroma_tolerance) +
+              (db / m.brightness_tolerance) * (db / m.brightness_tolerance);
   if (dc > m.chroma_tolerance || db > m.brightness_tolerance)
     return fail(Rejection::no_colour_match,
                 format("chroma off by %.3f (max %.3f), brightness log ratio %.2f", dc,
@@ -176,10 +181,23 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
     return fail(Rejection::not_planar,
                 format("plane rms %.3f m (max %.3f)", s.rms, m.max_plane_rms));
   ++fit.level;
-  if (m.flush && s.around > 0 && s.around_flush < o.min_flush_share * s.around)
-    return fail(Rejection::not_flush,
-                format("%d of %d returns around it within %.2f m of its plane (min %.0f%%)",
-                       s.around_flush, s.around, o.flush_tolerance, 100.0 * o.min_flush_share));
+  if (s.fill < o.min_fill)
+    return fail(Rejection::hollow, format("the region covers %.0f%% of its %.2f x %.2f m "
+                                          "rectangle (min %.0f%%)",
+                                          100.0 * s.fill, w, h, 100.0 * o.min_fill));
+  ++fit.level;
+  if (m.flush) {
+    static const char* const kSide[4] = {"left", "right", "bottom", "top"};
+    for (const int side : {0, 1, 3}) {
+      const int total = s.around[side], flush = s.around_flush[side];
+      if (total >= 3 && flush < o.min_flush_share * total)
+        return fail(
+            Rejection::not_flush,
+            format("%d of %d returns beyond its %s edge within %.2f m of its plane (min "
+                   "%.0f%%)",
+                   flush, total, kSide[side], o.flush_tolerance, 100.0 * o.min_flush_share));
+    }
+  }
   ++fit.level;
   const double ew = (w - m.size.x()) / m.size_tolerance.x();
   const double eh = (h - m.size.y()) / m.size_tolerance.y();
@@ -249,9 +267,16 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
   order.reserve(n);
   struct Span {
     int begin, end;
+    int coloured;  // pixels the camera saw
   };
   std::vector<Span> regions;
   Grid::Neighbour nb[6];
+  std::vector<std::uint8_t> core(n, 0);  // coloured returns grown by colour (not blends)
+  std::vector<float> local(n, 0.0f);     // core: smoothed log brightness along the growth
+  auto log_brightness = [&](int i) { return std::log(std::max(colour[i].brightness, 1.0f)); };
+  const bool with_intensity = !image.intensities.empty();
+  auto intensity = [&](int i) { return std::max(1.0f, static_cast<float>(image.intensities[i])); };
+  const float log_intensity_tolerance = options_.intensity_tolerance;
   for (std::size_t seed = 0; seed < n; ++seed) {
     if (!seen[seed] || label[seed] != -1) continue;
     const int id = static_cast<int>(regions.size());
@@ -259,30 +284,95 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     label[seed] = id;
     order.push_back(static_cast<int>(seed));
     double sum_r = colour[seed].r, sum_g = colour[seed].g, sum_b = colour[seed].brightness;
+    int coloured = 1;
+    double sum_i = with_intensity ? intensity(static_cast<int>(seed)) : 0.0;
+    const std::uint8_t* seed_rgb = &image.colours_rgb[3 * seed];
+    double sum_rgb[3] = {double(seed_rgb[0]), double(seed_rgb[1]), double(seed_rgb[2])};
+    core[seed] = 1;
+    local[seed] = log_brightness(static_cast<int>(seed));
     for (std::size_t q = begin; q < order.size(); ++q) {
       const int i = order[q];
       const int count = grid.neighbours(i / cols, i % cols, nb);
       for (int j = 0; j < count; ++j) {
         const int o = nb[j].index;
-        if (!seen[o] || label[o] != -1) continue;
-        const double m = static_cast<double>(order.size() - begin);
-        const RobustColour mean{static_cast<float>(sum_r / m), static_cast<float>(sum_g / m),
-                                static_cast<float>(sum_b / m)};
-        if (chroma_distance(colour[o], mean) > options_.chroma_tolerance ||
-            brightness_log_ratio(colour[o], mean) > options_.brightness_tolerance)
+        if (!valid[o] || label[o] != -1) continue;
+        if (seen[o]) {
+          const RobustColour mean{static_cast<float>(sum_r / coloured),
+                                  static_cast<float>(sum_g / coloured),
+                                  static_cast<float>(sum_b / coloured)};
+          // Chromaticity against the region's mean; brightness against the local brightness
+          // along the growth path (light falls off across a surface, at night strongly; a
+          // smoothed reference does not let a blended edge be crossed in small steps), within
+          // a looser bound on the mean.
+          const float ref = core[i] ? local[i] : std::log(std::max(mean.brightness, 1.0f));
+          if (chroma_distance(colour[o], mean) > options_.chroma_tolerance ||
+              std::abs(log_brightness(o) - ref) > options_.brightness_step_tolerance ||
+              brightness_log_ratio(colour[o], mean) > options_.brightness_tolerance)
+            continue;
+          local[o] = 0.75f * ref + 0.25f * log_brightness(o);
+        } else if (with_intensity) {
+          // Beyond the camera's view: the registered intensity carries the region on.
+          const double mean = sum_i / static_cast<double>(order.size() - begin);
+          if (std::abs(std::log(intensity(o) / mean)) > log_intensity_tolerance) continue;
+        } else {
           continue;
+        }
         if (!joined(i, o, nb[j].alpha)) continue;
         label[o] = id;
         order.push_back(o);
-        sum_r += colour[o].r;
-        sum_g += colour[o].g;
-        sum_b += colour[o].brightness;
+        if (with_intensity) sum_i += intensity(o);
+        if (seen[o]) {
+          sum_r += colour[o].r;
+          sum_g += colour[o].g;
+          sum_b += colour[o].brightness;
+          for (int ch = 0; ch < 3; ++ch) sum_rgb[ch] += image.colours_rgb[3 * o + ch];
+          ++coloured;
+          core[o] = 1;
+        }
       }
     }
-    regions.push_back({begin, static_cast<int>(order.size())});
+    // The boundary ring. A return on the feature's edge sees a blend of both sides in the
+    // camera; it belongs to the region when its colour is nearer the region's mean than the
+    // colour of the next return beyond it (it is then mostly covered by the region), so the
+    // region's edge sits where the colour crosses half way, not one blended return inside.
+    const int core_end = static_cast<int>(order.size());
+    const double mean_rgb[3] = {sum_rgb[0] / coloured, sum_rgb[1] / coloured,
+                                sum_rgb[2] / coloured};
+    for (int q = begin; q < core_end; ++q) {
+      const int i = order[q];
+      const int ri = i / cols, ci = i % cols;
+      const int count = grid.neighbours(ri, ci, nb);
+      for (int j = 0; j < count; ++j) {
+        const int o = nb[j].index;
+        if (!seen[o] || label[o] != -1) continue;
+        const int ro = o / cols, co = o % cols;
+        if (std::abs(ro - ri) + std::abs(co - ci) != 1) continue;  // the seam: no "beyond"
+        const int rb = 2 * ro - ri, cb = 2 * co - ci;
+        if (rb < 0 || rb >= rows || cb < 0 || cb >= cols) continue;
+        const int b = rb * cols + cb;
+        if (!seen[b] || !joined(i, o, nb[j].alpha) || !joined(o, b, nb[j].alpha)) continue;
+        bool claim = label[b] == id;  // a hole of one return
+        if (!claim) {
+          double to_region = 0.0, to_beyond = 0.0;
+          for (int ch = 0; ch < 3; ++ch) {
+            const double c = image.colours_rgb[3 * o + ch];
+            to_region += (c - mean_rgb[ch]) * (c - mean_rgb[ch]);
+            const double x = c - image.colours_rgb[3 * b + ch];
+            to_beyond += x * x;
+          }
+          claim = to_region < to_beyond;
+        }
+        if (!claim) continue;
+        label[o] = id;
+        order.push_back(o);
+      }
+    }
+    regions.push_back({begin, static_cast<int>(order.size()), coloured});
   }
 
   const Eigen::Matrix3d R_ws = T_world_sensor.linear();
+  const bool any_not_upright =
+      std::any_of(models_.begin(), models_.end(), [](const FeatureModel& m) { return !m.upright; });
   const Eigen::Vector3d up = R_ws.transpose() * Eigen::Vector3d::UnitZ();
   std::vector<double> sides[4];      // left, right, bottom, top: midpoints
   std::vector<double> inner[4];      // the boundary return's coordinate, same order
@@ -293,7 +383,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
   for (std::size_t id = 0; id < regions.size(); ++id) {
     const Span span = regions[id];
     const int count = span.end - span.begin;
-    if (count < options_.min_pixels) {
+    if (count < options_.min_pixels || 2 * span.coloured < options_.min_pixels) {
       ++result.small_regions;
       continue;
     }
@@ -305,6 +395,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     for (int q = span.begin; q < span.end; ++q) {
       const int i = order[q];
       sum += points[i].cast<double>();
+      if (!core[i]) continue;
       const std::uint8_t* rgb = &image.colours_rgb[3 * static_cast<std::size_t>(i)];
       rgb_sum += Eigen::Vector3d(rgb[0], rgb[1], rgb[2]);
       cr += colour[i].r;
@@ -312,10 +403,11 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
       cb += colour[i].brightness;
     }
     s.centroid = sum / count;
-    s.colour = {static_cast<float>(cr / count), static_cast<float>(cg / count),
-                static_cast<float>(cb / count)};
+    const double nc = span.coloured;
+    s.colour = {static_cast<float>(cr / nc), static_cast<float>(cg / nc),
+                static_cast<float>(cb / nc)};
     for (int ch = 0; ch < 3; ++ch)
-      s.mean_rgb[ch] = static_cast<std::uint8_t>(std::lround(rgb_sum[ch] / count));
+      s.mean_rgb[ch] = static_cast<std::uint8_t>(std::lround(rgb_sum[ch] / nc));
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (int q = span.begin; q < span.end; ++q) {
       const Eigen::Vector3d d = points[order[q]].cast<double>() - s.centroid;
@@ -356,7 +448,18 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
       for (int j = 0; j < m; ++j) {
         const int o = nb[j].index;
         if (label[o] == static_cast<std::int32_t>(id)) continue;
-        if (valid[o] && !seen[o]) continue;  // the camera's boundary, not the feature's
+        if (valid[o] && !seen[o] && !with_intensity) continue;  // the camera's edge, not its
+        // The return beyond the outside one, on the same grid line (-1: none).
+        int beyond = -1;
+        {
+          const int ri = i / cols, ci = i % cols, ro = o / cols, co = o % cols;
+          const int rb = 2 * ro - ri, cb = 2 * co - ci;
+          if (std::abs(ro - ri) + std::abs(co - ci) == 1 && rb >= 0 && rb < rows && cb >= 0 &&
+              cb < cols)
+            beyond = rb * cols + cb;
+        }
+        // A hole of one return (the region goes on beyond it) is no edge.
+        if (beyond >= 0 && label[beyond] == static_cast<std::int32_t>(id)) continue;
         const Eigen::Vector3d dir = grid.direction(o / cols, o % cols).cast<double>();
         const double denom = s.n.dot(dir);
         if (denom > -0.05) continue;  // the beam grazes or misses the plane
@@ -370,10 +473,13 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
         const double ao = pout.dot(s.u), bo = pout.dot(s.v);
         const double da = ao - ai, db = bo - bi;
         lengths.push_back(std::hypot(da, db));
+        // Flush: the outside return and the one beyond it (an edge return blended with the
+        // background may be on the feature itself) lie in the plane.
+        auto on_plane = [&](int k) {
+          return std::abs(s.n.dot(points[k].cast<double>()) - plane_d) <= options_.flush_tolerance;
+        };
         const signed char in_plane =
-            valid[o]
-                ? std::abs(s.n.dot(points[o].cast<double>()) - plane_d) <= options_.flush_tolerance
-                : -1;
+            valid[o] ? on_plane(o) && (beyond < 0 || !valid[beyond] || on_plane(beyond)) : -1;
         if (std::abs(da) >= std::abs(db)) {
           const int side = da < 0.0 ? 0 : 1;
           sides[side].push_back(0.5 * (ai + ao));
@@ -399,8 +505,8 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
         if (low ? in <= extreme[side] + band : in >= extreme[side] - band) {
           near.push_back(sides[side][p]);
           if (side != 2 && flat[side][p] >= 0) {  // the bottom may stand on the floor
-            ++s.around;
-            s.around_flush += flat[side][p];
+            ++s.around[side];
+            s.around_flush[side] += flat[side][p];
           }
         }
       }
@@ -419,6 +525,35 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     s.distance = centre.norm();
     s.view_angle = std::acos(std::clamp(-s.n.dot(centre) / std::max(s.distance, 1e-9), -1.0, 1.0));
 
+    // How much of its rectangle the region covers: of the beams that meet the plane inside
+    // the rectangle, the share that belongs to the region (a door frame alone is a ring).
+    // Only worth it for a region that Algorithm 1 keeps for some model.
+    const bool upright_ok = std::asin(std::min(1.0, s.sin_tilt)) <= options_.max_tilt_deg * kDeg &&
+                            s.width() <= s.height();
+    if (upright_ok || any_not_upright) {
+      int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
+      for (int q = span.begin; q < span.end; ++q) {
+        const int r = order[q] / cols, c = order[q] % cols;
+        r0 = std::min(r0, r);
+        r1 = std::max(r1, r);
+        c0 = std::min(c0, c);
+        c1 = std::max(c1, c);
+      }
+      int inside = 0, covered = 0;
+      for (int r = r0; r <= r1; ++r)
+        for (int c = c0; c <= c1; ++c) {
+          const Eigen::Vector3d dir = grid.direction(r, c).cast<double>();
+          const double denom = s.n.dot(dir);
+          if (denom > -0.05) continue;
+          const Eigen::Vector3d q = (plane_d / denom) * dir - s.centroid;
+          const double a = q.dot(s.u), b = q.dot(s.v);
+          if (a < s.left || a > s.right || b < s.bottom || b > s.top) continue;
+          ++inside;
+          covered += label[r * cols + c] == static_cast<std::int32_t>(id);
+        }
+      s.fill = inside > 0 ? static_cast<double>(covered) / inside : 0.0;
+    }
+
     // Algorithm 2: the models.
     int best = -1;
     Fit best_fit;
@@ -433,6 +568,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     RegionReport report;
     report.label = static_cast<int>(id);
     report.pixels = count;
+    report.coloured = span.coloured;
     report.mean_rgb = s.mean_rgb;
     report.rejection = best_fit.failure;
     report.detail = best_fit.detail;
@@ -442,7 +578,10 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     report.distance = s.distance;
     report.view_angle = s.view_angle;
     report.plane_rms = s.rms;
+    report.fill = s.fill;
     report.edges_observed = s.edges_observed;
+    report.around = s.around[0] + s.around[1] + s.around[3];
+    report.around_flush = s.around_flush[0] + s.around_flush[1] + s.around_flush[3];
     report.centre_world = T_world_sensor * centre;
     keep[id] = 1;
     if (best_fit.failure != Rejection::none) {

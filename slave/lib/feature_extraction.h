@@ -9,9 +9,16 @@
 //   - the two returns lie on one surface: |p_a - p_b| <= edge_factor * r * alpha +
 //     edge_noise, alpha the angle between the beams (as in the row triangulation), so regions
 //     do not leak across depth jumps, and
-//   - its colour is near the region's running mean (chromaticity within chroma_tolerance,
-//     brightness log ratio within brightness_tolerance; feature_model.h).
-// Regions of fewer than min_pixels returns are dropped. Each region's points get a plane
+//   - its colour is near the region's (chromaticity within chroma_tolerance of the running
+//     mean; log brightness within brightness_step_tolerance of the local brightness along
+//     the growth path, an exponential average (weight 1/4 per step) that follows light
+//     falling off across a surface but not a blended edge crossed in small steps, and within
+//     brightness_tolerance of the mean; feature_model.h), or, for a return
+//     the camera did not see (the small camera's view is narrower than the scanner's fan),
+//     its laser intensity is near the region's mean intensity (log ratio within
+//     intensity_tolerance): range + intensity carry a region beyond the camera's view.
+// Regions start only where the camera saw. Regions of fewer than min_pixels returns, or of
+// fewer than min_pixels / 2 coloured ones, are dropped. Each region's points get a plane
 // (least squares), its normal turned towards the sensor; the view angle is the angle between
 // that normal and the direction from the region to the sensor. The region is measured in the
 // plane's own frame, which is the side view rotated to the front: v is the world's up
@@ -25,11 +32,14 @@
 // (keep_feature_texture).
 //
 // Algorithm 2, classification. Each region is fitted to the stored models
-// (feature_model.h): colour, flatness, for flush models (a door set into its wall) the
-// surface just outside the left, right and top edges in the region's plane (at least
-// min_flush_share of those returns within flush_tolerance: a door-sized, door-coloured
-// cabinet stands out of the wall behind it), width and height within the size tolerance,
-// height / width within the ratio threshold, distance within the model's range. The
+// (feature_model.h): colour, flatness, fill (of the beams that meet the plane inside the
+// measured rectangle, the share that belongs to the region: at least min_fill, so a door
+// frame alone, a ring, is no door), for flush models (a door set into its wall) the
+// surface just outside each of the left, right and top edges in the region's plane (at
+// least min_flush_share of the returns beyond each side, and the returns beyond those,
+// within flush_tolerance: a
+// door-sized, door-coloured cabinet stands out of the wall behind it), width and height within the
+// size tolerance, height / width within the ratio threshold, distance within the model's range. The
 // best model that passes everything makes a feature; otherwise the region is rejected with
 // the reason of the model that passed the most checks.
 //
@@ -50,15 +60,19 @@
 namespace comap::slave {
 
 struct ExtractionOptions {
-  float chroma_tolerance = 0.05f;      // region growing: to the region's mean chromaticity
-  float brightness_tolerance = 0.30f;  // region growing: |ln| brightness ratio to the mean
-  float edge_factor = 3.0f;            // range continuity, as in the triangulation
-  float edge_noise = 0.02f;            // metres
-  int min_pixels = 20;                 // smaller regions are dropped
-  double max_tilt_deg = 15.0;          // upright models: plane normal within this of level
-  double max_view_angle_deg = 70.0;    // plane normal vs viewing direction
-  double flush_tolerance = 0.10;       // flush models: surface around within this of the plane
-  double min_flush_share = 0.5;        // ... for at least this share of the returns around
+  float chroma_tolerance = 0.05f;           // region growing: to the region's mean chromaticity
+  float brightness_step_tolerance = 0.15f;  // region growing: |ln| brightness ratio to the
+                                            // local brightness along the growth path
+  float brightness_tolerance = 0.8f;        // ... and to the region's mean
+  float intensity_tolerance = 0.20f;  // ... where the camera did not see: |ln| intensity ratio
+  float edge_factor = 3.0f;           // range continuity, as in the triangulation
+  float edge_noise = 0.02f;           // metres
+  int min_pixels = 20;                // smaller regions are dropped
+  double max_tilt_deg = 15.0;         // upright models: plane normal within this of level
+  double max_view_angle_deg = 70.0;   // plane normal vs viewing direction
+  double min_fill = 0.75;             // share of its rectangle a region must cover
+  double flush_tolerance = 0.10;      // flush models: surface around within this of the plane
+  double min_flush_share = 0.5;       // ... for this share of the returns beyond each side
 };
 
 enum class Rejection : std::uint8_t {
@@ -68,6 +82,7 @@ enum class Rejection : std::uint8_t {
   grazing_view,     // view angle above max_view_angle_deg (Algorithm 1)
   no_colour_match,  // no model has the region's colour
   not_planar,       // plane rms above the model's max_plane_rms
+  hollow,           // the region covers less than min_fill of its rectangle (a frame)
   not_flush,        // a flush model (a door in its wall) standing out of its surroundings
   size,             // width or height outside the model's size tolerance
   ratio,            // height / width outside the model's ratio threshold
@@ -79,6 +94,7 @@ const char* to_string(Rejection rejection);
 struct RegionReport {
   int label = -1;  // in ExtractionResult::region_of_pixel
   int pixels = 0;
+  int coloured = 0;  // of which the camera saw
   std::array<std::uint8_t, 3> mean_rgb{0, 0, 0};
   Rejection rejection = Rejection::none;
   std::string model;   // the model accepted, or the one that came closest ("" if none)
@@ -87,6 +103,7 @@ struct RegionReport {
   double distance = 0.0;             // sensor to centre, metres
   double view_angle = 0.0;           // rad
   double plane_rms = 0.0;            // metres
+  double fill = 1.0;                 // share of its rectangle the region covers
   int edges_observed = 0;            // sides (of 4) measured from boundary returns
   int around = 0, around_flush = 0;  // returns outside the left/right/top edges; in the plane
   Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();

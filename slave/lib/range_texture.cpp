@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
 
@@ -83,13 +84,21 @@ void RangeTexturer::rasterize(float u0, float v0, float iz0, float u1, float v1,
   }
 }
 
-TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& camera_image) {
+TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& input_image) {
   if (!image.is_consistent())
     throw std::invalid_argument("RangeTexturer: range image sizes are inconsistent");
-  if (camera_image.type() != CV_8UC3 && camera_image.type() != CV_8UC1)
+  if (input_image.type() != CV_8UC3 && input_image.type() != CV_8UC1)
     throw std::invalid_argument("RangeTexturer: camera image must be CV_8UC3 (BGR) or CV_8UC1");
-  if (camera_image.cols != camera_.width || camera_image.rows != camera_.height)
+  if (input_image.cols != camera_.width || input_image.rows != camera_.height)
     throw std::invalid_argument("RangeTexturer: camera image size differs from the camera's");
+  // A return's colour is the mean over its footprint, not one noisy pixel.
+  const cv::Mat* source = &input_image;
+  if (options_.footprint > 1) {
+    cv::blur(input_image, blurred_, cv::Size(options_.footprint, options_.footprint),
+             cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    source = &blurred_;
+  }
+  const cv::Mat& camera_image = *source;
 
   const int rows = image.rows, cols = image.cols;
   const std::size_t n = image.size();

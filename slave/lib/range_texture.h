@@ -4,7 +4,9 @@
 // Every valid return p_sensor goes into the camera frame, p_camera = T_camera_sensor *
 // p_sensor (OpenCV camera frame: x right, y down, z forward), and through the pinhole
 // u = fx x / z + cx, v = fy y / z + cy (pixel centres at integer u, v; no distortion: give an
-// undistorted image). The return takes the bilinear colour at (u, v) when
+// undistorted image). The return takes the colour at (u, v), bilinear in the image averaged
+// over `footprint` x `footprint` pixels (a return covers a few camera pixels; one pixel's
+// sensor noise would make dark surfaces speckled), when
 //   - it is in front of the camera (z >= min_depth) and inside the image (the bilinear
 //     footprint is clamped at the border: -0.5 <= u <= width - 0.5, same for v), and
 //   - the camera sees it: the camera sits beside the scanner, so a return may be hidden from
@@ -43,6 +45,7 @@ struct CameraIntrinsics {
 };
 
 struct TextureOptions {
+  int footprint = 3;                  // colours averaged over footprint x footprint pixels
   int depth_cell = 2;                 // z-buffer cell size, pixels
   double min_depth = 0.05;            // metres: nearer points are behind the camera
   double depth_tolerance = 0.03;      // metres
@@ -87,6 +90,7 @@ class RangeTexturer {
   std::vector<Eigen::Vector3f> pc_;   // per pixel: point in the camera frame
   std::vector<std::uint32_t> valid_;  // per pixel: 1 a valid return, | 2 joined to a neighbour
   std::vector<float> cos_t_, sin_t_;  // per column
+  cv::Mat blurred_;                   // the camera image averaged over the footprint
 };
 
 // One image, one call.

@@ -16,7 +16,7 @@ models:
     size_tolerance: [0.10, 0.10]
     ratio_threshold: 0.15
     chroma_tolerance: 0.07
-    brightness_tolerance: 0.7
+    brightness_tolerance: 2.3
     distance: [1.9, 8.1]
     max_plane_rms: 0.02
     flush: true
@@ -27,7 +27,7 @@ models:
     size_tolerance: [0.10, 0.10]
     ratio_threshold: 0.15
     chroma_tolerance: 0.07
-    brightness_tolerance: 0.7
+    brightness_tolerance: 2.3
     distance: [1.9, 8.1]
     max_plane_rms: 0.02
     flush: true
@@ -38,7 +38,7 @@ models:
     size_tolerance: [0.10, 0.10]
     ratio_threshold: 0.15
     chroma_tolerance: 0.07
-    brightness_tolerance: 0.7
+    brightness_tolerance: 2.3
     distance: [1.9, 8.1]
     max_plane_rms: 0.02
     flush: true
@@ -49,7 +49,7 @@ models:
     size_tolerance: [0.10, 0.10]
     ratio_threshold: 0.15
     chroma_tolerance: 0.07
-    brightness_tolerance: 0.7
+    brightness_tolerance: 2.3
     distance: [1.9, 8.1]
     max_plane_rms: 0.02
     flush: true
@@ -60,7 +60,7 @@ models:
     size_tolerance: [0.10, 0.10]
     ratio_threshold: 0.15
     chroma_tolerance: 0.04
-    brightness_tolerance: 0.25
+    brightness_tolerance: 1.6
     distance: [1.9, 8.1]
     max_plane_rms: 0.02
     flush: true
@@ -73,6 +73,6 @@ models:
     size_tolerance: [0.05, 0.07]
     ratio_threshold: 0.35
     chroma_tolerance: 0.07
-    brightness_tolerance: 0.7
+    brightness_tolerance: 2.3
     distance: [0.5, 6.0]
     max_plane_rms: 0.035

@@ -14,8 +14,10 @@
 #include <cstdio>
 #include <string>
 
+#include "camera_renderer.h"
 #include "feature_model.h"
 #include "random.h"
+#include "range_texture.h"
 #include "rosi_simulator.h"
 #include "world.h"
 
@@ -253,6 +255,145 @@ TEST(FeatureExtraction, ExtinguisherIsFound) {
   // The front face of the cylinder lies between its axis and its front (radius 8 cm).
   EXPECT_LE((f.centre - centre).norm(), 0.08);
 }
+
+// ---- The whole slave chain on the sim office: RoSi scan, rendered camera, texture, features.
+
+// The camera 10 cm above the scanner, looking along its optical axis.
+Eigen::Isometry3d camera_mount() {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() << 0, 0, 1, -1, 0, 0, 0, -1, 0;
+  T.translation() = Eigen::Vector3d(0.0, 0.0, 0.10);
+  return T;
+}
+
+struct OfficeView {
+  ExtractionResult result;
+  TextureStats texture;
+  range::RangeImage image;
+};
+
+OfficeView office_view(const sim::World& office, const Eigen::Isometry3d& T_world_sensor,
+                       sim::Lighting lighting, std::uint64_t seed) {
+  OfficeView view;
+  view.image =
+      sim::simulate_scan(office, range::RosiModel{}, T_world_sensor, sim::ScanNoise{}, seed);
+  const sim::PinholeCamera pinhole;
+  sim::RenderOptions options;
+  options.lighting = lighting;
+  const cv::Mat bgr =
+      sim::render_image(office, pinhole, T_world_sensor * camera_mount(), options, seed + 1);
+  CameraIntrinsics cam;
+  cam.width = pinhole.width;
+  cam.height = pinhole.height;
+  cam.fx = pinhole.fx;
+  cam.fy = pinhole.fy;
+  cam.cx = pinhole.cx;
+  cam.cy = pinhole.cy;
+  view.texture = texture_range_image(view.image, bgr, cam, camera_mount().inverse());
+  view.result = FeatureExtractor(shipped_models()).extract(view.image, T_world_sensor);
+  return view;
+}
+
+const sim::World& office() {
+  static const sim::World world =
+      sim::load_world(std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml");
+  return world;
+}
+
+const sim::Door& office_door(const std::string& name) {
+  for (const sim::Door& d : office().spec().doors)
+    if (d.name == name) return d;
+  throw std::runtime_error("no door " + name);
+}
+
+// The middle of the leaf face a sensor at `from` sees: the front face, or from behind the
+// door (e.g. from inside the room it opens to) the back face.
+Eigen::Vector3d seen_face_centre(const sim::Door& d, const Eigen::Vector3d& from) {
+  const Eigen::Vector3d front = d.face_centre(0.0);
+  const Eigen::Vector3d n(d.normal.x(), d.normal.y(), 0.0);
+  if ((from - front).dot(n) >= 0.0) return front;
+  return front - n * (d.wall_thickness + 2 * sim::Door::kLeafProud);
+}
+
+// Every door feature is a real door, measured within 5 cm; `expected` is among them.
+void expect_office_doors(const OfficeView& view, const Eigen::Vector3d& sensor,
+                         const std::string& expected, const char* what) {
+  bool found = false;
+  for (const scan::Feature& f : view.result.features) {
+    if (f.feature_class != "door") continue;
+    const sim::Door* match = nullptr;
+    for (const sim::Door& d : office().spec().doors)
+      if ((seen_face_centre(d, sensor) - f.centre).norm() < 0.3) match = &d;
+    ASSERT_NE(match, nullptr) << what << ": a door feature where there is none, at "
+                              << f.centre.transpose();
+    const double dw = f.size.x() - match->width, dh = f.size.y() - match->height;
+    const double dc = (f.centre - seen_face_centre(*match, sensor)).norm();
+    std::printf("[ measured ] %s: %s size error %+.3f, %+.3f m, centre error %.3f m\n", what,
+                match->name.c_str(), dw, dh, dc);
+    EXPECT_LE(std::abs(dw), 0.05) << what << " " << match->name;
+    EXPECT_LE(std::abs(dh), 0.05) << what << " " << match->name;
+    EXPECT_LE(dc, 0.05) << what << " " << match->name;
+    found = found || match->name == expected;
+  }
+  if (!found && !expected.empty()) {
+    const RegionReport* near =
+        region_near(view.result, seen_face_centre(office_door(expected), sensor));
+    ADD_FAILURE() << what << ": " << expected
+                  << " not found: " << (near ? near->detail : std::string("no region near it"));
+  }
+}
+
+class OfficeChain : public ::testing::TestWithParam<sim::Lighting> {};
+
+TEST_P(OfficeChain, GreenDoorFromInsideRoomC) {
+  // 2.9 m in front of door-c, whose dark frame sits in a plaster wall.
+  const Eigen::Vector3d face = office_door("door-c").face_centre(0.0);
+  const Eigen::Vector3d sensor(4.0, 8.95, 0.6);
+  const OfficeView view = office_view(office(), looking_at(sensor, face), GetParam(), 21);
+  EXPECT_GT(view.texture.seen, 15000);
+  expect_office_doors(view, sensor, "door-c", sim::to_string(GetParam()));
+  // The dark frame around the leaf is door-sized and matches the grey door's neutral colour,
+  // but it is a ring: rejected as hollow. (At night the dark frame breaks into pieces.)
+  const sim::Door& door = office_door("door-c");
+  const RegionReport* frame = nullptr;
+  for (const RegionReport& r : view.result.rejected)
+    if ((r.centre_world - seen_face_centre(door, sensor)).norm() < 0.1 &&
+        std::abs(r.width - (door.width + 2 * sim::Door::kFrameWidth)) < 0.05)
+      frame = &r;
+  if (GetParam() == sim::Lighting::day) {
+    ASSERT_NE(frame, nullptr);
+  }
+  if (frame) {
+    EXPECT_EQ(frame->rejection, Rejection::hollow) << frame->detail;
+    EXPECT_LT(frame->fill, 0.4);
+  }
+}
+
+TEST_P(OfficeChain, BlueDoorAlongTheCorridor) {
+  // door-b seen from the corridor's far side, 3.5 m away at about 59 deg.
+  const Eigen::Vector3d face = office_door("door-b").face_centre(0.0);
+  const Eigen::Vector3d sensor(12.0, 5.8, 0.6);
+  const OfficeView view = office_view(office(), looking_at(sensor, face), GetParam(), 22);
+  expect_office_doors(view, sensor, "door-b", sim::to_string(GetParam()));
+}
+
+TEST_P(OfficeChain, NoDoorInTheLockerAndPoster) {
+  // The green door-sized locker (3.2 m away, 62 deg) and the red poster beside it.
+  const Eigen::Vector3d sensor(6.0, 4.1, 0.6);
+  const OfficeView view =
+      office_view(office(), looking_at(sensor, {8.8, 5.55, 1.0}), GetParam(), 23);
+  const RegionReport* locker = region_near(view.result, {8.8, 5.55, 1.0});
+  ASSERT_NE(locker, nullptr);
+  std::printf("[ measured ] %s locker: %s (%s)\n", sim::to_string(GetParam()),
+              to_string(locker->rejection), locker->detail.c_str());
+  for (const scan::Feature& f : view.result.features)
+    EXPECT_NE(f.feature_class, "door") << "at " << f.centre.transpose();
+  expect_office_doors(view, sensor, "", sim::to_string(GetParam()));
+}
+
+INSTANTIATE_TEST_SUITE_P(Lighting, OfficeChain,
+                         ::testing::Values(sim::Lighting::day, sim::Lighting::night),
+                         [](const auto& info) { return std::string(sim::to_string(info.param)); });
 
 TEST(FeatureExtraction, WithoutColourThereAreNoFeatures) {
   const Eigen::Vector3d face(0.01, 4.0, 1.025);

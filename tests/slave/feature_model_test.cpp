@@ -72,13 +72,14 @@ TEST(FeatureModels, ShippedModelsCoverTheOfficeDoorsAndExtinguishers) {
     EXPECT_TRUE(matching("door", d.leaf.colour, d.width, d.height)) << d.name;
   for (const sim::Extinguisher& x : office.spec().extinguishers)
     EXPECT_TRUE(matching("fire_extinguisher", x.material.colour, 2 * x.radius, x.height)) << x.name;
-  // A door's frame and the walls are not doors of the same colour.
+  // A chromatic door's frame is not a door of its colour. (The grey door's colour is neutral
+  // like its dark frame and the walls under any light: that model relies on the geometry.)
   for (const sim::Door& d : office.spec().doors) {
-    const sim::Rgb f = d.frame.colour;
-    const RobustColour frame = robust_colour(f.r, f.g, f.b);
+    const sim::Rgb l = d.leaf.colour, f = d.frame.colour;
+    const RobustColour leaf = robust_colour(l.r, l.g, l.b), frame = robust_colour(f.r, f.g, f.b);
+    if (chroma_distance(leaf, robust_colour(128, 128, 128)) < 0.05f) continue;
     for (const FeatureModel& m : models)
-      if (m.colour ==
-          std::array<std::uint8_t, 3>{d.leaf.colour.r, d.leaf.colour.g, d.leaf.colour.b}) {
+      if (m.colour_matches(leaf)) {
         EXPECT_FALSE(m.colour_matches(frame)) << d.name << " frame vs " << m.name;
       }
   }

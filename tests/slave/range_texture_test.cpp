@@ -72,7 +72,10 @@ TEST(RangeTexture, KnownImageLandsOnTheRightReturns) {
   range::RangeImage image = scan(world);
   const CameraIntrinsics cam;
   const Eigen::Isometry3d T_cs = T_sensor_camera(0.1).inverse();
-  const TextureStats stats = texture_range_image(image, gradient_image(cam), cam, T_cs);
+  TextureOptions exact;
+  exact.footprint = 1;  // bilinear on the image itself (a box average keeps a gradient too,
+                        // except at the borders)
+  const TextureStats stats = texture_range_image(image, gradient_image(cam), cam, T_cs, exact);
   ASSERT_TRUE(image.is_consistent());
 
   sim::PinholeCamera pinhole;  // the simulator's camera model, as an independent check
