@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -115,16 +116,21 @@ int eval_landmarks(const std::string& landmarks_path, const sim::World& world, d
   if (!in) throw std::runtime_error("cannot read '" + landmarks_path + "'");
   const nlohmann::json found = nlohmann::json::parse(in);
   if (!found.is_array()) throw std::runtime_error(landmarks_path + ": expected a JSON array");
+  // A door is seen from either side of its wall: both leaf faces are true centres.
   struct Truth {
     std::string name, cls;
-    Eigen::Vector3d centre;
+    std::vector<Eigen::Vector3d> centres;
   };
   std::vector<Truth> truths;
   const auto& spec = world.spec();
-  for (const auto& d : spec.doors)
-    truths.push_back({d.name, "door", d.face_centre(spec.floor.height)});
+  for (const auto& d : spec.doors) {
+    const Eigen::Vector3d front = d.face_centre(spec.floor.height);
+    const Eigen::Vector3d back = front - Eigen::Vector3d(d.normal.x(), d.normal.y(), 0) *
+                                             (d.wall_thickness + 2 * sim::Door::kLeafProud);
+    truths.push_back({d.name, "door", {front, back}});
+  }
   for (const auto& e : spec.extinguishers)
-    truths.push_back({e.name, "fire_extinguisher", e.base + Eigen::Vector3d(0, 0, e.height / 2)});
+    truths.push_back({e.name, "fire_extinguisher", {e.base + Eigen::Vector3d(0, 0, e.height / 2)}});
   std::vector<bool> used(found.size(), false);
   nlohmann::json per_class = nlohmann::json::object();
   nlohmann::json matches = nlohmann::json::array();
@@ -139,7 +145,9 @@ int eval_landmarks(const std::string& landmarks_path, const sim::World& world, d
     for (std::size_t i = 0; i < found.size(); ++i) {
       if (used[i] || found[i].value("class", "") != t.cls) continue;
       const auto& p = found[i]["position"];
-      const double d = (Eigen::Vector3d(p[0], p[1], p[2]) - t.centre).norm();
+      double d = std::numeric_limits<double>::infinity();
+      for (const auto& c : t.centres)
+        d = std::min(d, (Eigen::Vector3d(p[0], p[1], p[2]) - c).norm());
       if (d < best_d) best_d = d, best = static_cast<int>(i);
     }
     if (best < 0) {
