@@ -290,6 +290,13 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     double sum_rgb[3] = {double(seed_rgb[0]), double(seed_rgb[1]), double(seed_rgb[2])};
     core[seed] = 1;
     local[seed] = log_brightness(static_cast<int>(seed));
+    // The region's plane, refitted as it grows (from 30 returns on, at every 1.5x).
+    Eigen::Vector3d s1 = points[seed].cast<double>();
+    Eigen::Matrix3d s2 = s1 * s1.transpose();
+    std::size_t next_fit = 30;
+    bool has_plane = false;
+    Eigen::Vector3d plane_n = Eigen::Vector3d::UnitX();
+    double plane_offset = 0.0;
     for (std::size_t q = begin; q < order.size(); ++q) {
       const int i = order[q];
       const int count = grid.neighbours(i / cols, i % cols, nb);
@@ -318,8 +325,23 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
           continue;
         }
         if (!joined(i, o, nb[j].alpha)) continue;
+        const Eigen::Vector3d p = points[o].cast<double>();
+        if (has_plane && std::abs(plane_n.dot(p) - plane_offset) > options_.plane_tolerance)
+          continue;  // a crease (a door meeting the floor), not the region's surface
         label[o] = id;
         order.push_back(o);
+        s1 += p;
+        s2 += p * p.transpose();
+        const std::size_t size = order.size() - begin;
+        if (size >= next_fit) {
+          const Eigen::Vector3d mean = s1 / static_cast<double>(size);
+          const Eigen::Matrix3d cov = s2 / static_cast<double>(size) - mean * mean.transpose();
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+          plane_n = eig.eigenvectors().col(0);
+          plane_offset = plane_n.dot(mean);
+          has_plane = true;
+          next_fit = size + size / 2;
+        }
         if (with_intensity) sum_i += intensity(o);
         if (seen[o]) {
           sum_r += colour[o].r;

@@ -8,7 +8,10 @@
 // seam: the row after the last is the first one mirrored) when
 //   - the two returns lie on one surface: |p_a - p_b| <= edge_factor * r * alpha +
 //     edge_noise, alpha the angle between the beams (as in the row triangulation), so regions
-//     do not leak across depth jumps, and
+//     do not leak across depth jumps,
+//   - the return lies within plane_tolerance of the region's plane (refitted as the region
+//     grows, from 30 returns on), so a region does not turn a corner onto a surface of like
+//     colour (a grey door onto a grey floor), and
 //   - its colour is near the region's (chromaticity within chroma_tolerance of the running
 //     mean; log brightness within brightness_step_tolerance of the local brightness along
 //     the growth path, an exponential average (weight 1/4 per step) that follows light
@@ -67,6 +70,7 @@ struct ExtractionOptions {
   float intensity_tolerance = 0.20f;  // ... where the camera did not see: |ln| intensity ratio
   float edge_factor = 3.0f;           // range continuity, as in the triangulation
   float edge_noise = 0.02f;           // metres
+  double plane_tolerance = 0.06;      // region growing: distance to the region's plane, m
   int min_pixels = 20;                // smaller regions are dropped
   double max_tilt_deg = 15.0;         // upright models: plane normal within this of level
   double max_view_angle_deg = 70.0;   // plane normal vs viewing direction
