@@ -275,6 +275,7 @@ class Master {
         stats["latency_publish_to_fused"] = latency_.summary();
         stats["store"] = store_.path();
         stats["slaves"] = slaves_;
+        stats["scan_features_per_class"] = ingest_.features_per_class();
         stats["landmarks"] = landmarks_ ? landmarks_->stats() : nlohmann::json(nullptr);
         reply(request.request_id, stats.dump(), {});
         return;

@@ -13,6 +13,7 @@ void ScanIngest::fuse(const scan::ScanRecord& record) {
   map_.insert(points, record.T_world_sensor(), intensities.empty() ? nullptr : &intensities);
   ++scans_fused_;
   ++per_robot_[record.robot_id];
+  for (const auto& feature : record.features) ++features_[feature.feature_class];
 }
 
 std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {

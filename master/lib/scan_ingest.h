@@ -51,6 +51,8 @@ class ScanIngest {
 
   std::uint64_t scans_fused() const { return scans_fused_; }
   const std::map<std::string, std::uint64_t>& scans_per_robot() const { return per_robot_; }
+  // The slaves' geometric features (Alg. 1/2) that came with the fused scans, by class.
+  const std::map<std::string, std::uint64_t>& features_per_class() const { return features_; }
 
  private:
   void fuse(const scan::ScanRecord& record);
@@ -60,6 +62,7 @@ class ScanIngest {
   map::VoxelMap& map_;
   std::uint64_t scans_fused_ = 0;
   std::map<std::string, std::uint64_t> per_robot_;
+  std::map<std::string, std::uint64_t> features_;
 };
 
 }  // namespace comap::master

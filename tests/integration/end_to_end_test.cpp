@@ -130,6 +130,8 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   for (const auto& r : robots_) EXPECT_EQ(stats["scans_per_robot"][r], scans_[r]);
   EXPECT_EQ(stats["rejected"], 0);
   EXPECT_EQ(stats["points"].get<std::uint64_t>(), valid_returns_in_logs());
+  // The slaves' geometric features (camera texture + Alg. 1/2) came with the scans.
+  EXPECT_GT(stats["scan_features_per_class"].value("door", 0), 0) << stats;
   // The slaves' last heartbeats (each sends a final one as it finishes).
   for (const auto& r : robots_) {
     EXPECT_EQ(stats["slaves"][r]["state"], "done") << stats["slaves"];

@@ -19,7 +19,8 @@ std::string read_all(const fs::path& p) {
 }
 
 TEST(ShippedLogs, AreReproducibleFromTheScenarioAndSmall) {
-  const fs::path out = fs::path(::testing::TempDir()) / ("comap-rerecord-" + std::to_string(getpid()));
+  const fs::path out =
+      fs::path(::testing::TempDir()) / ("comap-rerecord-" + std::to_string(getpid()));
   fs::remove_all(out);
   const auto [rc, text] = run({bin("comap-sim"), "record", "--scenario",
                                source_path("sim/scenarios/office.yaml"), "--out", out.string()},
