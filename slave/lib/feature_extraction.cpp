@@ -117,6 +117,36 @@ __attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
   return buffer;
 }
 
+// First and second moments of a point set, as scalars (they stay in registers).
+struct Moments {
+  double n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  void add(const Eigen::Vector3f& p) {
+    const double px = p.x(), py = p.y(), pz = p.z();
+    n += 1;
+    x += px;
+    y += py;
+    z += pz;
+    xx += px * px;
+    xy += px * py;
+    xz += px * pz;
+    yy += py * py;
+    yz += py * pz;
+    zz += pz * pz;
+  }
+  Eigen::Vector3d mean() const { return Eigen::Vector3d(x, y, z) / n; }
+  Eigen::Matrix3d covariance() const {
+    const Eigen::Vector3d m = mean();
+    Eigen::Matrix3d c;
+    c << xx / n - m.x() * m.x(), xy / n - m.x() * m.y(), xz / n - m.x() * m.z(),  //
+        0, yy / n - m.y() * m.y(), yz / n - m.y() * m.z(),                        //
+        0, 0, zz / n - m.z() * m.z();
+    c(1, 0) = c(0, 1);
+    c(2, 0) = c(0, 2);
+    c(2, 1) = c(1, 2);
+    return c;
+  }
+};
+
 // The measurements of one region in its plane frame (sensor coordinates).
 struct Measured {
   Eigen::Vector3d n, u, v;  // plane normal (towards the sensor), right, up
@@ -291,8 +321,8 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     core[seed] = 1;
     local[seed] = log_brightness(static_cast<int>(seed));
     // The region's plane, refitted as it grows (from 30 returns on, at every 1.5x).
-    Eigen::Vector3d s1 = points[seed].cast<double>();
-    Eigen::Matrix3d s2 = s1 * s1.transpose();
+    Moments moments;
+    moments.add(points[seed]);
     std::size_t next_fit = 30;
     bool has_plane = false;
     Eigen::Vector3d plane_n = Eigen::Vector3d::UnitX();
@@ -330,13 +360,11 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
           continue;  // a crease (a door meeting the floor), not the region's surface
         label[o] = id;
         order.push_back(o);
-        s1 += p;
-        s2 += p * p.transpose();
+        moments.add(points[o]);
         const std::size_t size = order.size() - begin;
         if (size >= next_fit) {
-          const Eigen::Vector3d mean = s1 / static_cast<double>(size);
-          const Eigen::Matrix3d cov = s2 / static_cast<double>(size) - mean * mean.transpose();
-          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+          const Eigen::Vector3d mean = moments.mean();
+          const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(moments.covariance());
           plane_n = eig.eigenvectors().col(0);
           plane_offset = plane_n.dot(mean);
           has_plane = true;
@@ -430,13 +458,10 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
                 static_cast<float>(cb / nc)};
     for (int ch = 0; ch < 3; ++ch)
       s.mean_rgb[ch] = static_cast<std::uint8_t>(std::lround(rgb_sum[ch] / nc));
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (int q = span.begin; q < span.end; ++q) {
-      const Eigen::Vector3d d = points[order[q]].cast<double>() - s.centroid;
-      cov += d * d.transpose();
-    }
-    cov /= count;
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Moments about_centroid;  // centred first: no cancellation in the covariance
+    const Eigen::Vector3f c0 = s.centroid.cast<float>();
+    for (int q = span.begin; q < span.end; ++q) about_centroid.add(points[order[q]] - c0);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(about_centroid.covariance());
     s.n = eig.eigenvectors().col(0);
     if (s.n.dot(s.centroid) > 0.0) s.n = -s.n;
     s.rms = std::sqrt(std::max(0.0, eig.eigenvalues()(0)));

@@ -2,8 +2,7 @@
 // RoSi scan of the office (sim/worlds/office.yaml): the sensor in room C looking at the
 // green door (door-c, 2.9 m away), a 640 x 480 camera 10 cm above the scanner.
 //
-// The camera image is ray-cast from the world once (the surface colour each pixel sees,
-// shaded by incidence); its content does not change the cost of the projection.
+// The camera image is rendered once by the sim camera renderer (daylight).
 //
 // Counters: `returns`, `seen` (texture), `regions` and `features` (extraction).
 #include <benchmark/benchmark.h>
@@ -13,6 +12,7 @@
 #include <memory>
 #include <string>
 
+#include "camera_renderer.h"
 #include "feature_extraction.h"
 #include "feature_model.h"
 #include "range_texture.h"
@@ -34,24 +34,6 @@ struct FeatureScene {
   std::vector<slave::FeatureModel> models;
 };
 
-cv::Mat raycast_image(const sim::World& world, const slave::CameraIntrinsics& cam,
-                      const Eigen::Isometry3d& T_world_camera) {
-  cv::Mat image(cam.height, cam.width, CV_8UC3, cv::Scalar(0, 0, 0));
-  const Eigen::Matrix3d R = T_world_camera.linear();
-  for (int v = 0; v < cam.height; ++v)
-    for (int u = 0; u < cam.width; ++u) {
-      const Eigen::Vector3d d =
-          (R * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0)).normalized();
-      const auto hit = world.raycast(T_world_camera.translation(), d, 20.0);
-      if (!hit) continue;
-      const double shade = 0.6 + 0.4 * std::abs(hit->normal.dot(d));
-      image.at<cv::Vec3b>(v, u) = cv::Vec3b(static_cast<std::uint8_t>(hit->colour.b * shade),
-                                            static_cast<std::uint8_t>(hit->colour.g * shade),
-                                            static_cast<std::uint8_t>(hit->colour.r * shade));
-    }
-  return image;
-}
-
 const FeatureScene& scene() {
   static const FeatureScene s = [] {
     FeatureScene s;
@@ -67,7 +49,8 @@ const FeatureScene& scene() {
     s.T_sensor_camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.1);
     s.image =
         sim::simulate_scan(*s.world, range::RosiModel{}, s.T_world_sensor, sim::ScanNoise{}, 11);
-    s.camera_image = raycast_image(*s.world, s.camera, s.T_world_sensor * s.T_sensor_camera);
+    s.camera_image = sim::render_image(*s.world, sim::PinholeCamera{},
+                                       s.T_world_sensor * s.T_sensor_camera, {}, 12);
     s.textured = s.image;
     slave::texture_range_image(s.textured, s.camera_image, s.camera, s.T_sensor_camera.inverse());
     return s;
