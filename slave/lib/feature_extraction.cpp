@@ -287,8 +287,8 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     }
   const float k = options_.edge_factor, noise = options_.edge_noise;
   auto joined = [&](int a, int b, float alpha) {
-    const float r_max = std::max(image.ranges[a], image.ranges[b]);
-    return (points[a] - points[b]).norm() <= k * r_max * alpha + noise;
+    const float limit = k * std::max(image.ranges[a], image.ranges[b]) * alpha + noise;
+    return (points[a] - points[b]).squaredNorm() <= limit * limit;
   };
 
   // Algorithm 1: region growing. `order` lists the pixels region by region.

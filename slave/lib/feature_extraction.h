@@ -3,53 +3,59 @@
 // paper's Algorithm 1 (segmentation) and Algorithm 2 (classification).
 //
 // Algorithm 1, regions. Region growing on the colour registered to the range image
-// (range_texture.h): a region starts at any unlabelled return the camera saw and takes a
+// (range_texture.h). A region starts at an unlabelled return the camera saw and takes a
 // 4-neighbour in the range image grid (along the row, across rows, and across the half-turn
-// seam: the row after the last is the first one mirrored) when
+// seam, where the row after the last is the first one mirrored) when
 //   - the two returns lie on one surface: |p_a - p_b| <= edge_factor * r * alpha +
-//     edge_noise, alpha the angle between the beams (as in the row triangulation), so regions
-//     do not leak across depth jumps,
+//     edge_noise, alpha the angle between the beams (as in the row triangulation), so a
+//     region does not leak across a depth jump;
 //   - the return lies within plane_tolerance of the region's plane (refitted as the region
 //     grows, from 30 returns on), so a region does not turn a corner onto a surface of like
-//     colour (a grey door onto a grey floor), and
-//   - its colour is near the region's (chromaticity within chroma_tolerance of the running
-//     mean; log brightness within brightness_step_tolerance of the local brightness along
-//     the growth path, an exponential average (weight 1/4 per step) that follows light
-//     falling off across a surface but not a blended edge crossed in small steps, and within
-//     brightness_tolerance of the mean; feature_model.h), or, for a return
-//     the camera did not see (the small camera's view is narrower than the scanner's fan),
-//     its laser intensity is near the region's mean intensity (log ratio within
-//     intensity_tolerance): range + intensity carry a region beyond the camera's view.
-// Regions start only where the camera saw. Regions of fewer than min_pixels returns, or of
-// fewer than min_pixels / 2 coloured ones, are dropped. Each region's points get a plane
-// (least squares), its normal turned towards the sensor; the view angle is the angle between
-// that normal and the direction from the region to the sensor. The region is measured in the
-// plane's own frame, which is the side view rotated to the front: v is the world's up
-// projected into the plane, u = v x n is "right" as seen from the sensor. Each edge (left,
-// right, bottom, top) is the median, over the region's boundary returns near that side, of
-// the midpoint between the boundary return and where its outside neighbour's beam meets the
-// plane (a sub-sample estimate: the true edge lies between the two); boundaries against a
-// nearer surface (an occluder) or a return the camera did not see are not edges and are
-// skipped. Then, when every model is upright, a region is rejected if it is not vertical
-// (tilt), wider than tall, or seen too obliquely. Only the regions left are worth texture
-// (keep_feature_texture).
+//     colour (a grey door onto a grey floor);
+//   - its colour is the region's: chromaticity within chroma_tolerance of the region's mean,
+//     log brightness within brightness_step_tolerance of the local brightness along the
+//     growth path (an exponential average, weight 1/4 per step: it follows light falling off
+//     across a surface, strong at night, but a blended edge cannot be crossed in small steps)
+//     and within brightness_tolerance of the mean (feature_model.h has the colour space);
+//   - or, for a return the camera did not see (its view is narrower than the scanner's fan),
+//     its laser intensity is within intensity_tolerance (log ratio) of the region's mean:
+//     range + intensity carry a region on beyond the camera's view.
+// After the growth, a boundary ring: a coloured return just outside, whose colour is a blend
+// of both sides, joins the region when its colour is nearer the region's mean than that of
+// the return beyond it (it is mostly covered by the region), so the region ends where the
+// colour crosses half way. Regions of fewer than min_pixels returns, or of fewer than
+// min_pixels / 2 coloured ones, are dropped.
 //
-// Algorithm 2, classification. Each region is fitted to the stored models
-// (feature_model.h): colour, flatness, fill (of the beams that meet the plane inside the
-// measured rectangle, the share that belongs to the region: at least min_fill, so a door
-// frame alone, a ring, is no door), for flush models (a door set into its wall) the
-// surface just outside each of the left, right and top edges in the region's plane (at
-// least min_flush_share of the returns beyond each side, and the returns beyond those,
-// within flush_tolerance: a
-// door-sized, door-coloured cabinet stands out of the wall behind it), width and height within the
-// size tolerance, height / width within the ratio threshold, distance within the model's range. The
-// best model that passes everything makes a feature; otherwise the region is rejected with
-// the reason of the model that passed the most checks.
+// Measurement, the side view rotated to the front. A region's points get a least-squares
+// plane, its normal turned towards the sensor; the view angle is the angle between that
+// normal and the direction from the region to the sensor. The region is measured in the
+// plane's own frame: v is the world's up projected into the plane, u = v x n is "right" as
+// seen from the sensor. Each edge (left, right, bottom, top) is the median, over the
+// region's boundary returns near that side, of the midpoint between the boundary return and
+// the point where its outside neighbour's beam meets the plane (a sub-sample estimate: the
+// true edge lies between the two). Not edges, and skipped: a one-return hole, a boundary
+// against a nearer surface (an occluder), and against a return that neither colour nor
+// intensity can test.
 //
-// Features are world-anchored (T_world_sensor): centre of the front face, normal towards the
+// Then, for upright models, a region is rejected if its plane is not vertical (max_tilt_deg),
+// if it is wider than tall, or if it is seen too obliquely (max_view_angle_deg): only the
+// regions left are worth their texture (keep_feature_texture).
+//
+// Algorithm 2, classification: each region is fitted to the stored models, in this order:
+// colour; flatness (plane rms); fill (of the beams that meet the plane inside the measured
+// rectangle, the share that hits the region: at least min_fill, so a door frame alone, a
+// ring, is no door); for flush models (a door set into its wall) the surface beyond each of
+// the left, right and top edges in the plane (at least min_flush_share of the returns just
+// outside each side, and of the ones beyond those, within flush_tolerance: a door-sized,
+// door-coloured cabinet stands out of the wall behind it); width and height within the
+// model's size tolerance; height / width within its ratio threshold; distance within its
+// range. The best model that passes everything makes a feature; otherwise the region is
+// rejected with the reason of the model that got furthest.
+//
+// Features are world-anchored (T_world_sensor): centre of the face seen, normal towards the
 // sensor, corners top-left, top-right, bottom-right, bottom-left as seen from the sensor,
-// size (width, height) and a confidence in 0..1 (1 = model size and colour exactly, with all
-// four edges observed).
+// size (width, height) and a confidence in 0..1 (1 = the model's size and colour exactly,
+// all four edges observed).
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
@@ -118,7 +124,7 @@ struct ExtractionResult {
   std::vector<RegionReport> accepted;  // one per feature, same order
   std::vector<RegionReport> rejected;
   std::vector<std::int32_t> region_of_pixel;  // rows*cols: region label, -1 for none
-  int small_regions = 0;                      // regions below min_pixels
+  int small_regions = 0;                      // regions dropped as too small
 };
 
 class FeatureExtractor {
