@@ -9,6 +9,8 @@
 #include <cstdio>
 
 #include "camera.h"
+#include "camera_renderer.h"
+#include "feature_model.h"
 #include "rosi_simulator.h"
 #include "world.h"
 
@@ -177,6 +179,63 @@ TEST(RangeTexture, ReturnsHiddenFromTheOffsetCameraStayUnseen) {
       EXPECT_EQ(image.colours_rgb[3 * i + 2], 10);
       break;
     }
+}
+
+TEST(RangeTexture, RenderedOfficeColoursLandOnTheirSurfaces) {
+  // The sim camera 10 cm above the scanner in room C, facing the green door-c: every return
+  // on the leaf (and not next to its edge) takes the leaf's colour, every one on the
+  // plaster wall the wall's.
+  const sim::World office =
+      sim::load_world(std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml");
+  Eigen::Isometry3d T_ws = Eigen::Isometry3d::Identity();
+  T_ws.linear() << 0, 1, 0, -1, 0, 0, 0, 0, 1;  // optical axis -y, z up
+  T_ws.translation() = Eigen::Vector3d(4.0, 8.95, 0.6);
+  range::RangeImage image =
+      sim::simulate_scan(office, range::RosiModel{}, T_ws, sim::ScanNoise{}, 5);
+  const Eigen::Isometry3d T_sc = T_sensor_camera(0.1);
+  const cv::Mat bgr = sim::render_image(office, sim::PinholeCamera{}, T_ws * T_sc, {}, 6);
+  const TextureStats stats = texture_range_image(image, bgr, CameraIntrinsics{}, T_sc.inverse());
+  ASSERT_GT(stats.seen, 15000);
+
+  // What each beam hits, from the world.
+  std::vector<int> kind(image.size(), -1);
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
+      if (!(image.ranges[i] > 0.0f)) continue;
+      const Eigen::Vector3d d =
+          T_ws.linear() *
+          range::beam_point(1.0f, image.beam_angles[c], image.row_angles[r]).cast<double>();
+      const auto hit = office.raycast(T_ws.translation(), d, 20.0);
+      if (hit) kind[i] = static_cast<int>(hit->kind);
+    }
+  const RobustColour leaf = robust_colour(40, 140, 70), plaster = robust_colour(235, 232, 225);
+  int checked[2] = {0, 0}, right[2] = {0, 0};
+  for (int r = 1; r + 1 < image.rows; ++r)
+    for (int c = 1; c + 1 < image.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
+      if (!image.colour_seen[i]) continue;
+      const int k = kind[i];
+      const bool is_leaf = k == static_cast<int>(sim::SurfaceKind::door_leaf);
+      if (!is_leaf && k != static_cast<int>(sim::SurfaceKind::wall)) continue;
+      // Away from edges: the 5 x 5 neighbourhood hits the same kind of surface.
+      bool interior = true;
+      for (int dr = -2; dr <= 2; ++dr)
+        for (int dc = -2; dc <= 2; ++dc)
+          interior = interior && kind[(r + dr) * image.cols + c + dc] == k;
+      if (!interior) continue;
+      const std::uint8_t* rgb = &image.colours_rgb[3 * i];
+      const RobustColour got = robust_colour(rgb[0], rgb[1], rgb[2]);
+      const int which = is_leaf ? 0 : 1;
+      ++checked[which];
+      right[which] += chroma_distance(got, is_leaf ? leaf : plaster) < 0.04f;
+    }
+  std::printf("[ measured ] leaf %d of %d, wall %d of %d returns in their surface's colour\n",
+              right[0], checked[0], right[1], checked[1]);
+  ASSERT_GT(checked[0], 2000);
+  ASSERT_GT(checked[1], 2000);
+  EXPECT_GE(right[0], 0.99 * checked[0]);
+  EXPECT_GE(right[1], 0.99 * checked[1]);
 }
 
 TEST(RangeTexture, CameraLookingAwaySeesNothing) {
