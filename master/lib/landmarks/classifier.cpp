@@ -116,6 +116,19 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
       m.bottom_max = 10.0;
     }
     m.min_fill = fmin < 1e8 ? std::clamp(fmin - o.fill_margin, 0.5, 0.9) : o.default_min_fill;
+    // A handle when most examples have one (its mean position).
+    int with_handle = 0;
+    Eigen::Vector2d handle_sum = Eigen::Vector2d::Zero();
+    for (const auto* e : list)
+      if (e->handle) {
+        ++with_handle;
+        handle_sum += *e->handle;
+      }
+    if (with_handle * 5 >= static_cast<int>(list.size()) * 4) {
+      m.handle = true;
+      m.handle_height = handle_sum.x() / with_handle;
+      m.handle_inset = handle_sum.y() / with_handle;
+    }
 
     // Colour prototypes: achromatic examples share one, chromatic ones cluster by hue.
     struct Cluster {
@@ -135,7 +148,11 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
       Cluster* into = nullptr;
       for (auto& cl : clusters) {
         if (cl.achromatic != achro) continue;
-        if (achro || hue_difference(cl.hue(), c[0]) <= o.hue_cluster_deg) {
+        double s_mean = 0;
+        for (const auto& mc : cl.members) s_mean += mc[1];
+        s_mean /= static_cast<double>(cl.members.size());
+        if (achro || (hue_difference(cl.hue(), c[0]) <= o.hue_cluster_deg &&
+                      std::abs(s_mean - c[1]) <= o.saturation_cluster)) {
           into = &cl;
           break;
         }
@@ -153,13 +170,12 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
       p.achromatic = cl.achromatic;
       p.count = static_cast<int>(cl.members.size());
       const double h = cl.hue();
-      double dh = 0, smin = 255, smax = 0, vmin = 255, vmax = 0, ss = 0, vs = 0;
+      double dh = 0, smin = 255, smax = 0, vmin = 255, ss = 0, vs = 0;
       for (const auto& c : cl.members) {
         dh = std::max(dh, hue_difference(h, c[0]));
         smin = std::min<double>(smin, c[1]);
         smax = std::max<double>(smax, c[1]);
         vmin = std::min<double>(vmin, c[2]);
-        vmax = std::max<double>(vmax, c[2]);
         ss += c[1];
         vs += c[2];
       }
@@ -169,8 +185,8 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
       p.s_min = static_cast<float>(std::max(0.0, smin - o.saturation_margin));
       p.s_max = static_cast<float>(std::min(255.0, smax + o.saturation_margin));
       if (p.achromatic) p.s_max = std::min(p.s_max, o.achromatic_saturation + o.saturation_margin);
-      p.v_min = static_cast<float>(std::max(0.0, vmin * (1.0 - o.value_margin)));
-      p.v_max = static_cast<float>(std::min(255.0, vmax * (1.0 + o.value_margin)));
+      p.v_min = static_cast<float>(vmin * o.value_floor);
+      p.v_max = 255.0f;
       m.colours.push_back(p);
     }
     k.classes.push_back(m);
@@ -219,6 +235,10 @@ std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text
       c[i] = static_cast<int>(std::lround(rgb[i]));
     }
     e.observed_hsv = rgb_to_hsv(c);
+    if (f.has("handle")) {
+      const auto h = f.numbers("handle", 2);
+      e.handle = Eigen::Vector2d(h[0], h[1]);
+    }
     f.finish();
     out.push_back(e);
   }
@@ -253,6 +273,11 @@ std::string knowledge_to_yaml(const FeatureKnowledge& k) {
     y << YAML::Key << "bottom_height" << YAML::Value;
     pair(m.bottom_min, m.bottom_max);
     y << YAML::Key << "min_fill" << YAML::Value << m.min_fill;
+    y << YAML::Key << "handle" << YAML::Value;
+    if (m.handle)
+      pair(m.handle_height, m.handle_inset);
+    else
+      y << YAML::Null;
     y << YAML::Key << "colours" << YAML::Value << YAML::BeginSeq;
     for (const ColourPrototype& p : m.colours) {
       y << YAML::Flow << YAML::BeginMap;
@@ -299,6 +324,15 @@ FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string
     m.bottom_min = b.x();
     m.bottom_max = b.y();
     m.min_fill = f.number("min_fill");
+    {
+      const YAML::Node h = f.node("handle");
+      if (!h.IsNull()) {
+        const Eigen::Vector2d hv = f.vec2("handle");
+        m.handle = true;
+        m.handle_height = hv.x();
+        m.handle_inset = hv.y();
+      }
+    }
     const YAML::Node colours = f.node("colours");
     f.finish();
     for (const YAML::Node& c : sim::sequence(colours, source, "colours")) {
@@ -410,6 +444,16 @@ Classification classify(const Candidate& c, const FeatureKnowledge& k, const Cla
     if (c.stereo.rms > o.max_plane_rms) {
       reject("plane rms");
       continue;
+    }
+    if (m.shape == Shape::rectangle) {
+      // Enough of the outline: at most two sides unseen, and a face cut at top and bottom
+      // must show both vertical sides.
+      const bool lu = c.clipped_left || c.occluded_left, ru = c.clipped_right || c.occluded_right;
+      const int unseen = lu + ru + c.top_unseen() + c.bottom_unseen();
+      if (unseen >= 3 || (c.top_unseen() && c.bottom_unseen() && (lu || ru))) {
+        reject("outline unseen");
+        continue;
+      }
     }
     if (m.shape == Shape::rectangle && g.view_angle > o.max_view_angle) {
       reject("view angle");

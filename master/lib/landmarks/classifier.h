@@ -45,6 +45,10 @@ struct ClassModel {
   Eigen::Vector2d size_max = Eigen::Vector2d::Zero();
   double bottom_min = 0.0, bottom_max = 0.0;  // bottom edge above the floor (m)
   double min_fill = 0.8;                      // region area / box area
+  // A handle at handle_height above the bottom, handle_inset from one vertical edge (a
+  // door's lever): where it should show, the region has a hole.
+  bool handle = false;
+  double handle_height = 1.05, handle_inset = 0.12;
   std::vector<ColourPrototype> colours;
   const ColourPrototype* colour_match(const cv::Vec3f& hsv) const;
 };
@@ -64,17 +68,21 @@ struct LabelledExample {
   double bottom_height = std::numeric_limits<double>::quiet_NaN();
   std::optional<cv::Vec3f> observed_hsv;
   double fill = std::numeric_limits<double>::quiet_NaN();
+  // Handle (lever) position when the object has one: height above its bottom, inset from
+  // its latch edge (metres).
+  std::optional<Eigen::Vector2d> handle;
 };
 
 struct LearningOptions {
-  double size_margin = 0.08;        // relative margin around the sizes seen
-  double bottom_margin = 0.08;      // metres around the bottom heights seen
-  double fill_margin = 0.08;        // below the lowest fill seen (bounded to [0.5, 0.9])
-  double default_min_fill = 0.8;    // when no example has an observed fill
-  float hue_cluster_deg = 22.0f;    // examples closer in hue share a prototype
+  double size_margin = 0.08;      // relative margin around the sizes seen
+  double bottom_margin = 0.08;    // metres around the bottom heights seen
+  double fill_margin = 0.08;      // below the lowest fill seen (bounded to [0.5, 0.9])
+  double default_min_fill = 0.8;  // when no example has an observed fill
+  float hue_cluster_deg = 22.0f;  // examples closer in hue (and saturation) share a prototype
+  float saturation_cluster = 50.0f;
   float min_hue_tolerance = 10.0f;  // degrees
   float saturation_margin = 30.0f;
-  float value_margin = 0.4f;  // relative, below the darkest and above the brightest seen
+  float value_floor = 0.35f;  // v_min = this times the darkest seen (lighting varies); v_max 255
   float achromatic_saturation = 45.0f;
 };
 
@@ -86,7 +94,8 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
 std::optional<LabelledExample> observe_example(const Segmentation& seg, const cv::Rect& box,
                                                const LabelledExample& label, double min_iou = 0.5);
 
-// YAML of measured objects: `objects: [{class, shape, width, height, bottom, colour_rgb}]`.
+// YAML of measured objects: `objects: [{class, shape, width, height, bottom, colour_rgb}]`
+// with an optional `handle: [height, inset]`.
 std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text,
                                                     const std::string& source_name);
 std::vector<LabelledExample> load_measured_objects(const std::string& path);

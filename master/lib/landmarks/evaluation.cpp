@@ -94,6 +94,10 @@ std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
     label.shape = t.landmark_class == "door" ? Shape::rectangle : Shape::cylinder;
     label.size = t.size;
     label.bottom_height = t.centre_world.z() - t.size.y() / 2;
+    // The sim's doors carry a lever near the latch edge (world.cpp: 0.12 m in, at
+    // kHandleHeight or 60 % of the height).
+    if (t.landmark_class == "door")
+      label.handle = Eigen::Vector2d(std::min(sim::Door::kHandleHeight, 0.6 * t.size.y()), 0.12);
     if (auto e = observe_example(seg, t.box_left, label)) out.push_back(*e);
   }
   return out;

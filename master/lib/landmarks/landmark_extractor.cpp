@@ -78,6 +78,71 @@ double median_disparity(const cv::Mat& disp, const cv::Rect& r_in) {
   return *mid;
 }
 
+enum class HandleEvidence { seen, absent, unknown };
+
+// Does the face show its handle? Where the model puts it (handle_height above the bottom,
+// handle_inset in from either vertical edge) the grey levels inside the face's outline
+// (`quad`, shrunk by a pixel and a half) must hold a compact set of pixels that stand out
+// of the face's own grey level. Corners: TL, TR, BR, BL in the camera frame, bottom and top
+// completed; the grey image is the left one at full size.
+HandleEvidence handle_evidence(const cv::Mat& grey, const std::array<cv::Point2f, 4>& quad,
+                               const std::array<Eigen::Vector3d, 4>& k, const StereoCamera& cam,
+                               const ClassModel& model, double gain) {
+  std::vector<cv::Point2f> poly(quad.begin(), quad.end());
+  cv::Point2f centre(0, 0);
+  for (const auto& p : poly) centre += p * 0.25f;
+  for (auto& p : poly) {
+    const cv::Point2f d = centre - p;
+    const float n = std::sqrt(d.dot(d));
+    if (n > 3) p += d * (1.5f / n);
+  }
+  bool any_known = false;
+  for (int side = 0; side < 2; ++side) {
+    const Eigen::Vector3d& bottom = side == 0 ? k[3] : k[2];
+    const Eigen::Vector3d& top = side == 0 ? k[0] : k[1];
+    const Eigen::Vector3d& other = side == 0 ? k[2] : k[3];
+    const Eigen::Vector3d up = (top - bottom).normalized();
+    const Eigen::Vector3d in = (other - bottom).normalized();
+    const Eigen::Vector3d p = bottom + up * model.handle_height + in * model.handle_inset;
+    if (p.z() <= 0.1) continue;
+    const double f = cam.fx / p.z();
+    if (0.024 * f < 1.5) continue;  // the lever would be thinner than 1.5 px
+    const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+    const int hw = std::max(4, static_cast<int>(0.13 * f)),
+              hh = std::max(3, static_cast<int>(0.07 * f));
+    const cv::Rect win(static_cast<int>(u) - hw, static_cast<int>(v) - hh, 2 * hw + 1, 2 * hh + 1);
+    if ((win & cv::Rect(0, 0, grey.cols, grey.rows)) != win) continue;
+    std::vector<int> values;
+    values.reserve(static_cast<std::size_t>(win.area()));
+    for (int y = win.y; y < win.y + win.height; ++y) {
+      const std::uint8_t* row = grey.ptr<std::uint8_t>(y);
+      for (int x = win.x; x < win.x + win.width; ++x)
+        if (cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(x), static_cast<float>(y)),
+                                 false) > 0)
+          values.push_back(row[x]);
+    }
+    if (static_cast<int>(values.size()) < win.area() / 3) continue;  // mostly off the face
+    any_known = true;
+    std::vector<int> sorted = values;
+    auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+    std::nth_element(sorted.begin(), mid, sorted.end());
+    const int median = *mid;
+    std::vector<int> dev;
+    dev.reserve(values.size());
+    for (int g : values) dev.push_back(std::abs(g - median));
+    auto dmid = dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2);
+    std::nth_element(dev.begin(), dmid, dev.end());
+    const double sigma = 1.4826 * std::max(1, *dmid);
+    const double threshold = std::max(4.0 * sigma, 15.0 / gain);
+    int outliers = 0;
+    for (int g : values)
+      if (std::abs(g - median) > threshold) ++outliers;
+    const double expected = 0.12 * f * 0.024 * f;
+    if (outliers >= std::max(3.0, 0.15 * expected)) return HandleEvidence::seen;
+  }
+  return any_known ? HandleEvidence::absent : HandleEvidence::unknown;
+}
+
 }  // namespace
 
 LandmarkObservation DetectedLandmark::observation(std::int64_t stamp_ns) const {
@@ -203,6 +268,10 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
 
   t = Clock::now();
   double corner_ms = 0.0;
+  // Dark frames: weaker outlines are still outlines.
+  RegionStereoOptions stereo_options = options_.stereo;
+  stereo_options.min_edge_gradient = std::max(options_.stereo.min_edge_gradient / pre.gain,
+                                              0.4 * options_.stereo.min_edge_gradient);
   const Eigen::Isometry3d& T = in.T_world_left;
   const cv::Rect image(0, 0, in.left.cols, in.left.rows);
   for (const Region& r : seg.regions) {
@@ -219,7 +288,7 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
     c.clipped_top = r.box.y < edge;
     c.clipped_right = r.box.br().x > image.width - edge;
     c.clipped_bottom = r.box.br().y > image.height - edge;
-    c.stereo = match_region(pre.grey, pre.dx, right_grey, r.box, mask, options_.stereo);
+    c.stereo = match_region(pre.grey, pre.dx, right_grey, r.box, mask, stereo_options);
     RejectedCandidate rej{r.box, "", Eigen::Vector2d::Zero(), 0.0};
     if (!c.stereo.ok) {
       rej.reason = "stereo";
@@ -255,24 +324,26 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
     Classification cls = classify(c, knowledge_, options_.classifier);
     const ClassModel* model =
         cls.landmark_class.empty() ? nullptr : knowledge_.find(cls.landmark_class);
-    // A door is set in a wall: the wall beside it lies at its depth. A box that stands out
-    // of its surroundings (a cabinet) is not a door.
+    // A door is set in a wall: the wall on both sides of it lies at its depth. A box that
+    // stands out of the wall behind it (a cabinet, a locker) is not a door. (Above the face
+    // the wall's weak texture and the ceiling make SGBM unreliable, so only the sides.)
     if (model && model->shape == Shape::rectangle && !out.disparity.empty()) {
-      const int sw = std::max(6, r.box.width / 5), gap = std::max(6, r.box.width / 8);
-      const int y = r.box.y + r.box.height / 5, h = r.box.height * 3 / 5;
+      const cv::Rect& b = r.box;
+      const int sw = std::max(6, b.width / 5), gap = std::max(6, b.width / 8);
+      const int y = b.y + b.height / 5, h = b.height * 3 / 5;
+      const cv::Rect strips[2] = {cv::Rect(b.x - gap - sw, y, sw, h),
+                                  cv::Rect(b.br().x + gap, y, sw, h)};
       int sides = 0, protruding = 0;
-      for (int side = 0; side < 2; ++side) {
-        const cv::Rect strip = side == 0 ? cv::Rect(r.box.x - gap - sw, y, sw, h)
-                                         : cv::Rect(r.box.br().x + gap, y, sw, h);
+      for (const cv::Rect& strip : strips) {
         const double d = median_disparity(out.disparity, strip);
         if (d <= 0) continue;
         ++sides;
         const double u = strip.x + 0.5 * strip.width, v = strip.y + 0.5 * strip.height;
         const double z_wall = cam.fx * cam.baseline / d;
-        const double z_plane = cam.fx * cam.baseline / std::max(0.1, c.stereo.plane.at(u, v));
+        const double z_plane = cam.fx * cam.baseline / std::max(0.1, c.face_plane().at(u, v));
         if (z_wall - z_plane > options_.max_door_protrusion) ++protruding;
       }
-      if (sides > 0 && protruding == sides) {
+      if (sides == 2 && protruding == 2) {
         cls.landmark_class.clear();
         cls.reason = "protrudes from the wall";
         model = nullptr;
@@ -331,6 +402,15 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
         if (c.top_unseen() && a.z() < top_z) {
           corners[top_i] = T.inverse() * (a + dir * ((top_z - a.z()) / dir.z()));
           lm.corner_extrapolated[top_i] = true;
+        }
+      }
+      if (model->handle) {
+        const HandleEvidence h =
+            handle_evidence(pre.grey, lm.corners_px, corners, cam, *model, pre.gain);
+        if (h == HandleEvidence::absent) {
+          rej.reason = cls.landmark_class + ": no handle";
+          out.rejected.push_back(rej);
+          continue;
         }
       }
       const Eigen::Vector3d nn = (corners[1] - corners[0]).cross(corners[3] - corners[0]);

@@ -207,6 +207,7 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
   }
   if (row_y.size() < 3) return out;
   int side_d[2];
+  double side_fine[2] = {0, 0}, side_u[2] = {0, 0}, side_score[2] = {0, 0};
   for (int side = 0; side < 2; ++side) {
     std::vector<int> xs = side == 0 ? row_first : row_last;
     std::nth_element(xs.begin(), xs.begin() + static_cast<std::ptrdiff_t>(xs.size() / 2), xs.end());
@@ -225,7 +226,16 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
     double best = 0;
     cv::Point at;
     cv::minMaxLoc(result, nullptr, &best, nullptr, &at);
-    if (best >= o.min_match_score) side_d[side] = strip.x - (bx0 + at.x);
+    if (best >= o.min_match_score) {
+      side_d[side] = strip.x - (bx0 + at.x);
+      double pos = at.x;
+      if (at.x > 0 && at.x + 1 < result.cols)
+        pos += parabola(result.at<float>(0, at.x - 1), result.at<float>(0, at.x),
+                        result.at<float>(0, at.x + 1));
+      side_fine[side] = strip.x - (bx0 + pos);
+      side_u[side] = xm;
+      side_score[side] = best;
+    }
   }
   out.side_disparity[0] = side_d[0];
   out.side_disparity[1] = side_d[1];
@@ -236,8 +246,11 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
     for (int side = 0; side < 2; ++side) {
       const int xb = box_in.x + (side == 0 ? first : last);
       int xe = -1, best = 0;
-      // The outline may hold a pixel or two of the neighbour: look mostly inwards.
-      const int lo = side == 0 ? xb - 2 : xb - 5, hi = side == 0 ? xb + 5 : xb + 2;
+      // The outline may hold a pixel or two of the neighbour, and a frame around the face
+      // may carry the stronger edge (at the same depth): the strongest edge from a few
+      // pixels inside to a tenth of the width outside.
+      const int out_px = std::max(2, box.width / 10);
+      const int lo = side == 0 ? xb - out_px : xb - 5, hi = side == 0 ? xb + 5 : xb + out_px;
       for (int x = std::max(1, lo); x <= std::min(image.width - 2, hi); ++x)
         if (std::abs(dxr[x]) > best) {
           best = std::abs(dxr[x]);
@@ -273,6 +286,19 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
   const int min_side = 4;
   out.sides = (per_side[0] >= min_side) + (per_side[1] >= min_side);
   if (pts.size() < 6 || out.sides == 0) return out;
+  // A side without edge points (a weak outline) still lends its strip's disparity, so that
+  // the slope of an oblique face is kept.
+  if (out.sides == 1) {
+    const int missing = per_side[0] >= min_side ? 1 : 0;
+    if (side_score[missing] >= o.min_strip_score) {
+      const int n = std::max(4, static_cast<int>(pts.size()) / 4);
+      for (int k = 0; k < n; ++k) {
+        const double v = row_y.front() + (row_y.back() - row_y.front()) * (k + 0.5) / n;
+        pts.push_back({side_u[missing], v, side_fine[missing], 1.0});
+      }
+      out.sides = 2;
+    }
+  }
 
   // 3. Robust plane fit (Huber IRLS); with one side only, a vertical line of points cannot
   // tell the slope along u, so the plane is taken fronto-parallel along u.

@@ -41,6 +41,7 @@ struct RegionStereoOptions {
   int search = 3;                   // integer search around the coarse disparity
   double min_edge_gradient = 40.0;  // |Sobel dx| at the boundary
   double min_edge_score = 0.85;     // ZNCC of an edge window
+  double min_strip_score = 0.6;     // a side's strip match standing in for its edge points
   // The surroundings (bands beside and above the region) for faces flush with a wall.
   bool surroundings = true;
   double surround_gap = 0.12;  // of the box width, skipping a door frame
