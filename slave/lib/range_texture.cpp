@@ -24,6 +24,16 @@ bool closes_half_turn(const range::RangeImage& image) {
   return true;
 }
 
+// floor and ceil to int without a libm call (|x| well inside the int range).
+inline int floor_int(float x) {
+  const int i = static_cast<int>(x);
+  return i - (x < static_cast<float>(i));
+}
+inline int ceil_int(float x) {
+  const int i = static_cast<int>(x);
+  return i + (x > static_cast<float>(i));
+}
+
 }  // namespace
 
 RangeTexturer::RangeTexturer(const CameraIntrinsics& camera,
@@ -46,40 +56,43 @@ void RangeTexturer::rasterize(float u0, float v0, float iz0, float u1, float v1,
                               float u2, float v2, float iz2) {
   const float area = (u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0);
   if (std::abs(area) < 1e-6f) return;
-  const int y_lo = std::max(0, static_cast<int>(std::ceil(std::min({v0, v1, v2}) - 0.5f)));
-  const int y_hi =
-      std::min(grid_h_ - 1, static_cast<int>(std::floor(std::max({v0, v1, v2}) - 0.5f)));
+  const int y_lo = std::max(0, ceil_int(std::min({v0, v1, v2}) - 0.5f));
+  const int y_hi = std::min(grid_h_ - 1, floor_int(std::max({v0, v1, v2}) - 0.5f));
   const float x_min = std::min({u0, u1, u2}), x_max = std::max({u0, u1, u2});
   if (y_lo > y_hi || x_max < 0.5f || x_min > grid_w_ - 0.5f) return;
-  // w1 = a1 x + b1(y), w2 = a2 x + b2(y), w0 = 1 - w1 - w2.
+  // w_k(x, y) = a_k x + b_k(y), b_k linear in y; w0 = 1 - w1 - w2.
   const float inv_area = 1.0f / area;
-  const float a1 = (v2 - v0) * inv_area, a2 = -(v1 - v0) * inv_area, a0 = -a1 - a2;
-  const float d1 = iz1 - iz0, d2 = iz2 - iz0;
-  const float slope = a1 * d1 + a2 * d2;  // d(1/z)/dx
+  const float a[3] = {(v1 - v2) * inv_area, (v2 - v0) * inv_area, (v0 - v1) * inv_area};
+  const float c[3] = {(u2 - u1) * inv_area, (u0 - u2) * inv_area, (u1 - u0) * inv_area};
+  // b_k(py) = c_k * py + e_k, from w_k(u_k, v_k) = 1 at the own vertex.
+  const float e[3] = {1.0f - a[0] * u0 - c[0] * v0, 1.0f - a[1] * u1 - c[1] * v1,
+                      1.0f - a[2] * u2 - c[2] * v2};
+  float inv_a[3];
+  for (int k = 0; k < 3; ++k) inv_a[k] = std::abs(a[k]) < 1e-12f ? 0.0f : 1.0f / a[k];
+  const float slope = a[0] * iz0 + a[1] * iz1 + a[2] * iz2;  // d(1/z)/dx
+  const float iz_c = c[0] * iz0 + c[1] * iz1 + c[2] * iz2;   // d(1/z)/dy
+  const float iz_e = e[0] * iz0 + e[1] * iz1 + e[2] * iz2;
   constexpr float kEps = 1e-4f;
   for (int y = y_lo; y <= y_hi; ++y) {
     const float py = y + 0.5f;
-    const float b1 = (-u0 * (v2 - v0) - (u2 - u0) * (py - v0)) * inv_area;
-    const float b2 = ((u1 - u0) * (py - v0) + u0 * (v1 - v0)) * inv_area;
-    const float b0 = 1.0f - b1 - b2;
     float lo = x_min, hi = x_max;  // the span of px with every weight >= -kEps
     bool empty = false;
-    for (const auto& [a, b] : {std::pair{a0, b0}, std::pair{a1, b1}, std::pair{a2, b2}}) {
-      if (std::abs(a) < 1e-12f) {
-        if (b < -kEps) empty = true;
-      } else if (a > 0.0f) {
-        lo = std::max(lo, (-kEps - b) / a);
+    for (int k = 0; k < 3; ++k) {
+      const float b = c[k] * py + e[k];
+      if (inv_a[k] == 0.0f) {
+        empty = empty || b < -kEps;
+      } else if (a[k] > 0.0f) {
+        lo = std::max(lo, (-kEps - b) * inv_a[k]);
       } else {
-        hi = std::min(hi, (-kEps - b) / a);
+        hi = std::min(hi, (-kEps - b) * inv_a[k]);
       }
     }
     if (empty) continue;
-    const int x_lo = std::max(0, static_cast<int>(std::ceil(lo - 0.5f)));
-    const int x_hi = std::min(grid_w_ - 1, static_cast<int>(std::floor(hi - 0.5f)));
+    const int x_lo = std::max(0, ceil_int(lo - 0.5f));
+    const int x_hi = std::min(grid_w_ - 1, floor_int(hi - 0.5f));
     if (x_lo > x_hi) continue;
     float* row = inv_depth_.data() + static_cast<std::size_t>(y) * grid_w_;
-    const float px0 = x_lo + 0.5f;
-    float iz = iz0 + (a1 * px0 + b1) * d1 + (a2 * px0 + b2) * d2;
+    float iz = slope * (x_lo + 0.5f) + iz_c * py + iz_e;
     for (int x = x_lo; x <= x_hi; ++x, iz += slope) row[x] = std::max(row[x], iz);
   }
 }
@@ -107,6 +120,9 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
   u_.assign(n, 0.0f);
   v_.assign(n, 0.0f);
   z_.assign(n, 0.0f);
+  iz_.assign(n, 0.0f);
+  gu_.assign(n, 0.0f);
+  gv_.assign(n, 0.0f);
   slope_.assign(n, 0.0f);
   inv_depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, 0.0f);
 
@@ -128,6 +144,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
   const float fx = static_cast<float>(camera_.fx), fy = static_cast<float>(camera_.fy);
   const float cx = static_cast<float>(camera_.cx), cy = static_cast<float>(camera_.cy);
   const float min_depth = static_cast<float>(options_.min_depth);
+  const float cell = static_cast<float>(options_.depth_cell), inv_cell = 1.0f / cell;
   TextureStats stats;
   for (int r = 0; r < rows; ++r) {
     const float cp = std::cos(image.row_angles[r]), sp = std::sin(image.row_angles[r]);
@@ -141,15 +158,17 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
       pc[i] = R * Eigen::Vector3f(d * cos_t[c], lateral * cp, lateral * sp) + t;
       z_[i] = pc[i].z();
       if (z_[i] >= min_depth) {
-        u_[i] = fx * pc[i].x() / z_[i] + cx;
-        v_[i] = fy * pc[i].y() / z_[i] + cy;
+        iz_[i] = 1.0f / z_[i];
+        u_[i] = fx * pc[i].x() * iz_[i] + cx;
+        v_[i] = fy * pc[i].y() * iz_[i] + cy;
+        gu_[i] = (u_[i] + 0.5f) * inv_cell;
+        gv_[i] = (v_[i] + 0.5f) * inv_cell;
       }
     }
   }
 
   // The z-buffer: triangles of neighbouring returns on one surface, then the cell of every
   // return joined to a neighbour.
-  const float cell = static_cast<float>(options_.depth_cell);
   const float k = static_cast<float>(options_.edge_factor);
   const float noise = static_cast<float>(options_.edge_noise);
   // Two returns on one surface; their depth slope in the image (camera depth per pixel)
@@ -159,7 +178,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
     if ((pc[a] - pc[b]).squaredNorm() > limit * limit) return false;
     if (z_[a] >= min_depth && z_[b] >= min_depth) {
       const float du = u_[a] - u_[b], dv = v_[a] - v_[b];
-      const float slope = std::abs(z_[a] - z_[b]) / std::max(1.0f, std::sqrt(du * du + dv * dv));
+      const float slope = std::abs(z_[a] - z_[b]) / std::max({1.0f, std::abs(du), std::abs(dv)});
       slope_[a] = std::max(slope_[a], slope);
       slope_[b] = std::max(slope_[b], slope);
     }
@@ -169,9 +188,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
   };
   auto draw = [&](std::size_t a, std::size_t b, std::size_t c) {
     if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
-    rasterize((u_[a] + 0.5f) / cell, (v_[a] + 0.5f) / cell, 1.0f / z_[a], (u_[b] + 0.5f) / cell,
-              (v_[b] + 0.5f) / cell, 1.0f / z_[b], (u_[c] + 0.5f) / cell, (v_[c] + 0.5f) / cell,
-              1.0f / z_[c]);
+    rasterize(gu_[a], gv_[a], iz_[a], gu_[b], gv_[b], iz_[b], gu_[c], gv_[c], iz_[c]);
   };
   // The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
   // (cb0, cb1) of row rb; dphi the angle between the rows.
@@ -200,8 +217,8 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
     for (int c = 0; c + 1 < cols; ++c) quad(rows - 1, c, 0, cols - 1 - c, cols - 2 - c, dphi);
   }
   auto cell_of = [&](std::size_t i) -> long {
-    const int x = static_cast<int>(std::floor((u_[i] + 0.5f) / cell));
-    const int y = static_cast<int>(std::floor((v_[i] + 0.5f) / cell));
+    const int x = floor_int(gu_[i]);
+    const int y = floor_int(gv_[i]);
     if (x < 0 || y < 0 || x >= grid_w_ || y >= grid_h_) return -1;
     return static_cast<long>(y) * grid_w_ + x;
   };
@@ -210,7 +227,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
     // its extent is unknown, and at grazing incidence it would hide its own surface.
     if (!(valid[i] & 2) || z_[i] < min_depth) continue;
     const long at = cell_of(i);
-    if (at >= 0) inv_depth_[at] = std::max(inv_depth_[at], 1.0f / z_[i]);
+    if (at >= 0) inv_depth_[at] = std::max(inv_depth_[at], iz_[i]);
   }
 
   // Colours of the returns the camera sees.

@@ -86,6 +86,7 @@ class RangeTexturer {
   int grid_w_ = 0, grid_h_ = 0;
   std::vector<float> inv_depth_;      // per z-buffer cell: 1 / nearest depth (0 = empty)
   std::vector<float> u_, v_, z_;      // per pixel: projection and camera depth
+  std::vector<float> iz_, gu_, gv_;   // per pixel: 1 / depth, z-buffer cell coordinates
   std::vector<float> slope_;          // per pixel: depth change per image pixel
   std::vector<Eigen::Vector3f> pc_;   // per pixel: point in the camera frame
   std::vector<std::uint32_t> valid_;  // per pixel: 1 a valid return, | 2 joined to a neighbour
