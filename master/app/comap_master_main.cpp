@@ -430,6 +430,7 @@ class Master {
   dds::Reader<comap_msg_MapRequest> requests_;
   dds::Writer<comap_msg_MapReply> replies_;
   dds::Reader<comap_msg_SlaveStatus> status_;
+  dds::Writer<comap_msg_Landmark> landmark_writer_;
   dds::WaitSet waitset_;
   master::ScanStore& store_;
   master::ScanIngest& ingest_;
@@ -438,7 +439,6 @@ class Master {
   LatencyWindow latency_;
   // The landmark map from the master's own stereo camera (filled by the stereo thread).
   std::unique_ptr<master::LandmarkMapper> landmarks_;
-  dds::Writer<comap_msg_Landmark> landmark_writer_;
   std::thread stereo_thread_;
   nlohmann::json slaves_ = nlohmann::json::object();
   std::uint64_t rejected_total_ = 0;
