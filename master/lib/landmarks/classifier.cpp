@@ -454,6 +454,19 @@ Classification classify(const Candidate& c, const FeatureKnowledge& k, const Cla
         reject("outline unseen");
         continue;
       }
+      // The bottom is left out: furniture in front often notches it.
+      const bool seen[3] = {!lu, !ru, !c.top_unseen()};
+      double off = 0.0;
+      for (int s = 0; s < 3; ++s)
+        if (seen[s]) off = std::max(off, c.outline_off[s]);
+      if (off > o.max_outline_off) {
+        reject("not a rectangle");
+        continue;
+      }
+      if (std::abs(std::asin(std::clamp(g.normal_world_z, -1.0, 1.0))) > o.max_tilt) {
+        reject("not upright");
+        continue;
+      }
     }
     if (m.shape == Shape::rectangle && g.view_angle > o.max_view_angle) {
       reject("view angle");

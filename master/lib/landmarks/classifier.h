@@ -113,7 +113,8 @@ struct Measurement {
   Eigen::Vector3d normal_camera = -Eigen::Vector3d::UnitZ();  // towards the camera
   Eigen::Vector2d size = Eigen::Vector2d::Zero();             // width, height (m)
   double bottom_height = 0.0, top_height = 0.0;               // world z of the bottom and top edges
-  double view_angle = 0.0;  // radians between the normal and the line of sight
+  double view_angle = 0.0;      // radians between the normal and the line of sight
+  double normal_world_z = 0.0;  // vertical component of the normal (0: an upright face)
 };
 
 // A region measured in 3D, ready for classification: `planar` takes the region for a flat
@@ -136,6 +137,7 @@ struct Candidate {
     return stereo.surround_ok ? stereo.surround_plane : stereo.plane;
   }
   std::array<cv::Point2f, 4> quad_px{};  // TL, TR, BR, BL
+  std::array<double, 4> outline_off{};   // left, right, top, bottom: share off the side's line
   Measurement planar, upright;
   const Measurement& measurement(Shape shape) const {
     return shape == Shape::rectangle ? planar : upright;
@@ -149,6 +151,8 @@ struct ClassifierOptions {
   double max_view_angle = 1.40;  // 80 deg
   double max_plane_rms = 0.6;    // pixels
   double min_match_score = 0.6;
+  double max_outline_off = 0.35;  // a rectangle's seen sides are straight
+  double max_tilt = 0.35;         // radians between a rectangle's face and the vertical
 };
 
 struct Classification {

@@ -54,7 +54,9 @@ std::vector<sim::StereoFrame> render_frames(const sim::World& world, int n, std:
   const auto poses = sim::landmark_survey_poses(world, n, seed);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     sim::RenderOptions ro;
-    ro.lighting = i % 2 == 0 ? sim::Lighting::day : sim::Lighting::night;
+    // Day, day, night, night, ...: the survey poses take the landmarks in turn, so plain
+    // alternation would show each landmark in one lighting only.
+    ro.lighting = i % 4 < 2 ? sim::Lighting::day : sim::Lighting::night;
     const auto t = std::chrono::steady_clock::now();
     frames.push_back(sim::render_stereo(world, rig, poses[i], ro, sim::derive_seed(seed, i)));
     if (render_ms)
@@ -134,6 +136,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
 
   struct ClassCounts {
     int tp = 0, fp = 0, fn = 0, truths = 0, partial_accepted = 0;
+    int truths_2_8 = 0, tp_2_8 = 0;  // landmarks 2-8 m away (the survey's range)
     std::vector<double> centre_err, centre_err_2_8, width_err, height_err, normal_err_deg;
   };
   std::map<std::string, ClassCounts> counts;
@@ -163,7 +166,10 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
 
     std::vector<bool> truth_used(f.truth.size(), false);
     for (const auto& t : f.truth)
-      if (countable(t, o.min_visibility)) counts[t.landmark_class].truths++;
+      if (countable(t, o.min_visibility)) {
+        counts[t.landmark_class].truths++;
+        if (t.distance >= 2.0 && t.distance <= 8.0) counts[t.landmark_class].truths_2_8++;
+      }
     cv::Mat grey;
     cv::cvtColor(f.left, grey, cv::COLOR_BGR2GRAY);
     for (const DetectedLandmark& d : res.landmarks) {
@@ -195,6 +201,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
         continue;
       }
       ++cc.tp;
+      if (t.distance >= 2.0 && t.distance <= 8.0) ++cc.tp_2_8;
       const double e = (d.centre_world - t.centre_world).norm();
       cc.centre_err.push_back(e);
       if (t.distance >= 2.0 && t.distance <= 8.0) cc.centre_err_2_8.push_back(e);
@@ -290,6 +297,10 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
                                      : nlohmann::json(nullptr);
     j["recall"] = c.truths > 0 ? nlohmann::json(static_cast<double>(c.tp) / c.truths)
                                : nlohmann::json(nullptr);
+    j["truths_2_8m"] = c.truths_2_8;
+    j["recall_2_8m"] = c.truths_2_8 > 0
+                           ? nlohmann::json(static_cast<double>(c.tp_2_8) / c.truths_2_8)
+                           : nlohmann::json(nullptr);
     j["centre_error_m"] = stats(c.centre_err);
     j["centre_error_2_8m_m"] = stats(c.centre_err_2_8);
     j["width_error_m"] = stats(c.width_err);

@@ -19,6 +19,7 @@ double ms_since(Clock::time_point t) {
 struct Line {
   double m = 0.0, q = 0.0;
   bool ok = false;
+  double off = 0.0;  // share of the points farther than 3.5 px from the line
 };
 Line fit_line(const std::vector<cv::Point2d>& pts) {
   Line l;
@@ -43,6 +44,10 @@ Line fit_line(const std::vector<cv::Point2d>& pts) {
       w[i] = r < 1.5 ? 1.0 : (r < 4.0 ? 1.5 / r : 0.0);
     }
   }
+  int off = 0;
+  for (const auto& p : pts)
+    if (std::abs(p.y - (l.m * p.x + l.q)) > 3.5) ++off;
+  l.off = static_cast<double>(off) / static_cast<double>(pts.size());
   return l;
 }
 
@@ -81,11 +86,11 @@ double median_disparity(const cv::Mat& disp, const cv::Rect& r_in) {
 enum class HandleEvidence { seen, absent, unknown };
 
 // Does the face show its handle? Where the model puts it (handle_height above the bottom,
-// handle_inset in from either vertical edge) the grey levels inside the face's outline
-// (`quad`, shrunk by a pixel and a half) must hold a compact set of pixels that stand out
-// of the face's own grey level. Corners: TL, TR, BR, BL in the camera frame, bottom and top
-// completed; the grey image is the left one at full size.
-HandleEvidence handle_evidence(const cv::Mat& grey, const std::array<cv::Point2f, 4>& quad,
+// handle_inset in from either vertical edge) the colours inside the face's outline (`quad`,
+// shrunk by a pixel and a half) must hold a compact set of pixels that stand out of the
+// face's own colour (a steel lever on a painted leaf can have the leaf's grey level, not
+// its colour). Corners: TL, TR, BR, BL in the camera frame, bottom and top completed.
+HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad,
                                const std::array<Eigen::Vector3d, 4>& k, const StereoCamera& cam,
                                const ClassModel& model, double gain) {
   std::vector<cv::Point2f> poly(quad.begin(), quad.end());
@@ -108,14 +113,14 @@ HandleEvidence handle_evidence(const cv::Mat& grey, const std::array<cv::Point2f
     const double f = cam.fx / p.z();
     if (0.024 * f < 1.5) continue;  // the lever would be thinner than 1.5 px
     const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
-    const int hw = std::max(4, static_cast<int>(0.13 * f)),
-              hh = std::max(3, static_cast<int>(0.07 * f));
+    const int hw = std::max(4, static_cast<int>(0.13 * f));
+    const int hh = std::max(3, static_cast<int>(0.07 * f));
     const cv::Rect win(static_cast<int>(u) - hw, static_cast<int>(v) - hh, 2 * hw + 1, 2 * hh + 1);
-    if ((win & cv::Rect(0, 0, grey.cols, grey.rows)) != win) continue;
-    std::vector<int> values;
+    if ((win & cv::Rect(0, 0, bgr.cols, bgr.rows)) != win) continue;
+    std::vector<cv::Vec3b> values;
     values.reserve(static_cast<std::size_t>(win.area()));
     for (int y = win.y; y < win.y + win.height; ++y) {
-      const std::uint8_t* row = grey.ptr<std::uint8_t>(y);
+      const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
       for (int x = win.x; x < win.x + win.width; ++x)
         if (cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(x), static_cast<float>(y)),
                                  false) > 0)
@@ -123,20 +128,26 @@ HandleEvidence handle_evidence(const cv::Mat& grey, const std::array<cv::Point2f
     }
     if (static_cast<int>(values.size()) < win.area() / 3) continue;  // mostly off the face
     any_known = true;
-    std::vector<int> sorted = values;
-    auto mid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-    std::nth_element(sorted.begin(), mid, sorted.end());
-    const int median = *mid;
-    std::vector<int> dev;
-    dev.reserve(values.size());
-    for (int g : values) dev.push_back(std::abs(g - median));
-    auto dmid = dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2);
-    std::nth_element(dev.begin(), dmid, dev.end());
-    const double sigma = 1.4826 * std::max(1, *dmid);
-    const double threshold = std::max(4.0 * sigma, 15.0 / gain);
+    int median[3];
+    std::vector<int> channel(values.size());
+    for (int c = 0; c < 3; ++c) {
+      for (std::size_t i = 0; i < values.size(); ++i) channel[i] = values[i][c];
+      auto mid = channel.begin() + static_cast<std::ptrdiff_t>(channel.size() / 2);
+      std::nth_element(channel.begin(), mid, channel.end());
+      median[c] = *mid;
+    }
+    std::vector<int> dev(values.size());
+    for (std::size_t i = 0; i < values.size(); ++i)
+      dev[i] = std::abs(values[i][0] - median[0]) + std::abs(values[i][1] - median[1]) +
+               std::abs(values[i][2] - median[2]);
+    std::vector<int> sorted = dev;
+    auto dmid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+    std::nth_element(sorted.begin(), dmid, sorted.end());
+    // Noise alone gives a median L1 deviation of about 2.4 sigma over three channels.
+    const double threshold = std::max(3.0 * std::max(1, *dmid), 30.0 / gain);
     int outliers = 0;
-    for (int g : values)
-      if (std::abs(g - median) > threshold) ++outliers;
+    for (int d : dev)
+      if (d > threshold) ++outliers;
     const double expected = 0.12 * f * 0.024 * f;
     if (outliers >= std::max(3.0, 0.15 * expected)) return HandleEvidence::seen;
   }
@@ -159,7 +170,9 @@ LandmarkObservation DetectedLandmark::observation(std::int64_t stamp_ns) const {
   return o;
 }
 
-std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origin) {
+std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origin,
+                                     std::array<double, 4>* off_line) {
+  if (off_line) off_line->fill(1.0);
   std::vector<cv::Point2d> left, right, top, bottom;  // (along, across) pairs
   const int rows = mask.rows, cols = mask.cols;
   int y0 = rows, y1 = -1, x0 = cols, x1 = -1;
@@ -200,6 +213,7 @@ std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origi
     bottom.emplace_back(x, last + 0.5);
   }
   const Line L = fit_line(left), R = fit_line(right), T = fit_line(top), B = fit_line(bottom);
+  if (off_line) *off_line = {L.off, R.off, T.off, B.off};
   if (!(L.ok && R.ok && T.ok && B.ok)) {
     q = {cv::Point2f(x0 - 0.5f, y0 - 0.5f), cv::Point2f(x1 + 0.5f, y0 - 0.5f),
          cv::Point2f(x1 + 0.5f, y1 + 0.5f), cv::Point2f(x0 - 0.5f, y1 + 0.5f)};
@@ -295,7 +309,7 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
       out.rejected.push_back(rej);
       continue;
     }
-    c.quad_px = mask_quad(mask, r.box.tl());
+    c.quad_px = mask_quad(mask, r.box.tl(), &c.outline_off);
     measure(cam, T, c);
     if (!out.disparity.empty()) {
       // Occluders: a strip just outside each side that is clearly nearer than the plane.
@@ -406,7 +420,7 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
       }
       if (model->handle) {
         const HandleEvidence h =
-            handle_evidence(pre.grey, lm.corners_px, corners, cam, *model, pre.gain);
+            handle_evidence(in.left, lm.corners_px, corners, cam, *model, pre.gain);
         if (h == HandleEvidence::absent) {
           rej.reason = cls.landmark_class + ": no handle";
           out.rejected.push_back(rej);

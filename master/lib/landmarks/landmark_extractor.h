@@ -113,6 +113,9 @@ std::array<cv::Point2f, 4> landmark_corners(const cv::Mat& left_grey, const Dete
                                             std::array<bool, 4>* detected);
 
 // The quadrilateral (TL, TR, BR, BL) of a region mask: lines fitted to its four sides.
-std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origin);
+// `off_line` (left, right, top, bottom) receives each side's share of outline points more
+// than 3.5 px off its line: a straight side has almost none.
+std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origin,
+                                     std::array<double, 4>* off_line = nullptr);
 
 }  // namespace comap::master::landmarks
