@@ -94,7 +94,8 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
     m.shape = list.front()->shape;
     m.examples = static_cast<int>(list.size());
     Eigen::Vector2d lo = list.front()->size, hi = lo, sum = Eigen::Vector2d::Zero();
-    double bmin = 1e9, bmax = -1e9, fmin = 1e9;
+    double bmin = 1e9, bmax = -1e9;
+    std::vector<double> fills;
     for (const auto* e : list) {
       lo = lo.cwiseMin(e->size);
       hi = hi.cwiseMax(e->size);
@@ -103,7 +104,7 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
         bmin = std::min(bmin, e->bottom_height);
         bmax = std::max(bmax, e->bottom_height);
       }
-      if (std::isfinite(e->fill)) fmin = std::min(fmin, e->fill);
+      if (std::isfinite(e->fill)) fills.push_back(e->fill);
     }
     m.size_mean = sum / static_cast<double>(list.size());
     m.size_min = lo * (1.0 - o.size_margin);
@@ -115,7 +116,14 @@ FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& example
       m.bottom_min = -10.0;
       m.bottom_max = 10.0;
     }
-    m.min_fill = fmin < 1e8 ? std::clamp(fmin - o.fill_margin, 0.5, 0.9) : o.default_min_fill;
+    // Fill: a low percentile of the fills seen (a few badly segmented examples aside).
+    if (!fills.empty()) {
+      std::sort(fills.begin(), fills.end());
+      const double low = fills[static_cast<std::size_t>(o.fill_quantile * (fills.size() - 1))];
+      m.min_fill = std::clamp(low - o.fill_margin, 0.5, 0.9);
+    } else {
+      m.min_fill = o.default_min_fill;
+    }
     // A handle when most examples have one (its mean position).
     int with_handle = 0;
     Eigen::Vector2d handle_sum = Eigen::Vector2d::Zero();

@@ -76,7 +76,8 @@ struct LabelledExample {
 struct LearningOptions {
   double size_margin = 0.08;      // relative margin around the sizes seen
   double bottom_margin = 0.08;    // metres around the bottom heights seen
-  double fill_margin = 0.08;      // below the lowest fill seen (bounded to [0.5, 0.9])
+  double fill_margin = 0.1;       // below that fill quantile (bounded to [0.5, 0.9])
+  double fill_quantile = 0.03;    // of the fills seen
   double default_min_fill = 0.8;  // when no example has an observed fill
   float hue_cluster_deg = 22.0f;  // examples closer in hue (and saturation) share a prototype
   float saturation_cluster = 50.0f;

@@ -25,7 +25,7 @@ std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
                                                  double min_visibility = 0.9);
 
 struct SimLearningOptions {
-  int frames = 48;
+  int frames = 160;
   std::uint64_t seed = 0x1ea2;  // poses and noise; keep it apart from evaluation seeds
   LearningOptions learning;
   ExtractorOptions extractor;

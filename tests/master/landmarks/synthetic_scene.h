@@ -17,6 +17,7 @@ struct DrawnDoor {
   int frame_px = 12;
   bool highlight = true;
   double highlight_gain = 45.0;  // added to all channels at the stripe's centre
+  cv::Rect handle;               // empty: a 14 x 5 bar near the right edge at 52 % height
 };
 
 struct DrawnScene {
@@ -49,8 +50,9 @@ inline cv::Mat draw_scene(const DrawnScene& s, int shift = 0, std::uint64_t seed
     cv::rectangle(img, leaf, d.leaf_bgr, cv::FILLED);
     // Handle: a small steel bar near the right edge at 52% of the height.
     const int hy = leaf.y + static_cast<int>(leaf.height * 0.48);
-    cv::rectangle(img, cv::Rect(leaf.x + leaf.width - 22, hy, 14, 5), cv::Scalar(205, 200, 200),
-                  cv::FILLED);
+    const cv::Rect handle =
+        d.handle.empty() ? cv::Rect(leaf.x + leaf.width - 22, hy, 14, 5) : sh(d.handle);
+    cv::rectangle(img, handle, cv::Scalar(205, 200, 200), cv::FILLED);
     if (d.highlight) {
       // A reflection: a vertical stripe whose gain falls off over a few pixels.
       const int cx = leaf.x + leaf.width / 3;

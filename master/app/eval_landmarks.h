@@ -1,0 +1,20 @@
+#pragma once
+// `comap-master eval-landmarks`: renders frames of the simulated stereo camera in a world
+// (half by day, half by night), runs the landmark extractor on one core and prints the
+// evaluation JSON (precision/recall per class, 3D centre and size errors, corner errors per
+// detector, frames per second per stage).
+#include <cstdint>
+#include <ostream>
+#include <string>
+
+namespace comap::master {
+
+// Knowledge: from `knowledge_path` (a `comap-master learn` file) when given, else learned
+// on sim frames whose seed is kept apart from the evaluation's. Returns 0, or 1 after
+// writing {"error": ...} to `out`.
+int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
+                       std::ostream& out);
+int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
+                       const std::string& knowledge_path, std::ostream& out);
+
+}  // namespace comap::master
