@@ -219,14 +219,28 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
       cc.normal_err_deg.push_back(
           std::acos(std::clamp(d.normal_world.dot(t.normal_world), -1.0, 1.0)) * 180.0 / M_PI);
       if (d.landmark_class != "door") continue;
-      // Corners of the same region by each detector against the truth's leaf corners.
+      // Corners of the same region by each detector against the truth's leaf corners that
+      // the left camera sees (in the image, no surface in front of them).
+      std::array<bool, 4> corner_seen{};
+      const Eigen::Vector3d eye = f.T_world_left.translation();
+      for (int i = 0; i < 4; ++i) {
+        const Eigen::Vector2d& tc = t.corners_left_px[i];
+        if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
+          continue;
+        // A point just inside the leaf from the corner, a few millimetres in front of it.
+        const Eigen::Vector3d p = t.corners_world[i] +
+                                  0.02 * (t.centre_world - t.corners_world[i]).normalized() +
+                                  0.005 * t.normal_world;
+        const Eigen::Vector3d ray = p - eye;
+        const auto hit = world.raycast(eye, ray.normalized(), ray.norm() + 0.05);
+        corner_seen[i] = !hit || hit->distance > ray.norm() - 0.02;
+      }
       for (CornerMethod m : methods) {
         std::array<bool, 4> found{};
         const auto px = landmark_corners(grey, d, m, o.extractor, &found);
         for (int i = 0; i < 4; ++i) {
           const Eigen::Vector2d& tc = t.corners_left_px[i];
-          if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
-            continue;
+          if (!corner_seen[i]) continue;
           corner_total[to_string(m)]++;
           if (!found[i]) continue;
           corner_found[to_string(m)]++;
@@ -237,8 +251,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
         const auto quad = mask_quad(d.mask, d.mask_roi.tl());
         for (int i = 0; i < 4; ++i) {
           const Eigen::Vector2d& tc = t.corners_left_px[i];
-          if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
-            continue;
+          if (!corner_seen[i]) continue;
           corner_total["region_outline"]++;
           corner_found["region_outline"]++;
           corner_err["region_outline"].push_back(

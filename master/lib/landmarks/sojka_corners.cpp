@@ -25,14 +25,40 @@ void gradient(const cv::Mat& grey_crop, double sigma, cv::Mat& gx, cv::Mat& gy) 
   cv::Sobel(f, gy, CV_32F, 0, 1, 3, 1.0 / 8.0, 0, cv::BORDER_REPLICATE);
 }
 
+// The smoothed gradient of a crop as size, unit direction and angle per pixel.
+struct GradField {
+  int cols = 0, rows = 0;
+  std::vector<float> g, nx, ny, phi;
+  GradField(const cv::Mat& gx, const cv::Mat& gy) : cols(gx.cols), rows(gx.rows) {
+    const std::size_t n = static_cast<std::size_t>(cols) * rows;
+    g.resize(n);
+    nx.resize(n);
+    ny.resize(n);
+    phi.resize(n);
+    for (int y = 0; y < rows; ++y) {
+      const float* ax = gx.ptr<float>(y);
+      const float* ay = gy.ptr<float>(y);
+      for (int x = 0; x < cols; ++x) {
+        const std::size_t i = static_cast<std::size_t>(y) * cols + x;
+        const float m = std::sqrt(ax[x] * ax[x] + ay[x] * ay[x]);
+        g[i] = m;
+        nx[i] = m > 0 ? ax[x] / m : 0.0f;
+        ny[i] = m > 0 ? ay[x] / m : 0.0f;
+        phi[i] = std::atan2(ay[x], ax[x]);
+      }
+    }
+  }
+};
+
 struct Accum {
   double w = 0, s1 = 0, s2 = 0;
   // For the sub-pixel position: sum w n n^T and sum w n n^T X.
   double mxx = 0, mxy = 0, myy = 0, bx = 0, by = 0;
 };
 
-// Sojka's sums at the (sub-pixel) point q over the integer neighbourhood around it.
-Accum accumulate(const cv::Mat& gx, const cv::Mat& gy, double qx, double qy, double ref_angle,
+// Sojka's sums at the (sub-pixel) point q over the integer neighbourhood around it;
+// gradients count from min_grad on.
+Accum accumulate(const GradField& f, double qx, double qy, double ref_angle, double min_grad,
                  const SojkaOptions& o, bool with_position) {
   Accum acc;
   const int r = o.mask_radius;
@@ -40,23 +66,17 @@ Accum accumulate(const cv::Mat& gx, const cv::Mat& gy, double qx, double qy, dou
   const double inv_w = 1.0 / (2.0 * o.sigma_w * o.sigma_w);
   const double inv_d = 1.0 / (2.0 * o.sigma_d * o.sigma_d);
   const double d_cut = 3.0 * o.sigma_d;
-  const double g2_min = o.min_grad * o.min_grad;
-  for (int y = cy - r; y <= cy + r; ++y) {
-    if (y < 0 || y >= gx.rows) continue;
-    const float* gxr = gx.ptr<float>(y);
-    const float* gyr = gy.ptr<float>(y);
-    for (int x = cx - r; x <= cx + r; ++x) {
-      if (x < 0 || x >= gx.cols) continue;
-      const double ax = gxr[x], ay = gyr[x];
-      const double g2 = ax * ax + ay * ay;
-      if (g2 < g2_min) continue;
-      const double g = std::sqrt(g2);
-      const double nx = ax / g, ny = ay / g;
+  for (int y = std::max(0, cy - r); y <= std::min(f.rows - 1, cy + r); ++y) {
+    for (int x = std::max(0, cx - r); x <= std::min(f.cols - 1, cx + r); ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * f.cols + x;
+      const double g = f.g[i];
+      if (g < min_grad) continue;
+      const double nx = f.nx[i], ny = f.ny[i];
       const double rx = x - qx, ry = y - qy;
       const double d = std::abs(rx * nx + ry * ny);
       if (d > d_cut) continue;
       const double w = g * std::exp(-(rx * rx + ry * ry) * inv_w - d * d * inv_d);
-      const double delta = wrap(std::atan2(ay, ax) - ref_angle);
+      const double delta = wrap(f.phi[i] - ref_angle);
       acc.w += w;
       acc.s1 += w * delta;
       acc.s2 += w * delta * delta;
@@ -82,10 +102,6 @@ SojkaMeasure measure_from(const Accum& acc) {
   m.angle = 2.0 * std::sqrt(var);
   m.response = acc.w * var;
   return m;
-}
-
-double reference_angle(const cv::Mat& gx, const cv::Mat& gy, int x, int y) {
-  return std::atan2(gy.at<float>(y, x), gx.at<float>(y, x));
 }
 
 std::vector<Corner> suppress(std::vector<Corner> c, double min_distance, int max_corners) {
@@ -117,58 +133,69 @@ std::vector<Corner> sojka(const cv::Mat& grey, const cv::Rect& roi, const cv::Ma
       cv::Rect(0, 0, grey.cols, grey.rows);
   cv::Mat gx, gy;
   gradient(grey(padded), o.smoothing_sigma, gx, gy);
+  const GradField field(gx, gy);
   const int ox = roi.x - padded.x, oy = roi.y - padded.y;  // roi origin inside padded
-  const double cand_g2 = 0.25 * o.min_grad * o.min_grad;
+
+  // The region's contrast: 90th percentile of the gradient size over its edge pixels.
+  std::vector<float> edge_g;
+  for (int y = 0; y < roi.height; ++y) {
+    const std::uint8_t* mrow = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < roi.width; ++x) {
+      if (mrow && !mrow[x]) continue;
+      const float g = field.g[static_cast<std::size_t>(y + oy) * field.cols + x + ox];
+      if (g > o.min_grad) edge_g.push_back(g);
+    }
+  }
+  if (edge_g.empty()) return {};
+  auto at90 = edge_g.begin() + static_cast<std::ptrdiff_t>(0.9 * (edge_g.size() - 1));
+  std::nth_element(edge_g.begin(), at90, edge_g.end());
+  const double g_ref = *at90;
+  const double min_grad = std::max(o.min_grad, o.relative_grad * g_ref);
+  const double min_app = std::max(o.min_apparentness, o.relative_apparentness * g_ref);
 
   std::vector<Corner> found;
+  cv::Mat resp(gx.size(), CV_32F, cv::Scalar(0));
   for (int y = 0; y < roi.height; ++y) {
     const int py = y + oy;
-    if (py < 0 || py >= gx.rows) continue;
     const std::uint8_t* mrow = mask.empty() ? nullptr : mask.ptr<std::uint8_t>(y);
-    const float* gxr = gx.ptr<float>(py);
-    const float* gyr = gy.ptr<float>(py);
     for (int x = 0; x < roi.width; ++x) {
       if (mrow && !mrow[x]) continue;
       const int px = x + ox;
-      if (px < 0 || px >= gx.cols) continue;
-      const double g2 = gxr[px] * gxr[px] + gyr[px] * gyr[px];
-      if (g2 < cand_g2) continue;
-      const double ref = std::atan2(gyr[px], gxr[px]);
-      const SojkaMeasure m = measure_from(accumulate(gx, gy, px, py, ref, o, false));
-      if (m.apparentness < o.min_apparentness || m.angle < o.min_angle) continue;
+      const std::size_t i = static_cast<std::size_t>(py) * field.cols + px;
+      if (field.g[i] < 0.5 * min_grad) continue;
+      const SojkaMeasure m =
+          measure_from(accumulate(field, px, py, field.phi[i], min_grad, o, false));
+      if (m.apparentness < min_app || m.angle < o.min_angle) continue;
       Corner c;
       c.position = cv::Point2f(static_cast<float>(px), static_cast<float>(py));
       c.response = static_cast<float>(m.response);
       c.angle = static_cast<float>(m.angle);
+      resp.at<float>(py, px) = c.response;
       found.push_back(c);
     }
   }
   // Local maxima of the response only.
   std::vector<Corner> maxima;
-  {
-    cv::Mat resp(gx.size(), CV_32F, cv::Scalar(0));
-    for (const Corner& c : found)
-      resp.at<float>(static_cast<int>(c.position.y), static_cast<int>(c.position.x)) = c.response;
-    const int rr = std::max(1, static_cast<int>(options.min_distance / 2));
-    for (const Corner& c : found) {
-      const int cx = static_cast<int>(c.position.x), cy = static_cast<int>(c.position.y);
-      bool is_max = true;
-      for (int y = std::max(0, cy - rr); y <= std::min(resp.rows - 1, cy + rr) && is_max; ++y)
-        for (int x = std::max(0, cx - rr); x <= std::min(resp.cols - 1, cx + rr); ++x)
-          if (resp.at<float>(y, x) > c.response) {
-            is_max = false;
-            break;
-          }
-      if (is_max) maxima.push_back(c);
-    }
+  const int rr = std::max(1, static_cast<int>(options.min_distance / 2));
+  for (const Corner& c : found) {
+    const int cx = static_cast<int>(c.position.x), cy = static_cast<int>(c.position.y);
+    bool is_max = true;
+    for (int y = std::max(0, cy - rr); y <= std::min(resp.rows - 1, cy + rr) && is_max; ++y)
+      for (int x = std::max(0, cx - rr); x <= std::min(resp.cols - 1, cx + rr); ++x)
+        if (resp.at<float>(y, x) > c.response) {
+          is_max = false;
+          break;
+        }
+    if (is_max) maxima.push_back(c);
   }
   std::vector<Corner> best = suppress(std::move(maxima), options.min_distance, options.max_corners);
   for (Corner& c : best) {
     double qx = c.position.x, qy = c.position.y;
     if (o.subpixel) {
-      const double ref = reference_angle(gx, gy, static_cast<int>(qx), static_cast<int>(qy));
+      const double ref =
+          field.phi[static_cast<std::size_t>(qy) * field.cols + static_cast<int>(qx)];
       for (int it = 0; it < 3; ++it) {
-        const Accum a = accumulate(gx, gy, qx, qy, ref, o, true);
+        const Accum a = accumulate(field, qx, qy, ref, min_grad, o, true);
         const double det = a.mxx * a.myy - a.mxy * a.mxy;
         const double tr = a.mxx + a.myy;
         if (!(tr > 0) || det < 1e-3 * tr * tr) break;  // one direction only: no point
@@ -244,7 +271,11 @@ SojkaMeasure sojka_measure(const cv::Mat& gx, const cv::Mat& gy, cv::Point2f q,
                            const SojkaOptions& options) {
   const int x = static_cast<int>(std::lround(q.x)), y = static_cast<int>(std::lround(q.y));
   if (x < 0 || y < 0 || x >= gx.cols || y >= gx.rows) return {};
-  return measure_from(accumulate(gx, gy, q.x, q.y, reference_angle(gx, gy, x, y), options, false));
+  const GradField field(gx, gy);
+  const double ref = field.phi[static_cast<std::size_t>(y) * field.cols + x];
+  const SojkaMeasure m =
+      measure_from(accumulate(field, q.x, q.y, ref, options.min_grad, options, false));
+  return m;
 }
 
 }  // namespace comap::master::landmarks

@@ -24,13 +24,19 @@ enum class CornerMethod { sojka, shi_tomasi, harris };
 const char* to_string(CornerMethod method);
 
 struct SojkaOptions {
-  int mask_radius = 4;             // neighbourhood (2r+1)^2
-  double sigma_w = 2.0;            // distance weight, pixels
-  double sigma_d = 0.75;           // isoline distance, pixels
-  double min_grad = 12.0;          // grey levels per pixel, after smoothing
-  double min_apparentness = 60.0;  // sum of weighted gradient sizes
-  double min_angle = 0.45;         // radians, the edges' change of direction
-  double smoothing_sigma = 1.0;    // Gaussian before the gradient
+  int mask_radius = 4;           // neighbourhood (2r+1)^2
+  double sigma_w = 2.0;          // distance weight, pixels
+  double sigma_d = 0.75;         // isoline distance, pixels
+  double min_angle = 0.45;       // radians, the edges' change of direction
+  double smoothing_sigma = 1.0;  // Gaussian before the gradient
+  // Thresholds follow the region's contrast (g_ref: the 90th percentile of the gradient
+  // size over its edge pixels), with absolute floors: gradients count from
+  // max(min_grad, relative_grad g_ref), corners need an apparentness of
+  // max(min_apparentness, relative_apparentness g_ref).
+  double min_grad = 3.0;  // grey levels per pixel, after smoothing
+  double relative_grad = 0.25;
+  double min_apparentness = 10.0;
+  double relative_apparentness = 1.2;
   bool subpixel = true;
 };
 
@@ -56,7 +62,8 @@ struct Corner {
 std::vector<Corner> detect_corners(CornerMethod method, const cv::Mat& grey, const cv::Rect& roi,
                                    const cv::Mat& mask, const CornerOptions& options = {});
 
-// Sojka's measures at one point (exposed for tests): apparentness, 2 sigma_phi.
+// Sojka's measures at one point with the absolute thresholds (exposed for tests):
+// apparentness, 2 sigma_phi.
 struct SojkaMeasure {
   double apparentness = 0.0;
   double angle = 0.0;
