@@ -87,7 +87,7 @@ enum class HandleEvidence { seen, absent, unknown };
 
 // Does the face show its handle? Where the model puts it (handle_height above the bottom,
 // handle_inset in from either vertical edge) the colours inside the face's outline (`quad`,
-// shrunk by a pixel and a half) must hold a compact set of pixels that stand out of the
+// shrunk by two pixels and a half) must hold one compact, flat blob that stands out of the
 // face's own colour (a steel lever on a painted leaf can have the leaf's grey level, not
 // its colour). Corners: TL, TR, BR, BL in the camera frame, bottom and top completed.
 HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad,
@@ -99,7 +99,7 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
   for (auto& p : poly) {
     const cv::Point2f d = centre - p;
     const float n = std::sqrt(d.dot(d));
-    if (n > 3) p += d * (1.5f / n);
+    if (n > 5) p += d * (2.5f / n);
   }
   bool any_known = false;
   for (int side = 0; side < 2; ++side) {
@@ -117,14 +117,22 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
     const int hh = std::max(3, static_cast<int>(0.07 * f));
     const cv::Rect win(static_cast<int>(u) - hw, static_cast<int>(v) - hh, 2 * hw + 1, 2 * hh + 1);
     if ((win & cv::Rect(0, 0, bgr.cols, bgr.rows)) != win) continue;
+    // A 3x3 mean first: the lever is a few pixels thick, the noise (doubled at night) is
+    // per pixel.
+    cv::Mat smooth;
+    cv::blur(bgr(win), smooth, cv::Size(3, 3), cv::Point(-1, -1), cv::BORDER_REPLICATE);
+    cv::Mat inside(win.size(), CV_8U, cv::Scalar(0));
     std::vector<cv::Vec3b> values;
     values.reserve(static_cast<std::size_t>(win.area()));
-    for (int y = win.y; y < win.y + win.height; ++y) {
-      const cv::Vec3b* row = bgr.ptr<cv::Vec3b>(y);
-      for (int x = win.x; x < win.x + win.width; ++x)
-        if (cv::pointPolygonTest(poly, cv::Point2f(static_cast<float>(x), static_cast<float>(y)),
-                                 false) > 0)
+    for (int y = 0; y < win.height; ++y) {
+      const cv::Vec3b* row = smooth.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < win.width; ++x)
+        if (cv::pointPolygonTest(
+                poly, cv::Point2f(static_cast<float>(x + win.x), static_cast<float>(y + win.y)),
+                false) > 0) {
+          inside.at<std::uint8_t>(y, x) = 255;
           values.push_back(row[x]);
+        }
     }
     if (static_cast<int>(values.size()) < win.area() / 3) continue;  // mostly off the face
     any_known = true;
@@ -136,20 +144,43 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
       std::nth_element(channel.begin(), mid, channel.end());
       median[c] = *mid;
     }
+    auto deviation = [&](const cv::Vec3b& v) {
+      return std::abs(v[0] - median[0]) + std::abs(v[1] - median[1]) + std::abs(v[2] - median[2]);
+    };
     std::vector<int> dev(values.size());
-    for (std::size_t i = 0; i < values.size(); ++i)
-      dev[i] = std::abs(values[i][0] - median[0]) + std::abs(values[i][1] - median[1]) +
-               std::abs(values[i][2] - median[2]);
-    std::vector<int> sorted = dev;
-    auto dmid = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
-    std::nth_element(sorted.begin(), dmid, sorted.end());
+    for (std::size_t i = 0; i < values.size(); ++i) dev[i] = deviation(values[i]);
+    auto dmid = dev.begin() + static_cast<std::ptrdiff_t>(dev.size() / 2);
+    std::nth_element(dev.begin(), dmid, dev.end());
     // Noise alone gives a median L1 deviation of about 2.4 sigma over three channels.
     const double threshold = std::max(3.0 * std::max(1, *dmid), 30.0 / gain);
-    int outliers = 0;
-    for (int d : dev)
-      if (d > threshold) ++outliers;
+    cv::Mat outlier(win.size(), CV_8U, cv::Scalar(0));
+    for (int y = 0; y < win.height; ++y)
+      for (int x = 0; x < win.width; ++x)
+        if (inside.at<std::uint8_t>(y, x) && deviation(smooth.at<cv::Vec3b>(y, x)) > threshold)
+          outlier.at<std::uint8_t>(y, x) = 255;
+    // Columns standing out over most of their height are an edge or a fold running through
+    // the window (an oblique face's outline), not the lever: drop them.
+    for (int x = 0; x < win.width; ++x) {
+      int in = 0, out = 0;
+      for (int y = 0; y < win.height; ++y) {
+        in += inside.at<std::uint8_t>(y, x) != 0;
+        out += outlier.at<std::uint8_t>(y, x) != 0;
+      }
+      if (in > 0 && out > 0.7 * in)
+        for (int y = 0; y < win.height; ++y) outlier.at<std::uint8_t>(y, x) = 0;
+    }
+    // The lever: one compact, flat blob.
+    cv::Mat labels, stats, centroids;
+    const int n = cv::connectedComponentsWithStats(outlier, labels, stats, centroids, 8);
     const double expected = 0.12 * f * 0.024 * f;
-    if (outliers >= std::max(3.0, 0.15 * expected)) return HandleEvidence::seen;
+    // Lever 2.4 cm thick, its 5 cm depth seen from above or below, the 3x3 mean.
+    const double max_height = 0.045 * f + 5.0;
+    for (int c = 1; c < n; ++c) {
+      const int area = stats.at<int>(c, cv::CC_STAT_AREA);
+      const int w = stats.at<int>(c, cv::CC_STAT_WIDTH), h = stats.at<int>(c, cv::CC_STAT_HEIGHT);
+      if (area >= std::max(3.0, 0.15 * expected) && h <= max_height && w >= 0.4 * h)
+        return HandleEvidence::seen;
+    }
   }
   return any_known ? HandleEvidence::absent : HandleEvidence::unknown;
 }
