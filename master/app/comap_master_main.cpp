@@ -26,6 +26,7 @@
 #include "dds/scan_convert.h"
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
+#include "eval_landmarks.h"
 #include "fleet_config.h"
 #include "landmark_mapper.h"
 #include "landmarks/evaluation.h"
@@ -463,7 +464,7 @@ int main(int argc, char** argv) {
   app.add_flag("--check-config", check_config,
                "load the fleet config and DDS profile, join the domain, print them and exit");
   std::string stereo_sim, stereo_log,
-      knowledge_path = COMAP_SOURCE_ROOT "/master/models/knowledge.yaml";
+      knowledge_path = COMAP_SOURCE_ROOT "/master/models/landmarks.yaml";
   int stereo_frames = 40;
   std::uint64_t stereo_seed = 7;
   double stereo_rate = 0;
@@ -517,18 +518,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (eval->parsed()) {
-      const sim::World world = sim::load_scenario_world(sim::load_scenario(learn_scenario));
-      master::landmarks::EvaluationOptions options;
-      options.frames = eval_frames;
-      options.seed = eval_seed;
-      std::optional<master::landmarks::FeatureKnowledge> knowledge;
-      if (std::filesystem::exists(knowledge_path))
-        knowledge = master::landmarks::load_knowledge(knowledge_path);
-      std::cout << master::landmarks::evaluate_landmarks(world, options,
-                                                         knowledge ? &*knowledge : nullptr)
-                       .dump(2)
-                << "\n";
-      return 0;
+      const auto scenario = sim::load_scenario(learn_scenario);
+      return master::run_eval_landmarks(
+          eval_frames, eval_seed, scenario.world_path,
+          std::filesystem::exists(knowledge_path) ? knowledge_path : std::string(), std::cout);
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
