@@ -3,16 +3,16 @@ min_visibility: 0.75
 classes:
   - name: door
     shape: rectangle
-    examples: 134
-    size_mean: [0.94701, 2.0668]
+    examples: 139
+    size_mean: [0.95252, 2.068]
     size_min: [0.828, 1.886]
     size_max: [1.188, 2.268]
     bottom_height: [-0.08, 0.08]
-    min_fill: 0.68125
+    min_fill: 0.70983
     handle: [1.05, 0.12]
     colours:
       - {hsv: [222.166901, 201.733841, 97.821228], achromatic: false, hue_tolerance: 10, saturation: [156.1, 240.37], value: [12.184, 255], count: 44}
-      - {hsv: [0, 12.0522089, 107.034157], achromatic: true, hue_tolerance: 10.04883, saturation: [0, 43.142], value: [19.385, 255], count: 6}
+      - {hsv: [0, 13.0972424, 117.538559], achromatic: true, hue_tolerance: 10, saturation: [0, 43.142], value: [40.258, 255], count: 11}
       - {hsv: [135.357391, 176.252655, 91.3074036], achromatic: false, hue_tolerance: 14.0287886, saturation: [129.46, 211.74], value: [24.637, 255], count: 22}
       - {hsv: [46.8254776, 213.586472, 145.576874], achromatic: false, hue_tolerance: 10, saturation: [176.47, 250.93], value: [40.063, 255], count: 27}
       - {hsv: [29.6305466, 46.7637672, 109.90966], achromatic: false, hue_tolerance: 10, saturation: [16.392, 77.115], value: [27.207, 255], count: 12}

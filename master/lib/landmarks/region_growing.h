@@ -34,7 +34,7 @@ struct RegionGrowingOptions {
   float merge_saturation = 70.0f;       // |S difference|
   float merge_value_ratio = 2.2f;       // max(Va, Vb) / min(Va, Vb)
   float achromatic_saturation = 45.0f;  // S below which hue is meaningless
-  float achromatic_value_ratio = 1.35f;
+  float achromatic_value_ratio = 1.2f;
   int min_area = 24;  // pixels at region scale; smaller regions are not reported
 };
 
