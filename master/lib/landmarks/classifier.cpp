@@ -377,7 +377,8 @@ void save_knowledge(const FeatureKnowledge& knowledge, const std::string& path) 
 }
 
 bool plausible_region(const Region& r, const FeatureKnowledge& k) {
-  if (r.box.height < 16 || r.box.width < 5 || r.area < 100) return false;
+  // Too few pixels to measure (an extinguisher beyond about 9 m): not a feature yet.
+  if (r.box.height < 30 || r.box.width < 6 || r.area < 150) return false;
   for (const ClassModel& m : k.classes)
     if (r.fill >= m.min_fill - 0.1 && m.colour_match(r.mean_hsv)) return true;
   return false;

@@ -154,7 +154,7 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
     const int bx1 = std::min(image.width, t.x + t.width - dmin);
     if (bx1 - bx0 <= t.width) return out;
     const cv::Rect band(bx0, t.y, bx1 - bx0, t.height);
-    const bool half = t.width >= 24 && t.height >= 24;
+    const bool half = t.width >= 40 && t.height >= 40;  // small patches keep every pixel
     cv::Mat tpl = left_grey(t), strip = right_grey(band);
     if (half) {
       cv::resize(tpl, tpl, cv::Size(t.width / 2, t.height / 2), 0, 0, cv::INTER_AREA);
@@ -219,6 +219,9 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
     const int lo = std::max(static_cast<int>(o.min_disparity), side_d[side] - range);
     const int hi = std::min(static_cast<int>(o.max_disparity), side_d[side] + range);
     const int bx0 = strip.x - hi, bx1 = strip.x + strip.width - lo;
+    // A narrow region (an extinguisher) has one disparity: its strips would only see the
+    // background around it.
+    if (box.width < 4 * half) continue;
     if (strip.width < 2 * half || bx0 < 0 || bx1 > image.width || hi <= lo) continue;
     cv::Mat result;
     cv::matchTemplate(right_grey(cv::Rect(bx0, strip.y, bx1 - bx0, strip.height)), left_grey(strip),
