@@ -11,12 +11,9 @@ pcl::PointCloud<pcl::PointXYZI> to_organized_cloud(const range::RangeImage& imag
                                         static_cast<std::uint32_t>(image.rows));
   cloud.is_dense = false;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  // sin/cos once per column and once per row, as in range::to_points.
-  std::vector<float> cos_theta(image.cols), sin_theta(image.cols);
-  for (int c = 0; c < image.cols; ++c) {
-    cos_theta[c] = std::cos(image.beam_angles[c]);
-    sin_theta[c] = std::sin(image.beam_angles[c]);
-  }
+  const range::FanTrigonometry fan(image);
+  const std::vector<float>& cos_theta = fan.cos_theta;
+  const std::vector<float>& sin_theta = fan.sin_theta;
   for (int r = 0; r < image.rows; ++r) {
     const float cp = std::cos(image.row_angles[r]);
     const float sp = std::sin(image.row_angles[r]);

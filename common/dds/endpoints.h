@@ -32,6 +32,8 @@ class Writer {
   void write(const T& sample) const {
     check(dds_write(writer_.get(), &sample), std::string("writing ") + TopicTraits<T>::name);
   }
+  // Sends what Cyclone may still hold packed for a later datagram (before a process exits).
+  void flush() const { dds_write_flush(writer_.get()); }  // returns nothing to check
   void unregister(const T& key_sample) const {
     check(dds_unregister_instance(writer_.get(), &key_sample),
           std::string("unregistering an instance of ") + TopicTraits<T>::name);

@@ -31,6 +31,14 @@ RangeImage RosiModel::empty_image() const {
   return image;
 }
 
+FanTrigonometry::FanTrigonometry(const RangeImage& image)
+    : cos_theta(image.beam_angles.size()), sin_theta(image.beam_angles.size()) {
+  for (std::size_t c = 0; c < image.beam_angles.size(); ++c) {
+    cos_theta[c] = std::cos(image.beam_angles[c]);
+    sin_theta[c] = std::sin(image.beam_angles[c]);
+  }
+}
+
 std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
                                        std::vector<std::uint8_t>* intensities_out) {
   std::vector<Eigen::Vector3f> points;
@@ -40,12 +48,9 @@ std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
     intensities_out->clear();
     if (with_intensity) intensities_out->reserve(image.size());
   }
-  // Per-column sin/cos once; per-row sin/cos once: 48,000 points cost two multiplies each.
-  std::vector<float> cos_theta(image.cols), sin_theta(image.cols);
-  for (int c = 0; c < image.cols; ++c) {
-    cos_theta[c] = std::cos(image.beam_angles[c]);
-    sin_theta[c] = std::sin(image.beam_angles[c]);
-  }
+  const FanTrigonometry fan(image);
+  const std::vector<float>& cos_theta = fan.cos_theta;
+  const std::vector<float>& sin_theta = fan.sin_theta;
   for (int r = 0; r < image.rows; ++r) {
     const float cp = std::cos(image.row_angles[r]);
     const float sp = std::sin(image.row_angles[r]);

@@ -47,6 +47,13 @@ struct RosiModel {
   RangeImage empty_image() const;
 };
 
+// sin/cos of every column's fan angle, computed once per image: with the row's sin/cos,
+// a point then costs a few multiplies instead of four trigonometric calls.
+struct FanTrigonometry {
+  std::vector<float> cos_theta, sin_theta;
+  explicit FanTrigonometry(const RangeImage& image);
+};
+
 // Every valid return as a point in the sensor frame, in row-major order. When
 // intensities_out is given it receives the intensity of each returned point (empty when the
 // image has none).

@@ -196,6 +196,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
     }
   }
   send_status();
+  status.flush();  // the final heartbeat ("done") must leave before the process does
   spdlog::info("{}: {} published, {} stored, {} already stored, {} rejected, {} pending",
                options.robot_id, outbox.published_count(), outbox.stored(), outbox.duplicates(),
                outbox.rejected(), outbox.pending());
