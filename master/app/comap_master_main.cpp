@@ -171,7 +171,7 @@ class Master {
   }
 
   void run(dds::ShutdownSignal& shutdown) {
-    shutdown.on_request([this] { waitset_.wake(); });
+    const auto wake_on_shutdown = shutdown.on_request([this] { waitset_.wake(); });
     auto last_report = std::chrono::steady_clock::now();
     while (!shutdown.requested()) {
       waitset_.wait(1.0);

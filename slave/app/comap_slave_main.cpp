@@ -120,7 +120,7 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
   dds::Writer<comap_msg_SlaveStatus> status(participant, dds::status_qos());
   dds::WaitSet waitset(participant);
   waitset.attach_data(acks.get());
-  shutdown.on_request([&] { waitset.wake(); });
+  const auto wake_on_shutdown = shutdown.on_request([&] { waitset.wake(); });
 
   slave::ScanOutbox outbox;
   comap_msg_Pose last_pose = dds::to_wire(Eigen::Isometry3d::Identity());
