@@ -332,11 +332,22 @@ class Master {
         {"vertices", m.vertices.size()},
         {"triangles",
          m.triangles.size()}}.dump();
+    send_chunks(request_id, json, m.vertices, &m.colours, &m.triangles);
+  }
+
+  // One reply in as many chunks as the IDL bounds need: vertex chunk k carries vertices
+  // [k * MAX_REPLY_POINTS, ...) and their colours, triangle chunk k the triangles
+  // [k * MAX_REPLY_TRIANGLES, ...), whose indices count over all chunks' vertices.
+  void send_chunks(const char* request_id, const std::string& json,
+                   const std::vector<Eigen::Vector3f>& vertices,
+                   const std::vector<std::array<std::uint8_t, 3>>* colours,
+                   const std::vector<std::array<std::uint32_t, 3>>* triangles) {
     const std::size_t vertex_chunk = comap_msg_MAX_REPLY_POINTS;
     const std::size_t triangle_chunk = comap_msg_MAX_REPLY_TRIANGLES;
+    const std::size_t n_triangles = triangles ? triangles->size() : 0;
     const std::size_t chunks =
-        std::max<std::size_t>({1, (m.vertices.size() + vertex_chunk - 1) / vertex_chunk,
-                               (m.triangles.size() + triangle_chunk - 1) / triangle_chunk});
+        std::max<std::size_t>({1, (vertices.size() + vertex_chunk - 1) / vertex_chunk,
+                               (n_triangles + triangle_chunk - 1) / triangle_chunk});
     std::vector<float> xyz;
     std::vector<std::uint8_t> rgb;
     std::vector<std::uint32_t> tri;
@@ -344,14 +355,14 @@ class Master {
       xyz.clear();
       rgb.clear();
       tri.clear();
-      for (std::size_t i = c * vertex_chunk;
-           i < std::min(m.vertices.size(), (c + 1) * vertex_chunk); ++i) {
-        xyz.insert(xyz.end(), {m.vertices[i].x(), m.vertices[i].y(), m.vertices[i].z()});
-        rgb.insert(rgb.end(), m.colours[i].begin(), m.colours[i].end());
+      for (std::size_t i = c * vertex_chunk; i < std::min(vertices.size(), (c + 1) * vertex_chunk);
+           ++i) {
+        xyz.insert(xyz.end(), {vertices[i].x(), vertices[i].y(), vertices[i].z()});
+        if (colours) rgb.insert(rgb.end(), (*colours)[i].begin(), (*colours)[i].end());
       }
-      for (std::size_t i = c * triangle_chunk;
-           i < std::min(m.triangles.size(), (c + 1) * triangle_chunk); ++i)
-        tri.insert(tri.end(), m.triangles[i].begin(), m.triangles[i].end());
+      for (std::size_t i = c * triangle_chunk; i < std::min(n_triangles, (c + 1) * triangle_chunk);
+           ++i)
+        tri.insert(tri.end(), (*triangles)[i].begin(), (*triangles)[i].end());
       comap_msg_MapReply reply{};
       dds::copy_bounded(reply.request_id, request_id);
       reply.chunk_index = static_cast<std::uint32_t>(c);
@@ -384,24 +395,7 @@ class Master {
 
   void reply(const char* request_id, const std::string& json,
              const std::vector<Eigen::Vector3f>& points) {
-    const std::size_t per_chunk = comap_msg_MAX_REPLY_POINTS;
-    const std::size_t chunks =
-        std::max<std::size_t>(1, (points.size() + per_chunk - 1) / per_chunk);
-    std::vector<float> xyz;
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t begin = c * per_chunk, end = std::min(points.size(), begin + per_chunk);
-      xyz.clear();
-      for (std::size_t i = begin; i < end; ++i)
-        xyz.insert(xyz.end(), {points[i].x(), points[i].y(), points[i].z()});
-      comap_msg_MapReply reply{};
-      dds::copy_bounded(reply.request_id, request_id);
-      reply.chunk_index = static_cast<std::uint32_t>(c);
-      reply.chunk_count = static_cast<std::uint32_t>(chunks);
-      reply.ok = true;
-      reply.json = const_cast<char*>(json.c_str());
-      point_to(reply.points_xyz, xyz);
-      replies_.write(reply);
-    }
+    send_chunks(request_id, json, points, nullptr, nullptr);
   }
 
   void publish(const master::landmarks::LandmarkPatch& p) {
