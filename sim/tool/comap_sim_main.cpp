@@ -18,7 +18,7 @@
 #include "rosi_simulator.h"
 #include "scan_processor.h"
 #include "scenario.h"
-#include "simulated_camera.h"
+#include "simulated_slave.h"
 #include "stereo_renderer.h"
 
 namespace {
@@ -47,20 +47,9 @@ int record(const std::string& scenario_path, const std::string& out_dir,
       dds::ScanLogWriter log(tmp);
       std::uint32_t seq = 0;
       for (const sim::Station& station : sim::robot_stations(scenario, robot)) {
-        scan::ScanRecord record;
-        record.robot_id = robot.id;
-        record.seq = seq++;
-        record.stamp = from_nanoseconds(kScenarioEpochNs) + station.stamp_offset;
-        record.T_world_robot = station.T_world_robot_estimate;
-        record.T_robot_sensor = robot.T_robot_sensor;
-        const Eigen::Isometry3d T_world_sensor = station.T_world_robot * robot.T_robot_sensor;
-        record.image = sim::simulate_scan(world, scenario.rosi, T_world_sensor, scenario.scan_noise,
-                                          station.scan_seed);
-        const cv::Mat image = with_camera
-                                  ? slave::simulate_camera_image(world, processor.camera(),
-                                                                 T_world_sensor, station.scan_seed)
-                                  : cv::Mat();
-        processor.process(record, with_camera ? &image : nullptr);
+        const scan::ScanRecord record = slave::simulate_station_scan(
+            scenario, world, robot, station, seq++, from_nanoseconds(kScenarioEpochNs), processor,
+            with_camera);
         features += record.features.size();
         log.write(record);
       }

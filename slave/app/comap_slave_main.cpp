@@ -22,7 +22,7 @@
 #include "scan_outbox.h"
 #include "scan_processor.h"
 #include "scenario.h"
-#include "simulated_camera.h"
+#include "simulated_slave.h"
 
 namespace {
 
@@ -72,20 +72,9 @@ class SimSource : public ScanSource {
         start_(comap::now()) {}
   std::optional<OutgoingScan> next() override {
     if (index_ >= stations_.size()) return std::nullopt;
-    const sim::Station& station = stations_[index_];
-    scan::ScanRecord record;
-    record.robot_id = robot_.id;
-    record.seq = static_cast<std::uint32_t>(index_++);
-    record.stamp = start_ + station.stamp_offset;
-    record.T_world_robot = station.T_world_robot_estimate;
-    record.T_robot_sensor = robot_.T_robot_sensor;
-    const Eigen::Isometry3d T_world_sensor = station.T_world_robot * robot_.T_robot_sensor;
-    record.image = sim::simulate_scan(world_, scenario_.rosi, T_world_sensor, scenario_.scan_noise,
-                                      station.scan_seed);
-    // The simulated camera beside the scanner; texture, features and mesh recipe as a slave.
-    const cv::Mat image = slave::simulate_camera_image(world_, processor_.camera(), T_world_sensor,
-                                                       station.scan_seed);
-    processor_.process(record, &image);
+    const auto seq = static_cast<std::uint32_t>(index_);
+    const scan::ScanRecord record = slave::simulate_station_scan(
+        scenario_, world_, robot_, stations_[index_++], seq, start_, processor_);
     OutgoingScan out;
     out.wire = std::make_unique<dds::WireScan>(record);
     return out;

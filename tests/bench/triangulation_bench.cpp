@@ -37,6 +37,7 @@
 #include "import_3dtk.h"
 #include "range/range_image.h"
 #include "range/row_triangulation.h"
+#include "support/ray_box.h"
 
 namespace {
 
@@ -46,23 +47,7 @@ using Eigen::Vector3f;
 
 // ---- The simulated room ----------------------------------------------------------------
 
-// Distance along the unit ray `d` from the origin to an axis-aligned box [lo, hi]; `inside`
-// for the room (the ray leaves it), else the first entry. 0 for a miss.
-float ray_box(const Vector3f& d, const Vector3f& lo, const Vector3f& hi, bool inside) {
-  float t_near = 0.0f, t_far = std::numeric_limits<float>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (std::fabs(d[i]) < 1e-9f) {
-      if (0.0f < lo[i] || 0.0f > hi[i]) return 0.0f;
-      continue;
-    }
-    float a = lo[i] / d[i], b = hi[i] / d[i];
-    if (a > b) std::swap(a, b);
-    t_near = std::max(t_near, a);
-    t_far = std::min(t_far, b);
-  }
-  if (t_near > t_far) return 0.0f;
-  return inside ? t_far : (t_near > 0.0f ? t_near : 0.0f);
-}
+using comap::testing_support::ray_box;
 
 // A 7 x 5 x 2.6 m room seen from a sensor 1.1 m above the floor looking along +x, with a
 // cabinet, a table top, a pillar and an open door (a deep recess) in the far wall.

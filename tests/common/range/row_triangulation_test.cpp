@@ -8,6 +8,8 @@
 #include <limits>
 #include <random>
 
+#include "support/ray_box.h"
+
 namespace comap::range {
 namespace {
 
@@ -37,18 +39,7 @@ float hit_plane(const Vector3f& d, const Vector3f& n, float distance) {
 
 // An axis-aligned box [lo, hi] (ray from the origin, which is outside).
 float hit_box(const Vector3f& d, const Vector3f& lo, const Vector3f& hi) {
-  float t_near = 0.0f, t_far = std::numeric_limits<float>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (std::fabs(d[i]) < 1e-9f) {
-      if (0.0f < lo[i] || 0.0f > hi[i]) return 0.0f;
-      continue;
-    }
-    float a = lo[i] / d[i], b = hi[i] / d[i];
-    if (a > b) std::swap(a, b);
-    t_near = std::max(t_near, a);
-    t_far = std::min(t_far, b);
-  }
-  return t_near <= t_far && t_near > 0.0f ? t_near : 0.0f;
+  return testing_support::ray_box(d, lo, hi, false);
 }
 
 Scene box_before_wall(float scale) {
