@@ -563,22 +563,73 @@ RenderedView render_view(const World& world, const PinholeCamera& camera,
   const auto to_byte = [](double v) {
     return static_cast<std::uint8_t>(std::clamp(v + 0.5, 0.0, 255.0));
   };
+  // Pass 1: one ray through every pixel's centre. Depth and labels are those of the centre.
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  std::vector<Rgbf> colour(n);
+  std::vector<std::int32_t> prim(n, -2), label_of(n, 0);  // -2: nothing hit
   TraceHit hit;
   for (int row = 0; row < h; ++row) {
     float* depth = parts.depth ? view.depth.ptr<float>(row) : nullptr;
     std::int32_t* labels = parts.labels ? view.labels.ptr<std::int32_t>(row) : nullptr;
-    cv::Vec3b* out = view.image.ptr<cv::Vec3b>(row);
     for (int col = 0; col < w; ++col) {
       const Eigen::Vector3d dc = scene.camera_ray(col, row);
       const Eigen::Vector3d d = scene.world_ray(dc);
-      if (!scene.trace(col, row, d, hit)) {
-        out[col] = cv::Vec3b(0, 0, 0);
-        continue;
-      }
+      if (!scene.trace(col, row, d, hit)) continue;
+      const std::size_t i = static_cast<std::size_t>(row) * w + col;
       if (depth) depth[col] = static_cast<float>(hit.t * dc.z());
       std::int32_t label = 0;
-      const Rgbf c = shader.shade(hit, d, label);
+      colour[i] = shader.shade(hit, d, label);
+      prim[i] = hit.prim;
+      label_of[i] = label;
       if (labels) labels[col] = label;
+    }
+  }
+  // Pass 2: a camera integrates light over the pixel's area, so an outline falls between
+  // pixel centres with a mixed pixel. Pixels beside a change of surface (another solid,
+  // decal or nothing) are averaged over n x n sub-pixel rays; elsewhere the surface, its
+  // texture and shading vary slowly and one ray stands for the pixel.
+  const int ss = std::max(1, options.edge_samples);
+  if (ss > 1) {
+    std::vector<std::uint8_t> mixed(n, 0);
+    for (int row = 0; row < h; ++row)
+      for (int col = 0; col < w; ++col) {
+        const std::size_t i = static_cast<std::size_t>(row) * w + col;
+        const auto differs = [&](std::size_t j) {
+          return prim[j] != prim[i] || label_of[j] != label_of[i];
+        };
+        if ((col + 1 < w && differs(i + 1)) || (row + 1 < h && differs(i + w))) {
+          mixed[i] = 1;
+          mixed[col + 1 < w ? i + 1 : i] = 1;
+          mixed[row + 1 < h ? i + w : i] = 1;
+        }
+      }
+    for (int row = 0; row < h; ++row)
+      for (int col = 0; col < w; ++col) {
+        const std::size_t i = static_cast<std::size_t>(row) * w + col;
+        if (!mixed[i]) continue;
+        Rgbf sum;
+        for (int sy = 0; sy < ss; ++sy)
+          for (int sx = 0; sx < ss; ++sx) {
+            const double u = col - 0.5 + (sx + 0.5) / ss, v = row - 0.5 + (sy + 0.5) / ss;
+            const Eigen::Vector3d dc =
+                Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0)
+                    .normalized();
+            const Eigen::Vector3d d = scene.world_ray(dc);
+            if (!scene.trace(col, row, d, hit)) continue;  // black
+            std::int32_t label = 0;
+            const Rgbf c = shader.shade(hit, d, label);
+            sum.r += c.r;
+            sum.g += c.g;
+            sum.b += c.b;
+          }
+        const double k = 1.0 / (ss * ss);
+        colour[i] = Rgbf{sum.r * k, sum.g * k, sum.b * k};
+      }
+  }
+  for (int row = 0; row < h; ++row) {
+    cv::Vec3b* out = view.image.ptr<cv::Vec3b>(row);
+    for (int col = 0; col < w; ++col) {
+      const Rgbf& c = colour[static_cast<std::size_t>(row) * w + col];
       // Mild vignetting (a quarter darker in the corners).
       const double du = col - camera.cx, dv = row - camera.cy;
       const double v = 1.0 - 0.25 * (du * du + dv * dv) / r2_corner;

@@ -11,8 +11,9 @@
 // regular grid over the footprint (about 3.5 m apart), derived from the world, so both
 // lighting modes are pure functions of the world. Windows glow by day and are dark by night.
 // No shadows other than walls stopping lamp light. One ray per pixel through its centre,
-// then mild vignetting, a slight optical blur (3x3, sigma 0.55 px) and the noise. Textures:
-// plaster blotches and stipple with a dark skirting board on walls, 0.5 m carpet tiles,
+// and pixels beside an outline averaged over sub-pixel rays (area sampling, as a sensor
+// integrates), then mild vignetting, a slight optical blur (3x3, sigma 0.55 px) and the noise.
+// Textures: plaster blotches and stipple with a dark skirting board on walls, 0.5 m carpet tiles,
 // 0.6 m ceiling tiles, faint grain on furniture and door leaves.
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -30,6 +31,8 @@ struct RenderOptions {
   Lighting lighting = Lighting::day;
   double noise_sigma = 2.0;  // grey levels of sensor noise per channel (x2 at night)
   bool textures = true;      // procedural wall/floor texture
+  // Sub-pixel rays per axis (n x n) for pixels beside an outline; 1: one ray per pixel.
+  int edge_samples = 4;
 };
 
 // Ray-casts one colour image (CV_8UC3, BGR) of the world; deterministic from seed.

@@ -83,6 +83,55 @@ TEST_F(RoomCamera, WallAtKnownDepth) {
   EXPECT_EQ(short_range.at<float>(240, 320), 0.0f);
 }
 
+// Where a row's green level crosses halfway between the white frame (left of the leaf's
+// left edge) and the red leaf: linear interpolation between the two pixels around it.
+double halfway_crossing(const cv::Mat& image, int row, int around) {
+  const auto green = [&](int c) { return image.at<cv::Vec3b>(row, c)[1] * 1.0; };
+  double frame = 0, leaf = 0;
+  for (int k = 3; k <= 5; ++k) {
+    frame += green(around - k) / 3;
+    leaf += green(around + k) / 3;
+  }
+  const double half = 0.5 * (frame + leaf);
+  for (int c = around - 3; c < around + 3; ++c)
+    if (green(c) >= half && green(c + 1) < half)
+      return c + (green(c) - half) / (green(c) - green(c + 1));
+  return std::nan("");
+}
+
+TEST_F(RoomCamera, OutlinesFallBetweenPixelsAsASensorIntegratesThem) {
+  // The leaf's left edge swept over a pixel in tenths: with area sampling at outlines the
+  // image puts it within the sub-pixel rays' spacing (an eighth of a pixel with 4 x 4);
+  // one ray per pixel only to the pixel.
+  const Door& door = world.spec().doors[0];
+  const Eigen::Vector3d corner = door.corners(0.0)[3];  // top-left
+  RenderOptions clean;
+  clean.noise_sigma = 0.0;
+  clean.textures = false;
+  clean.edge_samples = 4;
+  RenderOptions point_sampled = clean;
+  point_sampled.edge_samples = 1;
+  double worst_area = 0.0, worst_point = 0.0;
+  for (int step = 0; step < 10; ++step) {
+    const double shift = 0.1 * step * 3.99 / 525.0;  // a tenth of a pixel at the leaf
+    const Eigen::Isometry3d T = looking({6.0, 3.0 + shift, 1.0}, {1, 0, 0});
+    const double edge = cam.project(T.inverse() * corner).x();
+    const int around = static_cast<int>(std::lround(edge));
+    const double area = halfway_crossing(render_image(world, cam, T, clean, 1), 240, around);
+    const double point =
+        halfway_crossing(render_image(world, cam, T, point_sampled, 1), 240, around);
+    ASSERT_FALSE(std::isnan(area) || std::isnan(point)) << step;
+    // Pixel c spans c - 0.5 .. c + 0.5: the crossing lies half a pixel before the edge's
+    // first leaf pixel centre, i.e. at the edge itself.
+    worst_area = std::max(worst_area, std::abs(area - edge));
+    worst_point = std::max(worst_point, std::abs(point - edge));
+  }
+  std::cout << "[ measured ] outline position error: area sampled " << worst_area
+            << " px, one ray per pixel " << worst_point << " px\n";
+  EXPECT_LT(worst_area, 0.5 / clean.edge_samples + 0.01);
+  EXPECT_GT(worst_point, 0.3);
+}
+
 TEST_F(RoomCamera, DepthAgreesWithWorldRaycast) {
   const Eigen::Isometry3d T = looking({2.0, 1.0, 1.2}, {1.0, 0.6, 0.0});
   const cv::Mat depth = render_depth(world, cam, T);

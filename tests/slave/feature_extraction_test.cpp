@@ -353,7 +353,9 @@ TEST_P(OfficeChain, GreenDoorFromInsideRoomC) {
   EXPECT_GT(view.texture.seen, 15000);
   expect_office_doors(view, sensor, "door-c", sim::to_string(GetParam()));
   // The dark frame around the leaf is door-sized and matches the grey door's neutral colour,
-  // but it is a ring: rejected as hollow. (At night the dark frame breaks into pieces.)
+  // but it is a ring: rejected as hollow. (At night the dark frame breaks into pieces, and
+  // a ring of it whose pixels blend with the plaster and the leaf may already fail the
+  // colour test: rejected either way.)
   const sim::Door& door = office_door("door-c");
   const RegionReport* frame = nullptr;
   for (const RegionReport& r : view.result.rejected)
@@ -364,7 +366,13 @@ TEST_P(OfficeChain, GreenDoorFromInsideRoomC) {
     ASSERT_NE(frame, nullptr);
   }
   if (frame) {
-    EXPECT_EQ(frame->rejection, Rejection::hollow) << frame->detail;
+    if (GetParam() == sim::Lighting::day) {
+      EXPECT_EQ(frame->rejection, Rejection::hollow) << frame->detail;
+    } else {
+      EXPECT_TRUE(frame->rejection == Rejection::hollow ||
+                  frame->rejection == Rejection::no_colour_match)
+          << frame->detail;
+    }
     EXPECT_LT(frame->fill, 0.4);
   }
 }
