@@ -493,6 +493,9 @@ int main(int argc, char** argv) {
   eval->add_option("--seed", eval_seed, "poses and noise");
   eval->add_option("--scenario", learn_scenario, "scenario whose world is rendered")
       ->check(CLI::ExistingFile);
+  std::string eval_dump;
+  eval->add_option("--dump-errors", eval_dump,
+                   "folder: write every frame with a miss or a false positive as a PNG");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -515,7 +518,8 @@ int main(int argc, char** argv) {
       const auto scenario = sim::load_scenario(learn_scenario);
       return master::run_eval_landmarks(
           eval_frames, eval_seed, scenario.world_path,
-          std::filesystem::exists(knowledge_path) ? knowledge_path : std::string(), std::cout);
+          std::filesystem::exists(knowledge_path) ? knowledge_path : std::string(), eval_dump,
+          std::cout);
     }
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

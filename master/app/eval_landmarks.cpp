@@ -1,7 +1,10 @@
 #include "eval_landmarks.h"
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 #include "landmarks/classifier.h"
@@ -15,8 +18,60 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
   return run_eval_landmarks(frames, seed, world_path, "", out);
 }
 
+namespace {
+
+cv::Rect box_of(const nlohmann::json& j) {
+  return {j["box"][0].get<int>(), j["box"][1].get<int>(), j["box"][2].get<int>(),
+          j["box"][3].get<int>()};
+}
+
+// Left image with boxes (truth missed: red with its reason; detected: green; rejected
+// candidates: yellow) beside the segmentation in false colours.
+void write_error_frame(const std::filesystem::path& dir, const sim::StereoFrame& frame,
+                       const landmarks::ExtractionResult& result, const nlohmann::json& errors) {
+  cv::Mat left = frame.left.clone();
+  for (const auto& r : result.rejected) cv::rectangle(left, r.box, cv::Scalar(0, 220, 255), 1);
+  for (const auto& d : result.landmarks) cv::rectangle(left, d.box_left, cv::Scalar(0, 255, 0), 2);
+  for (const auto& e : errors) {
+    const bool missed = e.contains("lost_at");
+    const cv::Rect b = box_of(e);
+    const cv::Scalar colour = missed ? cv::Scalar(0, 0, 255) : cv::Scalar(255, 0, 255);
+    cv::rectangle(left, b, colour, 1);
+    const std::string text = missed ? e["lost_at"].get<std::string>() : "false positive";
+    cv::putText(left, text, cv::Point(std::max(0, b.x), std::max(12, b.y - 4)),
+                cv::FONT_HERSHEY_PLAIN, 0.9, colour, 1);
+  }
+  cv::Mat segmentation(result.region_labels.size(), CV_8UC3, cv::Scalar(0, 0, 0));
+  for (int y = 0; y < segmentation.rows; ++y)
+    for (int x = 0; x < segmentation.cols; ++x) {
+      const int label = result.region_labels.at<int>(y, x);
+      if (label < 0) continue;
+      const unsigned h = static_cast<unsigned>(label) * 2654435761u;
+      segmentation.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<std::uint8_t>(64 + (h & 191)),
+                    static_cast<std::uint8_t>(64 + ((h >> 8) & 191)),
+                    static_cast<std::uint8_t>(64 + ((h >> 16) & 191)));
+    }
+  cv::resize(segmentation, segmentation, left.size(), 0, 0, cv::INTER_NEAREST);
+  cv::Mat both;
+  cv::hconcat(left, segmentation, both);
+  const int index = errors.at(0)["frame"].get<int>();
+  char name[64];
+  std::snprintf(name, sizeof name, "frame_%04d_%s.png", index,
+                frame.lighting == sim::Lighting::day ? "day" : "night");
+  cv::imwrite((dir / name).string(), both);
+}
+
+}  // namespace
+
 int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
                        const std::string& knowledge_path, std::ostream& out) {
+  return run_eval_landmarks(frames, seed, world_path, knowledge_path, "", out);
+}
+
+int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
+                       const std::string& knowledge_path, const std::string& dump_dir,
+                       std::ostream& out) {
   // The targets are per core: OpenCV's own threads would blur the stage timings.
   const int threads = cv::getNumThreads();
   cv::setNumThreads(1);
@@ -27,6 +82,13 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
     landmarks::EvaluationOptions options;
     options.frames = frames;
     options.seed = seed;
+    if (!dump_dir.empty()) {
+      std::filesystem::create_directories(dump_dir);
+      options.on_error_frame = [&](const sim::StereoFrame& f, const landmarks::ExtractionResult& r,
+                                   const nlohmann::json& errors) {
+        write_error_frame(dump_dir, f, r, errors);
+      };
+    }
     nlohmann::json report;
     if (!knowledge_path.empty()) {
       const auto knowledge = landmarks::load_knowledge(knowledge_path);

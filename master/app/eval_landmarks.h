@@ -16,5 +16,11 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
                        std::ostream& out);
 int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
                        const std::string& knowledge_path, std::ostream& out);
+// As above; when `dump_dir` is not empty, every frame with a miss or a false positive is
+// also written there as a PNG: the left image with the truth and detection boxes and the
+// reason each miss was lost, beside the segmentation.
+int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
+                       const std::string& knowledge_path, const std::string& dump_dir,
+                       std::ostream& out);
 
 }  // namespace comap::master

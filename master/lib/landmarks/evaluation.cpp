@@ -155,6 +155,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
     const sim::StereoFrame& f = frames[fi];
     (f.lighting == sim::Lighting::day ? day_frames : night_frames)++;
     const ExtractionResult res = extractor.extract(to_input(f, rig));
+    const std::size_t misses_before = misses.size(), fps_before = false_positives.size();
     stage_ms["preprocess"].push_back(res.timings.preprocess);
     stage_ms["dense_stereo"].push_back(res.timings.dense_stereo);
     stage_ms["regions"].push_back(res.timings.regions);
@@ -270,20 +271,35 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
         best_region = std::max(best_region, iou(b, t.box_left));
       if (best_region >= 0.5) lost = "prefilter (colour, fill, size)";
       double best_rej = 0.5;
+      const RejectedCandidate* candidate = nullptr;
       for (const auto& r : res.rejected)
         if (iou(r.box, t.box_left) >= best_rej) {
           best_rej = iou(r.box, t.box_left);
           lost = r.reason;
+          candidate = &r;
         }
-      misses.push_back(
-          {{"frame", fi},
-           {"lost_at", lost},
-           {"region_iou", best_region},
-           {"class", t.landmark_class},
-           {"element", t.element},
-           {"distance", t.distance},
-           {"visible", {t.visible_left, t.visible_right}},
-           {"box", {t.box_left.x, t.box_left.y, t.box_left.width, t.box_left.height}}});
+      nlohmann::json miss = {
+          {"frame", fi},
+          {"lost_at", lost},
+          {"region_iou", best_region},
+          {"class", t.landmark_class},
+          {"element", t.element},
+          {"distance", t.distance},
+          {"size", {t.size.x(), t.size.y()}},
+          {"visible", {t.visible_left, t.visible_right}},
+          {"box", {t.box_left.x, t.box_left.y, t.box_left.width, t.box_left.height}}};
+      if (candidate && candidate->distance > 0)  // what the extractor measured of it
+        miss["candidate"] = {{"size", {candidate->size.x(), candidate->size.y()}},
+                             {"distance", candidate->distance}};
+      misses.push_back(std::move(miss));
+    }
+    if (o.on_error_frame &&
+        (misses.size() > misses_before || false_positives.size() > fps_before)) {
+      nlohmann::json errors = nlohmann::json::array();
+      for (std::size_t i = misses_before; i < misses.size(); ++i) errors.push_back(misses[i]);
+      for (std::size_t i = fps_before; i < false_positives.size(); ++i)
+        errors.push_back(false_positives[i]);
+      o.on_error_frame(f, res, errors);
     }
   }
 

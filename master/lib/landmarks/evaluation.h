@@ -5,6 +5,7 @@
 // size errors, corner errors per corner detector and the speed of every stage, as JSON.
 // Also the learning phase on sim frames (disjoint from the evaluation's by seed).
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -42,6 +43,10 @@ struct EvaluationOptions {
   double match_iou = 0.4;        // detection box vs truth box
   ExtractorOptions extractor;
   SimLearningOptions learning;  // used when no knowledge is given
+  // Called for every frame with a missed truth or a false positive, with those errors (the
+  // report's miss and false-positive entries of that frame). For debugging; may be empty.
+  std::function<void(const sim::StereoFrame&, const ExtractionResult&, const nlohmann::json&)>
+      on_error_frame;
 };
 
 // Knowledge: learned on sim frames with learning.seed unless given.

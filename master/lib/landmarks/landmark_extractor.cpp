@@ -310,6 +310,7 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
   out.false_boundaries_removed = seg.false_boundaries_removed;
   out.region_boxes.reserve(seg.regions.size());
   for (const Region& r : seg.regions) out.region_boxes.push_back(r.box);
+  out.region_labels = seg.labels;
 
   t = Clock::now();
   double corner_ms = 0.0;

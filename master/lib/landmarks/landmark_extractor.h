@@ -90,6 +90,7 @@ struct ExtractionResult {
   int regions = 0, level1_regions = 0, false_boundaries_removed = 0, candidates = 0;
   cv::Mat disparity;                   // dense, CV_32F (empty when disabled)
   std::vector<cv::Rect> region_boxes;  // every region of the segmentation (diagnostics)
+  cv::Mat region_labels;               // CV_32S at region scale (diagnostics)
 };
 
 class LandmarkExtractor {
