@@ -361,7 +361,21 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
         const double dp = c.stereo.plane.at(m.x, m.y);
         if (dp <= 0) continue;
         const double z_plane = cam.fx * cam.baseline / dp, z = cam.fx * cam.baseline / d;
-        *flags[k] = z < z_plane - options_.occluder_margin;
+        // Nearer by the margin, and by more than dense stereo's noise (which is a fixed
+        // share of a pixel, so a large share of a far face's depth).
+        const double noise = options_.dense_disparity_noise;
+        if (!(z < z_plane - options_.occluder_margin && d - dp > noise)) continue;
+        // The floor in front of a face's bottom edge lies nearer but hides nothing of it:
+        // below the face, a surface that may be the floor within dense stereo's noise (its
+        // height along the ray between the disparities d -+ that noise) is taken for it.
+        if (k == 3) {
+          const double z_far = (T * cam.point(m.x, m.y, std::max(0.1, d - noise))).z();
+          const double z_near = (T * cam.point(m.x, m.y, d + noise)).z();
+          if (std::min(z_far, z_near) < options_.floor_tolerance &&
+              std::max(z_far, z_near) > -options_.floor_tolerance)
+            continue;
+        }
+        *flags[k] = true;
       }
     }
     rej.size = c.planar.size;

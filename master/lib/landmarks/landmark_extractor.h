@@ -43,6 +43,11 @@ struct ExtractorOptions {
   double max_door_protrusion = 0.2;
   // A surface nearer than the region's plane by this much (metres) beside a side occludes it.
   double occluder_margin = 0.3;
+  // Dense stereo's disparity noise (pixels): an occluder must be nearer by more than it, and
+  // a surface below a face that is within it of the floor (within floor_tolerance of z = 0,
+  // metres) is taken for the floor.
+  double dense_disparity_noise = 1.0;
+  double floor_tolerance = 0.1;
 };
 
 struct DetectedLandmark {

@@ -132,6 +132,50 @@ PlaneFit fit_plane(const std::vector<EdgePoint>& pts, bool fit_a, double d_init)
   return f;
 }
 
+struct CoarseMatch {
+  bool ok = false;
+  double disparity = 0.0, score = -2.0;
+};
+
+// The patch `t` of the left image along the epipolar band of the right one (half size when
+// big), sub-pixel by a parabola. Near the left border a face's twin may lie partly outside
+// the right image: the patch's leftmost columns (up to half of it) are left out so that
+// disparities up to max_disparity can still be searched.
+CoarseMatch match_patch(const cv::Mat& left_grey, const cv::Mat& right_grey, cv::Rect t,
+                        const RegionStereoOptions& o) {
+  CoarseMatch m;
+  const int dmax = static_cast<int>(std::ceil(o.max_disparity));
+  const int dmin = static_cast<int>(std::floor(o.min_disparity));
+  const int crop = std::clamp(dmax - t.x, 0, t.width / 2);
+  t.x += crop;
+  t.width -= crop;
+  const int bx0 = std::max(0, t.x - dmax);
+  const int bx1 = std::min(right_grey.cols, t.x + t.width - dmin);
+  if (t.width < 4 || bx1 - bx0 <= t.width) return m;
+  const cv::Rect band(bx0, t.y, bx1 - bx0, t.height);
+  const bool half = t.width >= 40 && t.height >= 40;  // small patches keep every pixel
+  cv::Mat tpl = left_grey(t), strip = right_grey(band);
+  if (half) {
+    cv::resize(tpl, tpl, cv::Size(t.width / 2, t.height / 2), 0, 0, cv::INTER_AREA);
+    cv::resize(strip, strip, cv::Size(band.width / 2, t.height / 2), 0, 0, cv::INTER_AREA);
+  }
+  if (strip.cols <= tpl.cols) return m;
+  cv::Mat result;
+  cv::matchTemplate(strip, tpl, result, cv::TM_CCOEFF_NORMED);
+  double best = -2;
+  cv::Point at;
+  cv::minMaxLoc(result, nullptr, &best, nullptr, &at);
+  double pos = at.x;
+  if (at.x > 0 && at.x + 1 < result.cols)
+    pos += parabola(result.at<float>(0, at.x - 1), result.at<float>(0, at.x),
+                    result.at<float>(0, at.x + 1));
+  const double scale = half ? 2.0 : 1.0;
+  m.ok = true;
+  m.disparity = t.x - (bx0 + pos * scale);
+  m.score = best;
+  return m;
+}
+
 }  // namespace
 
 RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
@@ -142,37 +186,26 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
   const cv::Rect box = box_in & image;
   if (box.width < 4 || box.height < 8 || mask.size() != box_in.size()) return out;
 
-  // 1. Coarse disparity: the region's patch along the epipolar line (half size when big).
+  // 1. Coarse disparity: the region's patch along the epipolar line. A slanted face spreads
+  // its disparities over the patch, so when the whole patch matches poorly its two halves
+  // are matched on their own and must both match.
   {
     const int margin = 4;
     const cv::Rect t =
         cv::Rect(box.x - margin, box.y - margin, box.width + 2 * margin, box.height + 2 * margin) &
         image;
-    const int dmax = static_cast<int>(std::ceil(o.max_disparity));
-    const int dmin = static_cast<int>(std::floor(o.min_disparity));
-    const int bx0 = std::max(0, t.x - dmax);
-    const int bx1 = std::min(image.width, t.x + t.width - dmin);
-    if (bx1 - bx0 <= t.width) return out;
-    const cv::Rect band(bx0, t.y, bx1 - bx0, t.height);
-    const bool half = t.width >= 40 && t.height >= 40;  // small patches keep every pixel
-    cv::Mat tpl = left_grey(t), strip = right_grey(band);
-    if (half) {
-      cv::resize(tpl, tpl, cv::Size(t.width / 2, t.height / 2), 0, 0, cv::INTER_AREA);
-      cv::resize(strip, strip, cv::Size(band.width / 2, t.height / 2), 0, 0, cv::INTER_AREA);
+    CoarseMatch m = match_patch(left_grey, right_grey, t, o);
+    if (m.score < o.min_match_score && t.width >= 16) {
+      const int hw = t.width / 2;
+      const CoarseMatch a = match_patch(left_grey, right_grey, cv::Rect(t.x, t.y, hw, t.height), o);
+      const CoarseMatch b =
+          match_patch(left_grey, right_grey, cv::Rect(t.x + hw, t.y, t.width - hw, t.height), o);
+      if (a.ok && b.ok && std::min(a.score, b.score) >= o.min_match_score)
+        m = {true, 0.5 * (a.disparity + b.disparity), std::min(a.score, b.score)};
     }
-    if (strip.cols <= tpl.cols) return out;
-    cv::Mat result;
-    cv::matchTemplate(strip, tpl, result, cv::TM_CCOEFF_NORMED);
-    double best = -2;
-    cv::Point at;
-    cv::minMaxLoc(result, nullptr, &best, nullptr, &at);
-    double pos = at.x;
-    if (at.x > 0 && at.x + 1 < result.cols)
-      pos += parabola(result.at<float>(0, at.x - 1), result.at<float>(0, at.x),
-                      result.at<float>(0, at.x + 1));
-    const double scale = half ? 2.0 : 1.0;
-    out.coarse_disparity = t.x - (bx0 + pos * scale);
-    out.match_score = best;
+    if (!m.ok) return out;
+    out.coarse_disparity = m.disparity;
+    out.match_score = m.score;
   }
   const double d0 = out.coarse_disparity;
   {
@@ -371,10 +404,20 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
   // Only when the surroundings agree with the outline (the face is flush with them).
   const double cu = box.x + 0.5 * box.width, cv_ = box.y + 0.5 * box.height;
   const double left_u = box.x, right_u = box.x + box.width;
-  const double dev =
-      std::max({std::abs(joint.plane.at(cu, cv_) - out.plane.at(cu, cv_)),
-                std::abs(joint.plane.at(left_u, cv_) - out.plane.at(left_u, cv_)),
-                std::abs(joint.plane.at(right_u, cv_) - out.plane.at(right_u, cv_))});
+  double dev = 0.0;
+  if (fit_a) {
+    dev = std::max({std::abs(joint.plane.at(cu, cv_) - out.plane.at(cu, cv_)),
+                    std::abs(joint.plane.at(left_u, cv_) - out.plane.at(left_u, cv_)),
+                    std::abs(joint.plane.at(right_u, cv_) - out.plane.at(right_u, cv_))});
+  } else {
+    // One side seen (the other beyond the right image's border): the outline's plane has no
+    // slope along u, so only the seen side can be compared; the surroundings give the slope.
+    const double seen_u = per_side[0] >= min_side ? left_u : right_u;
+    dev = std::max(std::abs(joint.plane.at(seen_u, box.y + 0.25 * box.height) -
+                            out.plane.at(seen_u, box.y + 0.25 * box.height)),
+                   std::abs(joint.plane.at(seen_u, box.y + 0.75 * box.height) -
+                            out.plane.at(seen_u, box.y + 0.75 * box.height)));
+  }
   if (dev <= o.max_surround_deviation && joint.inliers >= o.min_surround_points) {
     out.surround_plane = joint.plane;
     out.surround_ok = true;

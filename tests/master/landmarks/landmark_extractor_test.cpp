@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include "landmarks/evaluation.h"
 #include "landmarks/knowledge_base.h"
 #include "measured_objects.h"
+#include "random.h"
 #include "synthetic_scene.h"
 
 namespace comap::master::landmarks {
@@ -183,6 +185,61 @@ TEST(LandmarkExtractor, CornerDetectorsAgreeOnTheDrawnDoor) {
     // its frame and the floor meet.
     EXPECT_GE(n, m == CornerMethod::sojka ? 4 : 3) << to_string(m);
   }
+}
+
+}  // namespace
+}  // namespace comap::master::landmarks
+
+namespace comap::master::landmarks {
+namespace {
+
+// Frame 11 of `comap-master eval-landmarks --frames 200 --seed 1`, by night: the exit door
+// at the end of the office corridor, 6.7 m ahead. The floor in front of its bottom edge
+// lies nearer than the door, and dense stereo is noisy on the dim walls beside it; neither
+// may count as an occluder, or the door's outline would be unseen.
+TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
+  const sim::World world = sim::load_world(COMAP_SOURCE_ROOT "/sim/worlds/office.yaml");
+  const FeatureKnowledge knowledge =
+      load_knowledge(COMAP_SOURCE_ROOT "/master/models/landmarks.yaml");
+  const sim::StereoRig rig;
+  const sim::Door* exit = nullptr;
+  for (const sim::Door& d : world.spec().doors)
+    if (d.name == "exit") exit = &d;
+  ASSERT_NE(exit, nullptr);
+  const std::uint64_t seed = sim::derive_seed(1, 0xe7a1);  // as the evaluation derives it
+  const auto poses = sim::landmark_survey_poses(world, 200, seed);
+  sim::RenderOptions night;
+  night.lighting = sim::Lighting::night;
+  const sim::StereoFrame f =
+      sim::render_stereo(world, rig, poses[11], night, sim::derive_seed(seed, 11));
+  const StereoInput in = to_input(f, rig);
+
+  const auto exit_door = [&](const ExtractionResult& r) -> const DetectedLandmark* {
+    for (const auto& l : r.landmarks)
+      if (l.landmark_class == "door" &&
+          (l.centre_world - exit->face_centre(0.0)).head<2>().norm() < 0.3)
+        return &l;
+    return nullptr;
+  };
+  const ExtractionResult r = LandmarkExtractor(knowledge).extract(in);
+  const DetectedLandmark* door = exit_door(r);
+  ASSERT_NE(door, nullptr);
+  EXPECT_FALSE(door->occluded[3]) << "the floor taken for an occluder";
+  EXPECT_NEAR(door->size.x(), exit->width, 0.1);
+  EXPECT_NEAR(door->size.y(), exit->height, 0.1);
+
+  // Dense stereo puts the floor strip below the door 2.5 px nearer than the door (1.7 px
+  // of it noise on the dark carpet). Allowing for that noise, the strip can be the floor;
+  // without the allowance the bottom is taken for hidden (the test sees what it claims to).
+  const auto bottom_hidden = [&](const ExtractorOptions& o) {
+    const ExtractionResult res = LandmarkExtractor(knowledge, o).extract(in);
+    if (const DetectedLandmark* d = exit_door(res)) return d->occluded[3];
+    return true;  // lost (its outline unseen)
+  };
+  ExtractorOptions neither;
+  neither.dense_disparity_noise = 0.0;
+  neither.floor_tolerance = -1.0;
+  EXPECT_TRUE(bottom_hidden(neither));
 }
 
 }  // namespace
