@@ -169,6 +169,11 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
       if (in > 0 && out > 0.7 * in)
         for (int y = 0; y < win.height; ++y) outlier.at<std::uint8_t>(y, x) = 0;
     }
+    // A face's outline runs through the window as a thin vertical line of mixed pixels:
+    // an opening across three columns removes it where it touches the lever, which is
+    // horizontal and wider.
+    cv::morphologyEx(outlier, outlier, cv::MORPH_OPEN,
+                     cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 1)));
     // The lever: one compact, flat blob.
     cv::Mat labels, stats, centroids;
     const int n = cv::connectedComponentsWithStats(outlier, labels, stats, centroids, 8);
