@@ -90,9 +90,12 @@ enum class HandleEvidence { seen, absent, unknown };
 // shrunk by two pixels and a half) must hold one compact, flat blob that stands out of the
 // face's own colour (a steel lever on a painted leaf can have the leaf's grey level, not
 // its colour). Corners: TL, TR, BR, BL in the camera frame, bottom and top completed.
+// `side_unseen` (left, right): that vertical edge is cut by the border or hidden, so the
+// outline there is not the face's edge and a lever beside it cannot be placed.
 HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad,
                                const std::array<Eigen::Vector3d, 4>& k, const StereoCamera& cam,
-                               const ClassModel& model, double gain) {
+                               const ClassModel& model, double gain,
+                               const std::array<bool, 2>& side_unseen) {
   std::vector<cv::Point2f> poly(quad.begin(), quad.end());
   cv::Point2f centre(0, 0);
   for (const auto& p : poly) centre += p * 0.25f;
@@ -101,8 +104,11 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
     const float n = std::sqrt(d.dot(d));
     if (n > 5) p += d * (2.5f / n);
   }
-  bool any_known = false;
+  // A door has its lever beside one of its two vertical edges: it is absent only when both
+  // places were looked at.
+  int sides_examined = 0;
   for (int side = 0; side < 2; ++side) {
+    if (side_unseen[side]) continue;
     const Eigen::Vector3d& bottom = side == 0 ? k[3] : k[2];
     const Eigen::Vector3d& top = side == 0 ? k[0] : k[1];
     const Eigen::Vector3d& other = side == 0 ? k[2] : k[3];
@@ -135,7 +141,7 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
         }
     }
     if (static_cast<int>(values.size()) < win.area() / 3) continue;  // mostly off the face
-    any_known = true;
+    ++sides_examined;
     int median[3];
     std::vector<int> channel(values.size());
     for (int c = 0; c < 3; ++c) {
@@ -187,7 +193,7 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
         return HandleEvidence::seen;
     }
   }
-  return any_known ? HandleEvidence::absent : HandleEvidence::unknown;
+  return sides_examined == 2 ? HandleEvidence::absent : HandleEvidence::unknown;
 }
 
 }  // namespace
@@ -471,7 +477,8 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
       }
       if (model->handle) {
         const HandleEvidence h =
-            handle_evidence(in.left, lm.corners_px, corners, cam, *model, pre.gain);
+            handle_evidence(in.left, lm.corners_px, corners, cam, *model, pre.gain,
+                            {lm.clipped[0] || lm.occluded[0], lm.clipped[1] || lm.occluded[1]});
         if (h == HandleEvidence::absent) {
           rej.reason = cls.landmark_class + ": no handle";
           out.rejected.push_back(rej);

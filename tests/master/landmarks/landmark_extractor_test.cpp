@@ -133,6 +133,21 @@ TEST(LandmarkExtractor, RejectsAWideDoorColouredRectangleAndAHandlelessOne) {
   EXPECT_TRUE(no_handle);
 }
 
+TEST(LandmarkExtractor, ADoorWhoseLeverSideIsCutByTheBorderIsStillADoor) {
+  // The leaf runs 16 px past the right border, its lever with it: only the other edge can
+  // show a lever, and one empty side does not make a handleless locker.
+  const LandmarkExtractor ex(testing::measured_knowledge());
+  DrawnScene cut = office_scene();
+  cut.red_boxes.clear();
+  cut.doors[0].leaf = cv::Rect(499, 91, 157, 359);
+  cut.doors[0].handle = cv::Rect(624 + 21, 264, 21, 4);
+  const ExtractionResult r = ex.extract(input_of(cut, 8));
+  const DetectedLandmark* door = find(r, "door");
+  ASSERT_NE(door, nullptr);
+  EXPECT_TRUE(door->clipped[1]);
+  EXPECT_NEAR(door->size.y(), 359 / kPxPerM, 0.05);
+}
+
 TEST(LandmarkExtractor, NightFrameStillGivesTheDoor) {
   const LandmarkExtractor ex(testing::measured_knowledge());
   DrawnScene night = office_scene();
