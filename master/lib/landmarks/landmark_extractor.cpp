@@ -484,6 +484,15 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
           out.rejected.push_back(rej);
           continue;
         }
+        // Neither the lever's place nor where it stands on the floor seen, and one vertical
+        // edge unseen too: what is left of the face (a grey panel or a window cut by the
+        // border and hidden below) is too little to call it a door.
+        const auto unseen = [&](int side) { return lm.clipped[side] || lm.occluded[side]; };
+        if (h == HandleEvidence::unknown && unseen(3) && (unseen(0) || unseen(1))) {
+          rej.reason = cls.landmark_class + ": too little seen";
+          out.rejected.push_back(rej);
+          continue;
+        }
       }
       const Eigen::Vector3d nn = (corners[1] - corners[0]).cross(corners[3] - corners[0]);
       if (nn.norm() > 1e-9) normal = nn.normalized();

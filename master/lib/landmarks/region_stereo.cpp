@@ -355,7 +355,8 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
   for (auto& e : all) e.w = o.edge_weight;
   const int hw = o.patch_half, step = o.patch_step;
   const int gap = std::max(4, static_cast<int>(o.surround_gap * box.width));
-  const int band = std::max(3 * step, static_cast<int>(o.surround_band * box.width));
+  const int band =
+      std::max({3 * step, static_cast<int>(o.surround_band * box.width), o.min_surround_band});
   const cv::Rect bands[3] = {
       cv::Rect(box.x - gap - band, box.y, band, box.height),
       cv::Rect(box.x + box.width + gap, box.y, band, box.height),

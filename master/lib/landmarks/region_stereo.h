@@ -46,6 +46,7 @@ struct RegionStereoOptions {
   bool surroundings = true;
   double surround_gap = 0.12;  // of the box width, skipping a door frame
   double surround_band = 0.3;  // of the box width
+  int min_surround_band = 36;  // pixels: a narrow (far or oblique) face still gets its wall
   int patch_half = 5;          // 11 x 11 patches
   int patch_step = 6;          // grid spacing, pixels
   double min_patch_std = 2.5;  // grey levels of texture
