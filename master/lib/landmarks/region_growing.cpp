@@ -257,6 +257,15 @@ Segmentation grow_regions(const Preprocessed& pre, const RegionGrowingOptions& o
     // Specks (tiny regions cut off by noise) merge on a weak boundary alone.
     const bool speck = std::min(stats[a].n, stats[b].n) < options.min_area / 2;
     if (!speck && !compatible(stats[a], stats[b], options)) continue;
+    // Between two grey regions only brightness tells them apart. A false boundary there is
+    // where a slow change (light fall-off) was cut: its gradient is small against the
+    // brightness the sides differ by. A faint but sharp outline (a grey door on grey carpet)
+    // carries that whole difference as one step.
+    if (!speck && stats[a].mean_s() < options.achromatic_saturation &&
+        stats[b].mean_s() < options.achromatic_saturation &&
+        c.mean_gradient >=
+            options.sharp_step_gradient * std::abs(stats[a].mean_v() - stats[b].mean_v()))
+      continue;
     const int root = uf.unite(a, b);
     Stats merged = stats[a];
     merged.add(stats[b]);

@@ -35,6 +35,10 @@ struct RegionGrowingOptions {
   float merge_value_ratio = 2.2f;       // max(Va, Vb) / min(Va, Vb)
   float achromatic_saturation = 45.0f;  // S below which hue is meaningless
   float achromatic_value_ratio = 1.2f;
+  // Two grey regions whose boundary's gradient reaches this many times their brightness
+  // difference meet at a sharp step, an outline however faint (a 3x3 Sobel gives up to 4
+  // for a clean step).
+  float sharp_step_gradient = 2.0f;
   int min_area = 24;  // pixels at region scale; smaller regions are not reported
 };
 

@@ -90,6 +90,33 @@ TEST(RegionGrowing, SharpHighlightIsAFalseBoundaryRemovedAtLevelTwo) {
   EXPECT_GE(seg.false_boundaries_removed, 1);
 }
 
+TEST(RegionGrowing, AFaintButSharpOutlineBetweenGreysIsKept) {
+  // A grey door in a dark grey frame, standing on grey carpet (no frame below it): grey
+  // regions told apart by brightness only, across boundaries whose gradient is below the
+  // weak-gradient limit. Each is one sharp step carrying the sides' whole brightness
+  // difference, which says outline, not light fall-off.
+  DrawnScene scene;
+  scene.doors[0].highlight = false;
+  scene.doors[0].leaf_bgr = cv::Scalar(110, 108, 106);
+  scene.doors[0].frame_bgr = cv::Scalar(60, 60, 60);
+  const cv::Rect& leaf = scene.doors[0].leaf;
+  scene.floor_row = leaf.y + leaf.height;
+  const Preprocessed p = preprocess(draw_scene(scene));
+  double iou = 0.0;
+  const Region* door = best_overlap(grow_regions(p), leaf, &iou);
+  ASSERT_NE(door, nullptr);
+  EXPECT_GT(iou, 0.9) << door->box;
+  EXPECT_GT(door->fill, 0.9);
+
+  // Merging on the weak gradient alone fuses the door with its neighbours (the test's door
+  // is mergeable, so the rule is what keeps it).
+  RegionGrowingOptions weak_gradient_alone;
+  weak_gradient_alone.sharp_step_gradient = 1e9f;
+  const Region* merged = best_overlap(grow_regions(p, weak_gradient_alone), leaf, &iou);
+  ASSERT_NE(merged, nullptr);
+  EXPECT_LT(merged->fill, 0.5) << merged->box;
+}
+
 TEST(RegionGrowing, NightImageKeepsTheDoorApartFromTheWall) {
   DrawnScene scene;
   scene.brightness = 0.35;
