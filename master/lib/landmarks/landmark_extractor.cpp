@@ -117,7 +117,9 @@ HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f,
     const Eigen::Vector3d p = bottom + up * model.handle_height + in * model.handle_inset;
     if (p.z() <= 0.1) continue;
     const double f = cam.fx / p.z();
-    if (0.024 * f < 1.5) continue;  // the lever would be thinner than 1.5 px
+    // The lever must stand out of the noise, which a dark frame's exposure gain raises: its
+    // absence says nothing when it would be thinner than 1.5 px, times the gain.
+    if (0.024 * f < 1.5 * gain) continue;
     const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
     const int hw = std::max(4, static_cast<int>(0.13 * f));
     const int hh = std::max(3, static_cast<int>(0.07 * f));
