@@ -252,9 +252,10 @@ RegionStereo match_region(const cv::Mat& left_grey, const cv::Mat& left_dx,
     const int lo = std::max(static_cast<int>(o.min_disparity), side_d[side] - range);
     const int hi = std::min(static_cast<int>(o.max_disparity), side_d[side] + range);
     const int bx0 = strip.x - hi, bx1 = strip.x + strip.width - lo;
-    // A narrow region (an extinguisher) has one disparity: its strips would only see the
-    // background around it.
-    if (box.width < 4 * half) continue;
+    // A narrow, short region (an extinguisher) has one disparity: its strips would only see
+    // the background around it. A narrow but tall one is a face seen edge-on (an oblique
+    // door), whose sides lie at very different depths, each shared with its wall.
+    if (box.width < 4 * half && box.height < 5 * box.width) continue;
     if (strip.width < 2 * half || bx0 < 0 || bx1 > image.width || hi <= lo) continue;
     cv::Mat result;
     cv::matchTemplate(right_grey(cv::Rect(bx0, strip.y, bx1 - bx0, strip.height)), left_grey(strip),

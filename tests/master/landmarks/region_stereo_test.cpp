@@ -96,6 +96,22 @@ TEST(RegionStereo, SlantedFaceKeepsItsSlope) {
   EXPECT_NEAR(m.stereo.plane.a, s.slope, 0.005);
 }
 
+TEST(RegionStereo, NarrowTallFaceSeenEdgeOnKeepsItsSlope) {
+  // A door 2.9 m away at 75 deg: 38 px wide, its near side at disparity 27, its far side
+  // at 19. Each side is matched around its own disparity (a strip along it, shared with
+  // the wall), not the patch's.
+  SlantedScene s;
+  s.face_u0 = 128.0;
+  s.face_u1 = 166.0;
+  s.slope = -8.0 / 38.0;
+  s.offset = 27.0 - s.slope * 128.0;
+  const Matched m = match(s, 9);
+  ASSERT_TRUE(m.stereo.ok);
+  EXPECT_EQ(m.stereo.sides, 2);
+  EXPECT_NEAR(m.stereo.plane.at(128.0, 240.0), 27.0, 0.3);
+  EXPECT_NEAR(m.stereo.plane.at(166.0, 240.0), 19.0, 0.3);
+}
+
 TEST(RegionStereo, FaceAtTheLeftBorderIsStillMatched) {
   // The face starts 8 px from the border at disparity 16: the right image holds only its
   // part right of column 8 - 16 < 0... that is, its left 8 px lie outside the right image.
