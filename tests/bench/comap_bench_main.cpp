@@ -24,6 +24,7 @@
 #include <sstream>
 #include <thread>
 
+#include "dds/cdr.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
 #include "dds/large_samples.h"
@@ -114,13 +115,16 @@ json transport(const Setup& s, const std::vector<dds::ScanSample>& scans) {
   dds::Writer<comap_msg_Scan> writer(participant, dds::scan_qos());
   while (writer.matched_readers() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   std::uint32_t seq = 0;
+  // The mean serialized size of the scans as they go on the wire (ranges, intensities,
+  // angles, camera colours, the seen mask, the mesh recipe, features): ddsperf runs at it.
+  std::size_t total_bytes = 0;
+  for (const auto& scan : scans)
+    total_bytes += dds::encode_cdr(scan.get(), &comap_msg_Scan_desc).size();
+  const std::size_t sample_bytes = scans.empty() ? 0 : total_bytes / scans.size();
   const auto start = Steady::now();
-  std::size_t sample_bytes = 0;
   while (seconds_since(start) < s.seconds) {
     comap_msg_Scan& msg = *scans[seq % scans.size()];
     msg.seq = seq++;
-    sample_bytes = msg.image.ranges_mm._length * 3 + msg.image.beam_angles._length * 4 +
-                   msg.image.row_angles._length * 4 + 400;
     writer.write(msg);
     writer.unregister(msg);  // what the slave does once acknowledged: keeps memory flat
   }
