@@ -13,11 +13,6 @@
 
 namespace comap::master {
 
-int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
-                       std::ostream& out) {
-  return run_eval_landmarks(frames, seed, world_path, "", out);
-}
-
 namespace {
 
 cv::Rect box_of(const nlohmann::json& j) {
@@ -63,11 +58,6 @@ void write_error_frame(const std::filesystem::path& dir, const sim::StereoFrame&
 }
 
 }  // namespace
-
-int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
-                       const std::string& knowledge_path, std::ostream& out) {
-  return run_eval_landmarks(frames, seed, world_path, knowledge_path, "", out);
-}
 
 int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
                        const std::string& knowledge_path, const std::string& dump_dir,

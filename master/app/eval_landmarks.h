@@ -9,16 +9,11 @@
 
 namespace comap::master {
 
-// Knowledge: from `knowledge_path` (a `comap-master learn` file) when given, else learned
-// on sim frames whose seed is kept apart from the evaluation's. Returns 0, or 1 after
-// writing {"error": ...} to `out`.
-int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
-                       std::ostream& out);
-int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
-                       const std::string& knowledge_path, std::ostream& out);
-// As above; when `dump_dir` is not empty, every frame with a miss or a false positive is
-// also written there as a PNG: the left image with the truth and detection boxes and the
-// reason each miss was lost, beside the segmentation.
+// Knowledge: from `knowledge_path` (a `comap-master learn` file) when not empty, else
+// learned on sim frames whose seed is kept apart from the evaluation's. When `dump_dir` is
+// not empty, every frame with a miss or a false positive is also written there as a PNG:
+// the left image with the truth and detection boxes and the reason each miss was lost,
+// beside the segmentation. Returns 0, or 1 after writing {"error": ...} to `out`.
 int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_path,
                        const std::string& knowledge_path, const std::string& dump_dir,
                        std::ostream& out);

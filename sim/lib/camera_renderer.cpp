@@ -611,10 +611,7 @@ RenderedView render_view(const World& world, const PinholeCamera& camera,
         for (int sy = 0; sy < ss; ++sy)
           for (int sx = 0; sx < ss; ++sx) {
             const double u = col - 0.5 + (sx + 0.5) / ss, v = row - 0.5 + (sy + 0.5) / ss;
-            const Eigen::Vector3d dc =
-                Eigen::Vector3d((u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, 1.0)
-                    .normalized();
-            const Eigen::Vector3d d = scene.world_ray(dc);
+            const Eigen::Vector3d d = scene.world_ray(camera.ray(u, v));
             if (!scene.trace(col, row, d, hit)) continue;  // black
             std::int32_t label = 0;
             const Rgbf c = shader.shade(hit, d, label);

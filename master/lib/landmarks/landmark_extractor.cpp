@@ -478,9 +478,10 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
         }
       }
       if (model->handle) {
-        const HandleEvidence h =
-            handle_evidence(in.left, lm.corners_px, corners, cam, *model, pre.gain,
-                            {lm.clipped[0] || lm.occluded[0], lm.clipped[1] || lm.occluded[1]});
+        // Sides (left, right, top, bottom) cut by the border or hidden.
+        const auto unseen = [&](int side) { return lm.clipped[side] || lm.occluded[side]; };
+        const HandleEvidence h = handle_evidence(in.left, lm.corners_px, corners, cam, *model,
+                                                 pre.gain, {unseen(0), unseen(1)});
         if (h == HandleEvidence::absent) {
           rej.reason = cls.landmark_class + ": no handle";
           out.rejected.push_back(rej);
@@ -489,7 +490,6 @@ ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
         // Neither the lever's place nor where it stands on the floor seen, and one vertical
         // edge unseen too: what is left of the face (a grey panel or a window cut by the
         // border and hidden below) is too little to call it a door.
-        const auto unseen = [&](int side) { return lm.clipped[side] || lm.occluded[side]; };
         if (h == HandleEvidence::unknown && unseen(3) && (unseen(0) || unseen(1))) {
           rej.reason = cls.landmark_class + ": too little seen";
           out.rejected.push_back(rej);
