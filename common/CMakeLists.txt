@@ -1,10 +1,16 @@
 # Pure cores shared by master and slave: no DDS, no logging, no globals.
 file(GLOB_RECURSE COMAP_COMMON_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(FILTER COMAP_COMMON_SOURCES EXCLUDE REGEX "/dds/|/cloud/|_main\\.cpp$")
+list(FILTER COMAP_COMMON_SOURCES EXCLUDE REGEX "/dds/|/cloud/|/config/|_main\\.cpp$")
 add_library(comap_common STATIC ${COMAP_COMMON_SOURCES})
 target_include_directories(comap_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(comap_common PUBLIC Eigen3::Eigen PRIVATE ZLIB::ZLIB zstd)
+target_link_libraries(comap_common PUBLIC Eigen3::Eigen opencv_core PRIVATE ZLIB::ZLIB zstd)
+
+# The strict reader every config file goes through (fleet, world, scenario, feature models,
+# landmark knowledge): YAML with known keys only, errors naming file:line:col.
+add_library(comap_config STATIC ${CMAKE_CURRENT_SOURCE_DIR}/config/yaml_fields.cpp)
+target_include_directories(comap_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(comap_config PUBLIC Eigen3::Eigen yaml-cpp)
 
 # The few translation units that include PCL headers.
 file(GLOB_RECURSE COMAP_COMMON_PCL_SOURCES CONFIGURE_DEPENDS

@@ -1,7 +1,7 @@
 # Master cores (validation, durable store, fusion, queries) and the comap-master process.
 file(GLOB_RECURSE COMAP_MASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 comap_folder_library(comap_master "${COMAP_MASTER_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_master ${COMAP_LINK_SCOPE} comap_common comap_sim SQLite::SQLite3 nlohmann_json::nlohmann_json yaml-cpp
+target_link_libraries(comap_master ${COMAP_LINK_SCOPE} comap_common comap_config comap_sim SQLite::SQLite3 nlohmann_json::nlohmann_json
   ${OpenCV_LIBS})
 
 foreach(tool comap-master comap-query)

@@ -2,7 +2,7 @@
 # evaluation) and comap-sim.
 file(GLOB_RECURSE COMAP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 comap_folder_library(comap_sim "${COMAP_SIM_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_sim ${COMAP_LINK_SCOPE} comap_common yaml-cpp opencv_core opencv_imgproc)
+target_link_libraries(comap_sim ${COMAP_LINK_SCOPE} comap_common comap_config opencv_core opencv_imgproc)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tool/comap_sim_main.cpp)
   file(GLOB COMAP_SIM_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tool/*.cpp)

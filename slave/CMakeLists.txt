@@ -2,7 +2,7 @@
 file(GLOB_RECURSE COMAP_SLAVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 list(FILTER COMAP_SLAVE_SOURCES EXCLUDE REGEX "_pcl\\.cpp$")
 comap_folder_library(comap_slave "${COMAP_SLAVE_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_slave ${COMAP_LINK_SCOPE} comap_common comap_sim ${OpenCV_LIBS})
+target_link_libraries(comap_slave ${COMAP_LINK_SCOPE} comap_common comap_config comap_sim ${OpenCV_LIBS})
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
   add_executable(comap-slave ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)

@@ -1,6 +1,7 @@
 #pragma once
 // The fleet a master serves: which robots may send scans, and the master's own options.
-// Typed options loaded from YAML; unknown keys are errors naming the file and line.
+// Typed options loaded from YAML with the strict reader (common/config/yaml_fields.h):
+// unknown or missing keys and bad values are config::ConfigErrors naming file:line:col.
 #include <string>
 #include <vector>
 

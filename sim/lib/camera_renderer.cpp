@@ -88,8 +88,8 @@ struct TraceHit {
 
 class Scene {
  public:
-  Scene(const World& world, const PinholeCamera& camera, const Eigen::Isometry3d& T_world_camera,
-        double max_range)
+  Scene(const World& world, const camera::PinholeCamera& camera,
+        const Eigen::Isometry3d& T_world_camera, double max_range)
       : world_(world),
         spec_(world.spec()),
         prims_(world.primitives()),
@@ -256,7 +256,7 @@ class Scene {
   const World& world_;
   const WorldSpec& spec_;
   const std::vector<World::Primitive>& prims_;
-  PinholeCamera camera_;
+  camera::PinholeCamera camera_;
   Eigen::Vector3d origin_;
   Eigen::Matrix3d R_;
   double max_range_;
@@ -548,7 +548,7 @@ inline double fast_normal(Rng& rng) {
 
 }  // namespace
 
-RenderedView render_view(const World& world, const PinholeCamera& camera,
+RenderedView render_view(const World& world, const camera::PinholeCamera& camera,
                          const Eigen::Isometry3d& T_world_camera, const RenderOptions& options,
                          std::uint64_t seed, double max_range, ViewParts parts) {
   const Scene scene(world, camera, T_world_camera, max_range);
@@ -647,14 +647,14 @@ RenderedView render_view(const World& world, const PinholeCamera& camera,
   return view;
 }
 
-cv::Mat render_image(const World& world, const PinholeCamera& camera,
+cv::Mat render_image(const World& world, const camera::PinholeCamera& camera,
                      const Eigen::Isometry3d& T_world_camera, const RenderOptions& options,
                      std::uint64_t seed) {
   return render_view(world, camera, T_world_camera, options, seed, 20.0, ViewParts{false, false})
       .image;
 }
 
-cv::Mat render_depth(const World& world, const PinholeCamera& camera,
+cv::Mat render_depth(const World& world, const camera::PinholeCamera& camera,
                      const Eigen::Isometry3d& T_world_camera, double max_range) {
   const Scene scene(world, camera, T_world_camera, max_range);
   cv::Mat depth = cv::Mat::zeros(camera.height, camera.width, CV_32F);

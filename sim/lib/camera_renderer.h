@@ -1,5 +1,5 @@
 #pragma once
-// Ray-cast colour and depth images of a World through a PinholeCamera: Lambert shading with
+// Ray-cast colour and depth images of a World through a camera::PinholeCamera: Lambert shading with
 // ambient from the surface materials, day or night lighting, procedural world-anchored
 // textures (so that a stereo pair sees the same texture), window and poster decals, and
 // seeded gaussian sensor noise.
@@ -19,7 +19,7 @@
 #include <cstdint>
 #include <opencv2/core.hpp>
 
-#include "camera.h"
+#include "camera/pinhole_camera.h"
 #include "world.h"
 
 namespace comap::sim {
@@ -36,12 +36,12 @@ struct RenderOptions {
 };
 
 // Ray-casts one colour image (CV_8UC3, BGR) of the world; deterministic from seed.
-cv::Mat render_image(const World& world, const PinholeCamera& camera,
+cv::Mat render_image(const World& world, const camera::PinholeCamera& camera,
                      const Eigen::Isometry3d& T_world_camera, const RenderOptions& options,
                      std::uint64_t seed);
 
 // Depth along z in metres (CV_32F, 0 where nothing is hit within max_range).
-cv::Mat render_depth(const World& world, const PinholeCamera& camera,
+cv::Mat render_depth(const World& world, const camera::PinholeCamera& camera,
                      const Eigen::Isometry3d& T_world_camera, double max_range = 20.0);
 
 // Per-pixel identity of the surface seen: 0 for nothing, else surface_label(kind, element)
@@ -62,7 +62,7 @@ struct ViewParts {
   bool depth = true;
   bool labels = true;
 };
-RenderedView render_view(const World& world, const PinholeCamera& camera,
+RenderedView render_view(const World& world, const camera::PinholeCamera& camera,
                          const Eigen::Isometry3d& T_world_camera, const RenderOptions& options,
                          std::uint64_t seed, double max_range = 20.0, ViewParts parts = {});
 

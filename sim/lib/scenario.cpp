@@ -5,11 +5,18 @@
 #include <set>
 #include <stdexcept>
 
+#include "config/yaml_fields.h"
 #include "geometry/pose.h"
 #include "random.h"
-#include "yaml_fields.h"
 
 namespace comap::sim {
+
+using config::ConfigError;
+using config::Fields;
+using config::parse_yaml;
+using config::read_text_file;
+using config::sequence;
+using config::where;
 
 namespace {
 

@@ -73,7 +73,7 @@ struct Station {
 std::vector<Station> robot_stations(const Scenario& scenario, const RobotSpec& robot);
 std::vector<Station> robot_stations(const Scenario& scenario, std::string_view robot_id);
 
-// Throws ConfigError (yaml_fields.h). `base_dir` resolves a relative world path.
+// Throws ConfigError (common/config/yaml_fields.h). `base_dir` resolves a relative world path.
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source_name,
                         const std::string& base_dir);
 Scenario load_scenario(const std::string& path);

@@ -106,7 +106,7 @@ struct Visibility {
 };
 
 Visibility measure(const World& world, const LandmarkTruth& t,
-                   const std::vector<Eigen::Vector3d>& samples, const PinholeCamera& camera,
+                   const std::vector<Eigen::Vector3d>& samples, const camera::PinholeCamera& camera,
                    const Eigen::Isometry3d& T_world_camera) {
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   const Eigen::Vector3d eye = T_world_camera.translation();
@@ -139,7 +139,8 @@ Visibility measure(const World& world, const LandmarkTruth& t,
   return v;
 }
 
-std::array<Eigen::Vector2d, 4> project_corners(const LandmarkTruth& t, const PinholeCamera& camera,
+std::array<Eigen::Vector2d, 4> project_corners(const LandmarkTruth& t,
+                                               const camera::PinholeCamera& camera,
                                                const Eigen::Isometry3d& T_world_camera) {
   const Eigen::Isometry3d T_camera_world = T_world_camera.inverse();
   std::array<Eigen::Vector2d, 4> out;

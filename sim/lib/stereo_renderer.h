@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "camera.h"
+#include "camera/pinhole_camera.h"
 #include "camera_renderer.h"
 #include "world.h"
 
@@ -45,7 +45,7 @@ struct LandmarkTruth {
 
 struct StereoRig {
   // Both cameras, rectified (identical intrinsics, parallel axes).
-  PinholeCamera camera;
+  camera::PinholeCamera camera;
   double baseline = 0.12;  // right camera = left camera shifted +baseline along camera x
   // Default: 0.1 m forward, 1.2 m up, looking along robot x (camera z = robot x, camera
   // x = robot -y, camera y = robot -z).

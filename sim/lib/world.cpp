@@ -6,9 +6,16 @@
 #include <map>
 #include <stdexcept>
 
-#include "yaml_fields.h"
+#include "config/yaml_fields.h"
 
 namespace comap::sim {
+
+using config::ConfigError;
+using config::Fields;
+using config::parse_yaml;
+using config::read_text_file;
+using config::sequence;
+using config::where;
 
 namespace {
 

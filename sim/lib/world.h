@@ -248,8 +248,8 @@ class World {
 };
 
 // Loading: `load_world` reads a file; `parse_world` reads YAML text, naming `source_name`
-// in errors. Both throw ConfigError (yaml_fields.h): unknown keys, missing required keys,
-// bad values and unknown material names, each with `file:line:col`, and impossible geometry
+// in errors. Both throw ConfigError (common/config/yaml_fields.h): unknown keys, missing required
+// keys, bad values and unknown material names, each with `file:line:col`, and impossible geometry
 // (a decal off any wall) naming the file and the element.
 World load_world(const std::string& path);
 World parse_world(const std::string& yaml_text, const std::string& source_name);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <set>
 
-#include "yaml_fields.h"
+#include "config/yaml_fields.h"
 
 namespace comap::slave {
 
@@ -19,17 +19,7 @@ bool FeatureModel::colour_matches(const RobustColour& c) const {
 
 namespace {
 
-using sim::Fields;
-
-bool boolean(Fields& f, const char* key, bool fallback) {
-  const YAML::Node value = f.optional_node(key);
-  if (!value) return fallback;
-  try {
-    if (value.IsScalar()) return value.as<bool>();
-  } catch (const YAML::Exception&) {
-  }
-  f.fail(value, std::string("key '") + key + "' must be true or false");
-}
+using config::Fields;
 
 FeatureModel parse_model(const YAML::Node& node, const std::string& source) {
   const std::string what = node.IsMap() && node["name"] && node["name"].IsScalar()
@@ -70,8 +60,8 @@ FeatureModel parse_model(const YAML::Node& node, const std::string& source) {
   }
   m.max_plane_rms = f.positive_or("max_plane_rms", m.max_plane_rms);
 
-  m.upright = boolean(f, "upright", m.upright);
-  m.flush = boolean(f, "flush", m.flush);
+  m.upright = f.boolean("upright", m.upright);
+  m.flush = f.boolean("flush", m.flush);
   f.finish();
   return m;
 }
@@ -80,26 +70,26 @@ FeatureModel parse_model(const YAML::Node& node, const std::string& source) {
 
 std::vector<FeatureModel> parse_feature_models(const std::string& yaml_text,
                                                const std::string& source_name) {
-  const YAML::Node root = sim::parse_yaml(yaml_text, source_name);
+  const YAML::Node root = config::parse_yaml(yaml_text, source_name);
   Fields top(root, source_name, "feature models");
   const YAML::Node list = top.node("models");
   top.finish();
   std::vector<FeatureModel> models;
   std::set<std::string> names;
-  for (const YAML::Node& item : sim::sequence(list, source_name, "models")) {
+  for (const YAML::Node& item : config::sequence(list, source_name, "models")) {
     models.push_back(parse_model(item, source_name));
     if (!names.insert(models.back().name).second)
-      throw sim::ConfigError(sim::where(source_name, item["name"]) + ": model " +
-                             models.back().name + ": duplicate model name '" + models.back().name +
-                             "'");
+      throw config::ConfigError(config::where(source_name, item["name"]) + ": model " +
+                                models.back().name + ": duplicate model name '" +
+                                models.back().name + "'");
   }
   if (models.empty())
-    throw sim::ConfigError(sim::where(source_name, list) + ": models: the list is empty");
+    throw config::ConfigError(config::where(source_name, list) + ": models: the list is empty");
   return models;
 }
 
 std::vector<FeatureModel> load_feature_models(const std::string& path) {
-  return parse_feature_models(sim::read_text_file(path), path);
+  return parse_feature_models(config::read_text_file(path), path);
 }
 
 }  // namespace comap::slave

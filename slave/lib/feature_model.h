@@ -73,8 +73,8 @@ struct FeatureModel {
   bool colour_matches(const RobustColour& c) const;
 };
 
-// Parses a models file's text, naming `source_name` in errors; throws sim::ConfigError
-// (sim/lib/yaml_fields.h) for a syntax error, an unknown or missing key, a bad value (sizes
+// Parses a models file's text, naming `source_name` in errors; throws config::ConfigError
+// (common/config/yaml_fields.h) for a syntax error, an unknown or missing key, a bad value (sizes
 // not positive, a tolerance not below its size, distance min >= max, colour outside 0..255)
 // or a duplicate model name.
 std::vector<FeatureModel> parse_feature_models(const std::string& yaml_text,

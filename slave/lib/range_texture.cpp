@@ -8,6 +8,8 @@
 
 namespace comap::slave {
 
+using camera::PinholeCamera;
+
 namespace {
 
 // True when the image covers a half turn with a symmetric fan: the row after the last one
@@ -36,8 +38,7 @@ inline int ceil_int(float x) {
 
 }  // namespace
 
-RangeTexturer::RangeTexturer(const CameraIntrinsics& camera,
-                             const Eigen::Isometry3d& T_camera_sensor,
+RangeTexturer::RangeTexturer(const PinholeCamera& camera, const Eigen::Isometry3d& T_camera_sensor,
                              const TextureOptions& options)
     : camera_(camera), T_camera_sensor_(T_camera_sensor), options_(options) {
   if (camera_.width <= 0 || camera_.height <= 0 || !(camera_.fx > 0.0) || !(camera_.fy > 0.0))
@@ -279,7 +280,7 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
 }
 
 TextureStats texture_range_image(range::RangeImage& image, const cv::Mat& camera_image,
-                                 const CameraIntrinsics& camera,
+                                 const PinholeCamera& camera,
                                  const Eigen::Isometry3d& T_camera_sensor,
                                  const TextureOptions& options) {
   RangeTexturer texturer(camera, T_camera_sensor, options);

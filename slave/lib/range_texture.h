@@ -32,17 +32,10 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "camera/pinhole_camera.h"
 #include "range/range_image.h"
 
 namespace comap::slave {
-
-// A pinhole camera without distortion (OpenCV frame: x right, y down, z forward).
-struct CameraIntrinsics {
-  int width = 640;
-  int height = 480;
-  double fx = 525.0, fy = 525.0;
-  double cx = 319.5, cy = 239.5;
-};
 
 struct TextureOptions {
   int footprint = 3;                  // colours averaged over footprint x footprint pixels
@@ -65,7 +58,7 @@ struct TextureStats {
 // Textures images one after another, keeping its z-buffer and per-image buffers.
 class RangeTexturer {
  public:
-  RangeTexturer(const CameraIntrinsics& camera, const Eigen::Isometry3d& T_camera_sensor,
+  RangeTexturer(const camera::PinholeCamera& camera, const Eigen::Isometry3d& T_camera_sensor,
                 const TextureOptions& options = {});
 
   // Fills image.colours_rgb and image.colour_seen from `camera_image` (CV_8UC3 BGR or
@@ -73,14 +66,14 @@ class RangeTexturer {
   // or a camera image of the wrong type or size.
   TextureStats texture(range::RangeImage& image, const cv::Mat& camera_image);
 
-  const CameraIntrinsics& camera() const { return camera_; }
+  const camera::PinholeCamera& camera() const { return camera_; }
   const Eigen::Isometry3d& T_camera_sensor() const { return T_camera_sensor_; }
 
  private:
   void rasterize(float u0, float v0, float iz0, float u1, float v1, float iz1, float u2, float v2,
                  float iz2);
 
-  CameraIntrinsics camera_;
+  ::comap::camera::PinholeCamera camera_;  // qualified: camera() names the accessor here
   Eigen::Isometry3d T_camera_sensor_;
   TextureOptions options_;
   int grid_w_ = 0, grid_h_ = 0;
@@ -96,7 +89,7 @@ class RangeTexturer {
 
 // One image, one call.
 TextureStats texture_range_image(range::RangeImage& image, const cv::Mat& camera_image,
-                                 const CameraIntrinsics& camera,
+                                 const camera::PinholeCamera& camera,
                                  const Eigen::Isometry3d& T_camera_sensor,
                                  const TextureOptions& options = {});
 

@@ -17,7 +17,7 @@ namespace comap::slave {
 
 // The slave's camera: intrinsics and where it sits on the scanner.
 struct SlaveCamera {
-  CameraIntrinsics intrinsics;
+  camera::PinholeCamera intrinsics;
   Eigen::Isometry3d T_sensor_camera = Eigen::Isometry3d::Identity();
   // 10 cm above the scanner, looking along its optical axis (sensor x = camera z, sensor
   // y = -camera x, sensor z = -camera y).

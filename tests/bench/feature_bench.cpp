@@ -27,7 +27,7 @@ struct FeatureScene {
   std::unique_ptr<sim::World> world;
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d T_sensor_camera = Eigen::Isometry3d::Identity();
-  slave::CameraIntrinsics camera;
+  camera::PinholeCamera camera;
   range::RangeImage image;     // untextured
   range::RangeImage textured;  // with the camera's colours
   cv::Mat camera_image;
@@ -49,7 +49,7 @@ const FeatureScene& scene() {
     s.T_sensor_camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.1);
     s.image =
         sim::simulate_scan(*s.world, range::RosiModel{}, s.T_world_sensor, sim::ScanNoise{}, 11);
-    s.camera_image = sim::render_image(*s.world, sim::PinholeCamera{},
+    s.camera_image = sim::render_image(*s.world, camera::PinholeCamera{},
                                        s.T_world_sensor * s.T_sensor_camera, {}, 12);
     s.textured = s.image;
     slave::texture_range_image(s.textured, s.camera_image, s.camera, s.T_sensor_camera.inverse());

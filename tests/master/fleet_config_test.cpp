@@ -30,7 +30,7 @@ TEST(FleetConfig, RejectsUnknownKeysDuplicatesAndBadValues) {
   expect_error("fleet: x\nrobots:\n  - id: a\n  - id: a\n", "appears twice");
   expect_error("fleet: x\nrobots:\n  - id: a\n    sensor: sonar\n", "unknown sensor");
   expect_error("fleet: x\nrange_noise: -1\nrobots: []\n", "range_noise");
-  expect_error("robots: []\n", "missing key 'fleet'");
+  expect_error("robots: []\n", "missing required key 'fleet'");
   expect_error("fleet: x\n", "robots");
   expect_error("fleet: [unclosed\n", "fleet.yaml");
 }

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <iostream>
 
-#include "camera.h"
 #include "test_worlds.h"
 
 namespace comap::sim {
@@ -29,33 +28,10 @@ Eigen::Isometry3d looking(const Eigen::Vector3d& eye, const Eigen::Vector3d& for
 
 cv::Scalar mean_in(const cv::Mat& image, const cv::Rect& r) { return cv::mean(image(r)); }
 
-TEST(PinholeCamera, ProjectAndRayRoundTrip) {
-  const PinholeCamera cam;
-  EXPECT_TRUE(cam.project({0, 0, 3}).isApprox(Eigen::Vector2d(319.5, 239.5)));
-  for (const Eigen::Vector2d& uv : {Eigen::Vector2d(0, 0), Eigen::Vector2d(639, 479),
-                                    Eigen::Vector2d(100.25, 400.75), Eigen::Vector2d(319.5, 12)}) {
-    const Eigen::Vector3d r = cam.ray(uv.x(), uv.y());
-    EXPECT_NEAR(r.norm(), 1.0, 1e-12);
-    EXPECT_GT(r.z(), 0.0);
-    EXPECT_LT((cam.project(4.2 * r) - uv).norm(), 1e-9);
-  }
-  const Eigen::Vector3d p(0.7, -0.3, 2.5);
-  EXPECT_LT((cam.ray(cam.project(p).x(), cam.project(p).y()) - p.normalized()).norm(), 1e-12);
-  EXPECT_TRUE(cam.in_image({0, 0}));
-  EXPECT_TRUE(cam.in_image({639.4, 479.4}));
-  EXPECT_FALSE(cam.in_image({639.6, 10}));
-  EXPECT_FALSE(cam.in_image({10, -0.6}));
-  const cv::Matx33d K = cam.K();
-  EXPECT_DOUBLE_EQ(K(0, 0), 525.0);
-  EXPECT_DOUBLE_EQ(K(0, 2), 319.5);
-  EXPECT_DOUBLE_EQ(K(1, 2), 239.5);
-  EXPECT_DOUBLE_EQ(K(2, 2), 1.0);
-}
-
 class RoomCamera : public ::testing::Test {
  protected:
   World world = parse_world(kRoomYaml, "room.yaml");
-  PinholeCamera cam;
+  camera::PinholeCamera cam;
 };
 
 TEST_F(RoomCamera, WallAtKnownDepth) {
@@ -239,7 +215,7 @@ TEST_F(RoomCamera, TexturesAddClutter) {
 
 TEST(OfficeCamera, RenderTime) {
   const World world = load_world(std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml");
-  const PinholeCamera cam;
+  const camera::PinholeCamera cam;
   // Down the corridor, into a room, at a door.
   const Eigen::Isometry3d views[] = {
       looking({0.8, 5.0, 1.2}, {1, 0, 0}), looking({19.0, 4.6, 1.2}, {-1, 0.15, 0}),

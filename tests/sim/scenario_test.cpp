@@ -5,11 +5,12 @@
 
 #include <cmath>
 
-#include "yaml_fields.h"
+#include "config/yaml_fields.h"
 
 namespace comap::sim {
 namespace {
 
+using config::ConfigError;
 using ::testing::HasSubstr;
 
 const std::string kScenario = R"(world: worlds/room.yaml

@@ -393,7 +393,7 @@ TEST_F(OfficeStereo, SurveyFramesMeetTheDistractors) {
   std::map<std::string, bool> dumped;
   for (std::size_t f = 0; f < poses.size(); ++f) {
     // Labels at quarter resolution are enough to count.
-    PinholeCamera small = rig.camera;
+    camera::PinholeCamera small = rig.camera;
     small.width /= 4;
     small.height /= 4;
     small.fx /= 4;

@@ -7,12 +7,13 @@
 #include <random>
 #include <set>
 
+#include "config/yaml_fields.h"
 #include "test_worlds.h"
-#include "yaml_fields.h"
 
 namespace comap::sim {
 namespace {
 
+using config::ConfigError;
 using ::testing::HasSubstr;
 using testing::kRoomYaml;
 
@@ -399,7 +400,7 @@ TEST(WorldDecor, BadShapesAndDecalsAreErrors) {
 // as in the office without them.
 TEST(WorldDecor, OfficeDistractorsChangeOnlyTheirOwnRays) {
   const std::string path = std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml";
-  const WorldSpec full = parse_world_spec(read_text_file(path), path);
+  const WorldSpec full = parse_world_spec(config::read_text_file(path), path);
   WorldSpec bare = full;
   bare.decals.clear();
   const std::set<std::string> added = {"locker-corridor", "bin-corridor", "bin-b"};

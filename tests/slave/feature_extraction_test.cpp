@@ -277,19 +277,12 @@ OfficeView office_view(const sim::World& office, const Eigen::Isometry3d& T_worl
   OfficeView view;
   view.image =
       sim::simulate_scan(office, range::RosiModel{}, T_world_sensor, sim::ScanNoise{}, seed);
-  const sim::PinholeCamera pinhole;
+  const camera::PinholeCamera pinhole;
   sim::RenderOptions options;
   options.lighting = lighting;
   const cv::Mat bgr =
       sim::render_image(office, pinhole, T_world_sensor * camera_mount(), options, seed + 1);
-  CameraIntrinsics cam;
-  cam.width = pinhole.width;
-  cam.height = pinhole.height;
-  cam.fx = pinhole.fx;
-  cam.fy = pinhole.fy;
-  cam.cx = pinhole.cx;
-  cam.cy = pinhole.cy;
-  view.texture = texture_range_image(view.image, bgr, cam, camera_mount().inverse());
+  view.texture = texture_range_image(view.image, bgr, pinhole, camera_mount().inverse());
   view.result = FeatureExtractor(shipped_models()).extract(view.image, T_world_sensor);
   return view;
 }

@@ -7,8 +7,8 @@
 
 #include <string>
 
+#include "config/yaml_fields.h"
 #include "world.h"
-#include "yaml_fields.h"
 
 namespace comap::slave {
 namespace {
@@ -27,7 +27,7 @@ const std::string kOneModel = R"(models:
 std::string error_of(const std::string& yaml) {
   try {
     parse_feature_models(yaml, "bad.yaml");
-  } catch (const sim::ConfigError& e) {
+  } catch (const config::ConfigError& e) {
     return e.what();
   }
   return "no error";

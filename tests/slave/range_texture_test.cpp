@@ -8,7 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "camera.h"
+#include "camera/pinhole_camera.h"
 #include "camera_renderer.h"
 #include "feature_model.h"
 #include "rosi_simulator.h"
@@ -56,7 +56,7 @@ Eigen::Isometry3d T_sensor_camera(double offset) {
 
 // A BGR image whose colour is linear in the pixel position (bilinear reproduces it):
 // R = u * 0.39, G = v * 0.5, B = 60.
-cv::Mat gradient_image(const CameraIntrinsics& cam) {
+cv::Mat gradient_image(const camera::PinholeCamera& cam) {
   cv::Mat image(cam.height, cam.width, CV_8UC3);
   for (int v = 0; v < cam.height; ++v)
     for (int u = 0; u < cam.width; ++u)
@@ -72,7 +72,7 @@ range::RangeImage scan(const sim::World& world) {
 TEST(RangeTexture, KnownImageLandsOnTheRightReturns) {
   const sim::World world = sim::parse_world(room_yaml(false), "room.yaml");
   range::RangeImage image = scan(world);
-  const CameraIntrinsics cam;
+  const camera::PinholeCamera cam;
   const Eigen::Isometry3d T_cs = T_sensor_camera(0.1).inverse();
   TextureOptions exact;
   exact.footprint = 1;  // bilinear on the image itself (a box average keeps a gradient too,
@@ -80,7 +80,7 @@ TEST(RangeTexture, KnownImageLandsOnTheRightReturns) {
   const TextureStats stats = texture_range_image(image, gradient_image(cam), cam, T_cs, exact);
   ASSERT_TRUE(image.is_consistent());
 
-  sim::PinholeCamera pinhole;  // the simulator's camera model, as an independent check
+  const camera::PinholeCamera& pinhole = cam;  // its projection, an independent check
   int seen = 0, outside = 0, checked = 0;
   for (int r = 0; r < image.rows; ++r)
     for (int c = 0; c < image.cols; ++c) {
@@ -124,7 +124,7 @@ TEST(RangeTexture, KnownImageLandsOnTheRightReturns) {
 TEST(RangeTexture, ReturnsHiddenFromTheOffsetCameraStayUnseen) {
   const sim::World world = sim::parse_world(room_yaml(true), "room.yaml");
   range::RangeImage image = scan(world);
-  const CameraIntrinsics cam;
+  const camera::PinholeCamera cam;
   // The camera 0.4 m above and 0.3 m to the left of the scanner: the box hides part of the
   // wall behind it from the camera that the scanner sees.
   Eigen::Isometry3d T_sc = T_sensor_camera(0.4);
@@ -136,7 +136,7 @@ TEST(RangeTexture, ReturnsHiddenFromTheOffsetCameraStayUnseen) {
   // Truth: ray-cast from the camera centre to each return in the world.
   const Eigen::Isometry3d T_ws = sensor_pose();
   const Eigen::Vector3d camera_centre = T_ws * T_sc.translation();
-  sim::PinholeCamera pinhole;
+  const camera::PinholeCamera& pinhole = cam;
   int hidden = 0, hidden_seen = 0, visible = 0, visible_unseen = 0;
   for (int r = 0; r < image.rows; ++r)
     for (int c = 0; c < image.cols; ++c) {
@@ -193,8 +193,9 @@ TEST(RangeTexture, RenderedOfficeColoursLandOnTheirSurfaces) {
   range::RangeImage image =
       sim::simulate_scan(office, range::RosiModel{}, T_ws, sim::ScanNoise{}, 5);
   const Eigen::Isometry3d T_sc = T_sensor_camera(0.1);
-  const cv::Mat bgr = sim::render_image(office, sim::PinholeCamera{}, T_ws * T_sc, {}, 6);
-  const TextureStats stats = texture_range_image(image, bgr, CameraIntrinsics{}, T_sc.inverse());
+  const cv::Mat bgr = sim::render_image(office, camera::PinholeCamera{}, T_ws * T_sc, {}, 6);
+  const TextureStats stats =
+      texture_range_image(image, bgr, camera::PinholeCamera{}, T_sc.inverse());
   ASSERT_GT(stats.seen, 15000);
 
   // What each beam hits, from the world.
@@ -241,7 +242,7 @@ TEST(RangeTexture, RenderedOfficeColoursLandOnTheirSurfaces) {
 TEST(RangeTexture, CameraLookingAwaySeesNothing) {
   const sim::World world = sim::parse_world(room_yaml(false), "room.yaml");
   range::RangeImage image = scan(world);
-  const CameraIntrinsics cam;
+  const camera::PinholeCamera cam;
   Eigen::Isometry3d T_sc = T_sensor_camera(0.1);
   T_sc.linear() =
       T_sc.linear() * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitY()).toRotationMatrix();
@@ -256,7 +257,7 @@ TEST(RangeTexture, CameraLookingAwaySeesNothing) {
 TEST(RangeTexture, GreyImagesAndBadInput) {
   const sim::World world = sim::parse_world(room_yaml(false), "room.yaml");
   range::RangeImage image = scan(world);
-  const CameraIntrinsics cam;
+  const camera::PinholeCamera cam;
   RangeTexturer texturer(cam, T_sensor_camera(0.1).inverse());
   const cv::Mat grey(cam.height, cam.width, CV_8UC1, cv::Scalar(77));
   const TextureStats stats = texturer.texture(image, grey);
@@ -272,7 +273,7 @@ TEST(RangeTexture, GreyImagesAndBadInput) {
   range::RangeImage bad = image;
   bad.ranges.pop_back();
   EXPECT_THROW(texturer.texture(bad, grey), std::invalid_argument);
-  CameraIntrinsics no_focal;
+  camera::PinholeCamera no_focal;
   no_focal.fx = 0.0;
   EXPECT_THROW(RangeTexturer(no_focal, Eigen::Isometry3d::Identity()), std::invalid_argument);
 }

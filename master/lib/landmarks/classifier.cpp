@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "yaml_fields.h"
+#include "config/yaml_fields.h"
 
 namespace comap::master::landmarks {
 
@@ -32,21 +32,12 @@ cv::Vec3f rgb_to_hsv(const std::array<int, 3>& rgb) {
   return {h[0] * 2.0f, static_cast<float>(h[1]), static_cast<float>(h[2])};
 }
 
-Shape parse_shape(sim::Fields& f, const char* key) {
+Shape parse_shape(config::Fields& f, const char* key) {
   const YAML::Node n = f.node(key);
   const std::string s = n.IsScalar() ? n.Scalar() : "";
   if (s == "rectangle") return Shape::rectangle;
   if (s == "cylinder") return Shape::cylinder;
   f.fail(n, std::string("key '") + key + "' must be 'rectangle' or 'cylinder'");
-}
-
-bool parse_bool(sim::Fields& f, const char* key) {
-  const YAML::Node n = f.node(key);
-  try {
-    if (n.IsScalar()) return n.as<bool>();
-  } catch (const YAML::Exception&) {
-  }
-  f.fail(n, std::string("key '") + key + "' must be true or false");
 }
 
 }  // namespace
@@ -224,13 +215,13 @@ std::optional<LabelledExample> observe_example(const Segmentation& seg, const cv
 
 std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text,
                                                     const std::string& source) {
-  const YAML::Node root = sim::parse_yaml(yaml_text, source);
-  sim::Fields top(root, source, "measured objects");
+  const YAML::Node root = config::parse_yaml(yaml_text, source);
+  config::Fields top(root, source, "measured objects");
   const YAML::Node list = top.node("objects");
   top.finish();
   std::vector<LabelledExample> out;
-  for (const YAML::Node& item : sim::sequence(list, source, "objects")) {
-    sim::Fields f(item, source, "object");
+  for (const YAML::Node& item : config::sequence(list, source, "objects")) {
+    config::Fields f(item, source, "object");
     LabelledExample e;
     e.landmark_class = f.text("class");
     e.shape = parse_shape(f, "shape");
@@ -254,7 +245,7 @@ std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text
 }
 
 std::vector<LabelledExample> load_measured_objects(const std::string& path) {
-  return parse_measured_objects(sim::read_text_file(path), path);
+  return parse_measured_objects(config::read_text_file(path), path);
 }
 
 std::string knowledge_to_yaml(const FeatureKnowledge& k) {
@@ -308,16 +299,16 @@ std::string knowledge_to_yaml(const FeatureKnowledge& k) {
 }
 
 FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string& source) {
-  const YAML::Node root = sim::parse_yaml(yaml_text, source);
-  sim::Fields top(root, source, "landmark knowledge");
+  const YAML::Node root = config::parse_yaml(yaml_text, source);
+  config::Fields top(root, source, "landmark knowledge");
   FeatureKnowledge k;
   k.min_visibility = top.number("min_visibility");
   if (k.min_visibility < 0 || k.min_visibility > 1)
     top.fail(root["min_visibility"], "min_visibility must be in 0..1");
   const YAML::Node classes = top.node("classes");
   top.finish();
-  for (const YAML::Node& item : sim::sequence(classes, source, "classes")) {
-    sim::Fields f(item, source, "class");
+  for (const YAML::Node& item : config::sequence(classes, source, "classes")) {
+    config::Fields f(item, source, "class");
     ClassModel m;
     m.name = f.text("name");
     if (k.find(m.name)) f.fail(item["name"], "class '" + m.name + "' appears twice");
@@ -343,13 +334,13 @@ FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string
     }
     const YAML::Node colours = f.node("colours");
     f.finish();
-    for (const YAML::Node& c : sim::sequence(colours, source, "colours")) {
-      sim::Fields g(c, source, "colour");
+    for (const YAML::Node& c : config::sequence(colours, source, "colours")) {
+      config::Fields g(c, source, "colour");
       ColourPrototype p;
       const Eigen::Vector3d hsv = g.vec3("hsv");
       p.hsv = cv::Vec3f(static_cast<float>(hsv.x()), static_cast<float>(hsv.y()),
                         static_cast<float>(hsv.z()));
-      p.achromatic = parse_bool(g, "achromatic");
+      p.achromatic = g.boolean("achromatic");
       p.hue_tolerance = static_cast<float>(g.positive("hue_tolerance"));
       const Eigen::Vector2d s = g.vec2("saturation"), v = g.vec2("value");
       p.s_min = static_cast<float>(s.x());
@@ -366,7 +357,7 @@ FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string
 }
 
 FeatureKnowledge load_knowledge(const std::string& path) {
-  return parse_knowledge(sim::read_text_file(path), path);
+  return parse_knowledge(config::read_text_file(path), path);
 }
 
 void save_knowledge(const FeatureKnowledge& knowledge, const std::string& path) {
@@ -384,7 +375,7 @@ bool plausible_region(const Region& r, const FeatureKnowledge& k) {
   return false;
 }
 
-void measure(const StereoCamera& cam, const Eigen::Isometry3d& T, Candidate& c) {
+void measure(const camera::StereoCamera& cam, const Eigen::Isometry3d& T, Candidate& c) {
   // Planar: every corner on the disparity plane.
   Measurement& p = c.planar;
   for (int i = 0; i < 4; ++i) {

@@ -146,7 +146,8 @@ struct Candidate {
 };
 
 // Fills both measurements from the candidate's quad_px and stereo plane.
-void measure(const StereoCamera& camera, const Eigen::Isometry3d& T_world_left, Candidate& c);
+void measure(const camera::StereoCamera& camera, const Eigen::Isometry3d& T_world_left,
+             Candidate& c);
 
 struct ClassifierOptions {
   double max_view_angle = 1.40;  // 80 deg

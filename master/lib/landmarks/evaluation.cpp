@@ -72,13 +72,7 @@ StereoInput to_input(const sim::StereoFrame& f, const sim::StereoRig& rig) {
   StereoInput in;
   in.left = f.left;
   in.right = f.right;
-  in.camera.fx = rig.camera.fx;
-  in.camera.fy = rig.camera.fy;
-  in.camera.cx = rig.camera.cx;
-  in.camera.cy = rig.camera.cy;
-  in.camera.width = rig.camera.width;
-  in.camera.height = rig.camera.height;
-  in.camera.baseline = rig.baseline;
+  in.camera = camera::StereoCamera(rig.camera, rig.baseline);
   in.T_world_left = f.T_world_left;
   return in;
 }

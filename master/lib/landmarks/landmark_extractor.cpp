@@ -93,9 +93,9 @@ enum class HandleEvidence { seen, absent, unknown };
 // `side_unseen` (left, right): that vertical edge is cut by the border or hidden, so the
 // outline there is not the face's edge and a lever beside it cannot be placed.
 HandleEvidence handle_evidence(const cv::Mat& bgr, const std::array<cv::Point2f, 4>& quad,
-                               const std::array<Eigen::Vector3d, 4>& k, const StereoCamera& cam,
-                               const ClassModel& model, double gain,
-                               const std::array<bool, 2>& side_unseen) {
+                               const std::array<Eigen::Vector3d, 4>& k,
+                               const camera::StereoCamera& cam, const ClassModel& model,
+                               double gain, const std::array<bool, 2>& side_unseen) {
   std::vector<cv::Point2f> poly(quad.begin(), quad.end());
   cv::Point2f centre(0, 0);
   for (const auto& p : poly) centre += p * 0.25f;
@@ -301,7 +301,7 @@ LandmarkExtractor::LandmarkExtractor(FeatureKnowledge knowledge, ExtractorOption
 ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
   ExtractionResult out;
   const auto t_start = Clock::now();
-  const StereoCamera& cam = in.camera;
+  const camera::StereoCamera& cam = in.camera;
 
   auto t = Clock::now();
   const Preprocessed pre = preprocess(in.left, options_.preprocess);

@@ -22,7 +22,7 @@ namespace comap::master::landmarks {
 
 struct StereoInput {
   cv::Mat left, right;  // CV_8UC3 BGR, rectified
-  StereoCamera camera;
+  camera::StereoCamera camera;
   Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();
   std::int64_t stamp_ns = 0;
 };

@@ -10,20 +10,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "camera/stereo_camera.h"
+
 namespace comap::master::landmarks {
-
-struct StereoCamera {
-  double fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
-  double baseline = 0.12;  // metres, right camera at +x
-  int width = 640, height = 480;
-
-  // Left camera frame point of pixel (u, v) at disparity d (> 0).
-  Eigen::Vector3d point(double u, double v, double d) const {
-    const double z = fx * baseline / d;
-    return {(u - cx) * z / fx, (v - cy) * z / fy, z};
-  }
-  double disparity_at_depth(double z) const { return fx * baseline / z; }
-};
 
 struct DisparityPlane {
   double a = 0.0, b = 0.0, c = 0.0;

@@ -33,7 +33,7 @@ Eigen::Isometry3d camera_pose() {
 
 // World point of left-image pixel (u, v) on the plane 3 m ahead.
 Eigen::Vector3d world_of(double u, double v) {
-  const StereoCamera cam;
+  const camera::StereoCamera cam;
   return camera_pose() * cam.point(u, v, kDisparity);
 }
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace comap::sim {
+namespace comap::config {
 
 // A configuration file (world, scenario) that cannot be used; what() is `file:line:col: ...`.
 class ConfigError : public std::runtime_error {
@@ -42,6 +42,8 @@ class Fields {
   double positive_or(const char* key, double fallback, bool allow_zero = false);
   std::uint64_t unsigned_integer(const char* key, std::uint64_t fallback);
   int integer(const char* key, int fallback);
+  bool boolean(const char* key);  // true or false
+  bool boolean(const char* key, bool fallback);
   std::string text(const char* key);
   std::string text(const char* key, const std::string& fallback);
   // A sequence of exactly n numbers, or of min_n..n numbers when min_n is given.
@@ -70,4 +72,4 @@ class Fields {
 std::vector<YAML::Node> sequence(const YAML::Node& node, const std::string& source,
                                  const std::string& what);
 
-}  // namespace comap::sim
+}  // namespace comap::config

@@ -1,11 +1,11 @@
-#include "yaml_fields.h"
+#include "config/yaml_fields.h"
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-namespace comap::sim {
+namespace comap::config {
 
 namespace {
 
@@ -163,6 +163,25 @@ int Fields::integer(const char* key, int fallback) {
   fail(value, std::string("key '") + key + "' must be an integer");
 }
 
+namespace {
+
+bool as_boolean(const Fields& f, const YAML::Node& value, const char* key) {
+  try {
+    if (value.IsScalar()) return value.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  f.fail(value, std::string("key '") + key + "' must be true or false");
+}
+
+}  // namespace
+
+bool Fields::boolean(const char* key) { return as_boolean(*this, required(key), key); }
+
+bool Fields::boolean(const char* key, bool fallback) {
+  const YAML::Node value = optional_node(key);
+  return value ? as_boolean(*this, value, key) : fallback;
+}
+
 std::string Fields::text(const char* key) {
   const YAML::Node value = required(key);
   if (!value.IsScalar() || value.Scalar().empty())
@@ -224,4 +243,4 @@ std::vector<YAML::Node> sequence(const YAML::Node& node, const std::string& sour
   return out;
 }
 
-}  // namespace comap::sim
+}  // namespace comap::config

@@ -1,5 +1,7 @@
 #pragma once
-// A pinhole camera (no distortion: the simulated cameras are rectified).
+// The one pinhole camera model of comap (no distortion: images are rectified or undistorted
+// before they reach the cores). Used by the slave's texturer, the master's stereo and the
+// simulator's renderers alike.
 //
 // OpenCV camera frame: x right, y down, z forward (optical axis). Pixel (u, v) = (column,
 // row) with integer values at pixel centres, so with the defaults the image centre is
@@ -7,7 +9,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-namespace comap::sim {
+namespace comap::camera {
 
 struct PinholeCamera {
   int width = 640, height = 480;
@@ -22,4 +24,4 @@ struct PinholeCamera {
   cv::Matx33d K() const;
 };
 
-}  // namespace comap::sim
+}  // namespace comap::camera

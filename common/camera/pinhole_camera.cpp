@@ -1,6 +1,6 @@
-#include "camera.h"
+#include "camera/pinhole_camera.h"
 
-namespace comap::sim {
+namespace comap::camera {
 
 Eigen::Vector2d PinholeCamera::project(const Eigen::Vector3d& p) const {
   return {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
@@ -16,4 +16,4 @@ bool PinholeCamera::in_image(const Eigen::Vector2d& uv) const {
 
 cv::Matx33d PinholeCamera::K() const { return {fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0}; }
 
-}  // namespace comap::sim
+}  // namespace comap::camera
