@@ -221,14 +221,14 @@ class Master {
       dds::copy_bounded(ack.robot_id, o.robot_id);
       ack.seq = o.seq;
       switch (o.status) {
-        case master::IngestStatus::stored:
+        case scan::AckStatus::stored:
           ack.status = comap_msg_ACK_STORED;
           latency_.add((fused_ns - published_ns[i]) * 1e-9);
           break;
-        case master::IngestStatus::duplicate:
+        case scan::AckStatus::duplicate:
           ack.status = comap_msg_ACK_DUPLICATE;
           break;
-        case master::IngestStatus::rejected:
+        case scan::AckStatus::rejected:
           ack.status = comap_msg_ACK_REJECTED;
           dds::copy_bounded(ack.reason, o.reason + ": " + o.detail);
           ++rejected_total_;
@@ -556,7 +556,7 @@ int main(int argc, char** argv) {
                  reloaded, map.size(), voxel_size);
     Master master(domain, store, ingest, map, decode);
     if (!stereo_sim.empty() || !stereo_log.empty()) {
-      master::landmarks::FeatureKnowledge knowledge;
+      master::landmarks::LandmarkKnowledge knowledge;
       if (std::filesystem::exists(knowledge_path)) {
         knowledge = master::landmarks::load_knowledge(knowledge_path);
       } else if (!stereo_sim.empty()) {

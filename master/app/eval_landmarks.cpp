@@ -23,7 +23,7 @@ cv::Rect box_of(const nlohmann::json& j) {
 // Left image with boxes (truth missed: red with its reason; detected: green; rejected
 // candidates: yellow) beside the segmentation in false colours.
 void write_error_frame(const std::filesystem::path& dir, const sim::StereoFrame& frame,
-                       const landmarks::ExtractionResult& result, const nlohmann::json& errors) {
+                       const landmarks::LandmarkExtraction& result, const nlohmann::json& errors) {
   cv::Mat left = frame.left.clone();
   for (const auto& r : result.rejected) cv::rectangle(left, r.box, cv::Scalar(0, 220, 255), 1);
   for (const auto& d : result.landmarks) cv::rectangle(left, d.box_left, cv::Scalar(0, 255, 0), 2);
@@ -74,10 +74,9 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
     options.seed = seed;
     if (!dump_dir.empty()) {
       std::filesystem::create_directories(dump_dir);
-      options.on_error_frame = [&](const sim::StereoFrame& f, const landmarks::ExtractionResult& r,
-                                   const nlohmann::json& errors) {
-        write_error_frame(dump_dir, f, r, errors);
-      };
+      options.on_error_frame =
+          [&](const sim::StereoFrame& f, const landmarks::LandmarkExtraction& r,
+              const nlohmann::json& errors) { write_error_frame(dump_dir, f, r, errors); };
     }
     nlohmann::json report;
     if (!knowledge_path.empty()) {

@@ -5,11 +5,11 @@
 namespace comap::master {
 
 LandmarkMapper::LandmarkMapper(landmarks::LandmarkExtractor extractor,
-                               landmarks::KnowledgeBaseOptions options)
+                               landmarks::LandmarkMapOptions options)
     : extractor_(std::move(extractor)), knowledge_(options) {}
 
 std::vector<landmarks::LandmarkPatch> LandmarkMapper::process(const landmarks::StereoInput& frame) {
-  const landmarks::ExtractionResult result = extractor_.extract(frame);
+  const landmarks::LandmarkExtraction result = extractor_.extract(frame);
   std::vector<landmarks::LandmarkPatch> changed;
   std::lock_guard<std::mutex> lock(mutex_);
   ++frames_;

@@ -1,21 +1,21 @@
 #pragma once
 // The master's landmark map from its own stereo camera: each frame goes through the
-// extractor and every accepted landmark updates the knowledge base (a patch per landmark,
+// extractor and every accepted landmark updates the landmark map (a patch per landmark,
 // not a duplicate per sighting). Thread-safe: frames arrive on one thread, queries on another.
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <vector>
 
-#include "landmarks/knowledge_base.h"
 #include "landmarks/landmark_extractor.h"
+#include "landmarks/landmark_map.h"
 
 namespace comap::master {
 
 class LandmarkMapper {
  public:
   explicit LandmarkMapper(landmarks::LandmarkExtractor extractor,
-                          landmarks::KnowledgeBaseOptions options = {});
+                          landmarks::LandmarkMapOptions options = {});
 
   // Extracts the frame's landmarks and merges them; returns the patches it changed.
   std::vector<landmarks::LandmarkPatch> process(const landmarks::StereoInput& frame);
@@ -29,7 +29,7 @@ class LandmarkMapper {
  private:
   landmarks::LandmarkExtractor extractor_;
   mutable std::mutex mutex_;
-  landmarks::KnowledgeBase knowledge_;
+  landmarks::LandmarkMap knowledge_;
   std::uint64_t frames_ = 0, detections_ = 0;
   double total_ms_ = 0, extraction_ms_ = 0;
 };

@@ -27,7 +27,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
     outcomes[i].robot_id = record.robot_id;
     outcomes[i].seq = record.seq;
     if (const auto rejection = validate_scan(record, limits_)) {
-      outcomes[i].status = IngestStatus::rejected;
+      outcomes[i].status = scan::AckStatus::rejected;
       outcomes[i].reason = std::string(reject_reason_name(rejection->reason));
       outcomes[i].detail = rejection->detail;
       ++rejected[outcomes[i].reason];
@@ -37,15 +37,15 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
                                   std::move(batch[i].payload)});
     stored_index.push_back(i);
   }
-  const std::vector<PutResult> results = store_.put_batch(to_store);
+  const std::vector<scan::AckStatus> results = store_.put_batch(to_store);
   for (const auto& [reason, n] : rejected) store_.count_rejection(reason, n);
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::size_t i = stored_index[k];
-    if (results[k] == PutResult::duplicate) {
-      outcomes[i].status = IngestStatus::duplicate;
+    if (results[k] == scan::AckStatus::duplicate) {
+      outcomes[i].status = scan::AckStatus::duplicate;
       continue;
     }
-    outcomes[i].status = IngestStatus::stored;
+    outcomes[i].status = scan::AckStatus::stored;
     fuse(batch[i].record);
   }
   return outcomes;

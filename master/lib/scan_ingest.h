@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "map/voxel_map.h"
+#include "scan/ack_status.h"
 #include "scan/scan_record.h"
 #include "scan_store.h"
 #include "scan_validator.h"
@@ -19,12 +20,10 @@ struct IncomingScan {
   std::vector<std::uint8_t> payload;  // what gets stored (the scan's CDR bytes)
 };
 
-enum class IngestStatus { stored, duplicate, rejected };
-
 struct IngestOutcome {
   std::string robot_id;
   std::uint32_t seq = 0;
-  IngestStatus status = IngestStatus::rejected;
+  scan::AckStatus status = scan::AckStatus::rejected;
   std::string reason;  // reject reason name, empty otherwise
   std::string detail;
 };

@@ -53,10 +53,6 @@ struct ScanStore::Statements {
   Stmt insert, contains, for_each, size, robots, count_rejection, rejections;
 };
 
-std::string_view put_result_name(PutResult result) {
-  return result == PutResult::stored ? "stored" : "duplicate";
-}
-
 void ScanStore::fail(const std::string& what) const {
   throw StoreError("scan store '" + path_ + "': " + what + ": " +
                    (db_ ? sqlite3_errmsg(db_) : "out of memory"));
@@ -190,7 +186,7 @@ ScanStore& ScanStore::operator=(ScanStore&& other) noexcept {
   return *this;
 }
 
-PutResult ScanStore::insert(const StoredScan& scan) {
+scan::AckStatus ScanStore::insert(const StoredScan& scan) {
   Use use(st_->insert.get());
   sqlite3_stmt* s = use.stmt;
   // SQLITE_STATIC: the bytes outlive the step (they are reset at the end of this scope).
@@ -204,14 +200,14 @@ PutResult ScanStore::insert(const StoredScan& scan) {
                       scan.payload.size(), SQLITE_STATIC);
   if (sqlite3_step(s) != SQLITE_DONE)
     fail("store scan (" + scan.robot_id + ", " + std::to_string(scan.seq) + ")");
-  return sqlite3_changes(db_) == 1 ? PutResult::stored : PutResult::duplicate;
+  return sqlite3_changes(db_) == 1 ? scan::AckStatus::stored : scan::AckStatus::duplicate;
 }
 
 // One statement in autocommit mode is its own transaction: atomic, synced at its end.
-PutResult ScanStore::put(const StoredScan& scan) { return insert(scan); }
+scan::AckStatus ScanStore::put(const StoredScan& scan) { return insert(scan); }
 
-std::vector<PutResult> ScanStore::put_batch(const std::vector<StoredScan>& scans) {
-  std::vector<PutResult> results;
+std::vector<scan::AckStatus> ScanStore::put_batch(const std::vector<StoredScan>& scans) {
+  std::vector<scan::AckStatus> results;
   results.reserve(scans.size());
   if (scans.empty()) return results;
   exec("BEGIN IMMEDIATE", "begin a batch of scans");

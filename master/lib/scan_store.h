@@ -14,6 +14,8 @@
 #include <string_view>
 #include <vector>
 
+#include "scan/ack_status.h"
+
 struct sqlite3;
 struct sqlite3_stmt;
 
@@ -32,9 +34,6 @@ struct StoredScan {
   std::vector<std::uint8_t> payload;  // opaque (the scan's CDR bytes)
 };
 
-enum class PutResult { stored, duplicate };
-std::string_view put_result_name(PutResult result);
-
 class ScanStore {
  public:
   // Opens or creates the store at path (WAL journal, synchronous=FULL). Throws StoreError
@@ -46,12 +45,13 @@ class ScanStore {
   ScanStore(const ScanStore&) = delete;
   ScanStore& operator=(const ScanStore&) = delete;
 
-  // Stores one scan in its own transaction; durable when this returns stored.
-  PutResult put(const StoredScan& scan);
+  // Stores one scan in its own transaction; durable when this returns stored (duplicate:
+  // already stored, left as it was).
+  scan::AckStatus put(const StoredScan& scan);
   // Stores every scan in ONE transaction (one sync for the lot: group commit); results are
   // per item, in order (a repeat inside the batch is a duplicate). On an error nothing of
   // the batch is stored and StoreError is thrown.
-  std::vector<PutResult> put_batch(const std::vector<StoredScan>& scans);
+  std::vector<scan::AckStatus> put_batch(const std::vector<StoredScan>& scans);
 
   bool contains(std::string_view robot_id, std::uint32_t seq);
   // Every stored scan in arrival order. The callback may throw; the store stays usable.
@@ -70,7 +70,7 @@ class ScanStore {
   struct Statements;
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;
-  PutResult insert(const StoredScan& scan);
+  scan::AckStatus insert(const StoredScan& scan);
 
   std::string path_;
   sqlite3* db_ = nullptr;

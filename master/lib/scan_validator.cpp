@@ -22,7 +22,9 @@ std::string format(const char* fmt, ...) {
   return buffer;
 }
 
-Rejection reject(RejectReason reason, std::string detail) { return {reason, std::move(detail)}; }
+ScanRejection reject(RejectReason reason, std::string detail) {
+  return {reason, std::move(detail)};
+}
 
 bool well_formed_id(const std::string& id, std::size_t max_length) {
   if (id.empty() || id.size() > max_length) return false;
@@ -97,8 +99,8 @@ const std::vector<std::string_view>& reject_reason_names() {
   return names;
 }
 
-std::optional<Rejection> validate_scan(const scan::ScanRecord& scan,
-                                       const ValidationLimits& limits) {
+std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
+                                           const ValidationLimits& limits) {
   using R = RejectReason;
   // Identity.
   if (!well_formed_id(scan.robot_id, limits.max_robot_id_length))

@@ -1,6 +1,6 @@
 #pragma once
 // Every scan that reaches the master passes here before it is stored, registered or fused.
-// A bad scan yields a Rejection (a stable reason for counters, a detail for the log naming
+// A bad scan yields a ScanRejection (a stable reason for counters, a detail for the log naming
 // the first offending element), never an exception or a crash.
 #include <cstddef>
 #include <optional>
@@ -33,7 +33,7 @@ const std::vector<RejectReason>& reject_reasons();
 // Every reason's name, in enum order.
 const std::vector<std::string_view>& reject_reason_names();
 
-struct Rejection {
+struct ScanRejection {
   RejectReason reason;
   std::string detail;  // e.g. "range[1234] = nan"
 };
@@ -54,7 +54,7 @@ struct ValidationLimits {
 
 // Nothing when the scan may be used, else the first problem found. Checks run cheapest and
 // most fundamental first (identity, sizes, then values); values in one linear pass.
-std::optional<Rejection> validate_scan(const scan::ScanRecord& scan,
-                                       const ValidationLimits& limits = {});
+std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
+                                           const ValidationLimits& limits = {});
 
 }  // namespace comap::master

@@ -161,12 +161,12 @@ int run_slave(const dds::DomainOptions& domain, const SlaveOptions& options, Sca
     waitset.wait(period.count() > 0 ? 0.05 : 0.2);
     acks.take_each([&](const comap_msg_ScanAck& ack, const dds_sample_info_t&) {
       if (std::strncmp(ack.robot_id, options.robot_id.c_str(), sizeof ack.robot_id) != 0) return;
-      const slave::AckKind kind = ack.status == comap_msg_ACK_STORED ? slave::AckKind::stored
-                                  : ack.status == comap_msg_ACK_DUPLICATE
-                                      ? slave::AckKind::duplicate
-                                      : slave::AckKind::rejected;
+      const scan::AckStatus kind = ack.status == comap_msg_ACK_STORED ? scan::AckStatus::stored
+                                   : ack.status == comap_msg_ACK_DUPLICATE
+                                       ? scan::AckStatus::duplicate
+                                       : scan::AckStatus::rejected;
       if (outbox.acknowledge(ack.seq, kind) != slave::AckEffect::completed) return;
-      if (kind == slave::AckKind::rejected)
+      if (kind == scan::AckStatus::rejected)
         spdlog::warn("{}: scan {} rejected by the master: {}", options.robot_id, ack.seq,
                      ack.reason);
       // Acknowledged: release it from the writer's transient-local history.

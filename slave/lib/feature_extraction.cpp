@@ -9,29 +9,29 @@
 
 namespace comap::slave {
 
-const char* to_string(Rejection rejection) {
+const char* to_string(RegionRejection rejection) {
   switch (rejection) {
-    case Rejection::none:
+    case RegionRejection::none:
       return "none";
-    case Rejection::not_upright:
+    case RegionRejection::not_upright:
       return "not_upright";
-    case Rejection::wider_than_tall:
+    case RegionRejection::wider_than_tall:
       return "wider_than_tall";
-    case Rejection::grazing_view:
+    case RegionRejection::grazing_view:
       return "grazing_view";
-    case Rejection::no_colour_match:
+    case RegionRejection::no_colour_match:
       return "no_colour_match";
-    case Rejection::not_planar:
+    case RegionRejection::not_planar:
       return "not_planar";
-    case Rejection::hollow:
+    case RegionRejection::hollow:
       return "hollow";
-    case Rejection::not_flush:
+    case RegionRejection::not_flush:
       return "not_flush";
-    case Rejection::size:
+    case RegionRejection::size:
       return "size";
-    case Rejection::ratio:
+    case RegionRejection::ratio:
       return "ratio";
-    case Rejection::distance:
+    case RegionRejection::distance:
       return "distance";
   }
   return "unknown";
@@ -172,15 +172,15 @@ struct Measured {
 // How far one model got with a region.
 struct Fit {
   int level = 0;  // checks passed
-  Rejection failure = Rejection::none;
+  RegionRejection failure = RegionRejection::none;
   std::string detail;
   double score = 0.0;  // normalized squared error (lower is better)
 };
 
-Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions& o) {
+Fit fit_model(const FeatureModel& m, const Measured& s, const FeatureExtractionOptions& o) {
   Fit fit;
   const double w = s.width(), h = s.height();
-  auto fail = [&](Rejection why, std::string detail) {
+  auto fail = [&](RegionRejection why, std::string detail) {
     fit.failure = why;
     fit.detail = m.name + ": " + std::move(detail);
     return fit;
@@ -188,14 +188,15 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
   if (m.upright) {
     const double tilt = std::asin(std::min(1.0, s.sin_tilt));
     if (tilt > o.max_tilt_deg * kDeg)
-      return fail(Rejection::not_upright,
+      return fail(RegionRejection::not_upright,
                   format("plane %.1f deg from vertical (max %.1f)", tilt / kDeg, o.max_tilt_deg));
     ++fit.level;
-    if (w > h) return fail(Rejection::wider_than_tall, format("%.2f m wide, %.2f m tall", w, h));
+    if (w > h)
+      return fail(RegionRejection::wider_than_tall, format("%.2f m wide, %.2f m tall", w, h));
     ++fit.level;
     if (s.view_angle > o.max_view_angle_deg * kDeg)
-      return fail(Rejection::grazing_view, format("view angle %.1f deg (max %.1f)",
-                                                  s.view_angle / kDeg, o.max_view_angle_deg));
+      return fail(RegionRejection::grazing_view, format("view angle %.1f deg (max %.1f)",
+                                                        s.view_angle / kDeg, o.max_view_angle_deg));
   }
   fit.level = 3;
   const RobustColour mc = m.robust();
@@ -203,18 +204,18 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
   fit.score = (dc / m.chroma_tolerance) * (dc / m.chroma_tolerance) +
               (db / m.brightness_tolerance) * (db / m.brightness_tolerance);
   if (dc > m.chroma_tolerance || db > m.brightness_tolerance)
-    return fail(Rejection::no_colour_match,
+    return fail(RegionRejection::no_colour_match,
                 format("chroma off by %.3f (max %.3f), brightness log ratio %.2f", dc,
                        m.chroma_tolerance, db));
   ++fit.level;
   if (s.rms > m.max_plane_rms)
-    return fail(Rejection::not_planar,
+    return fail(RegionRejection::not_planar,
                 format("plane rms %.3f m (max %.3f)", s.rms, m.max_plane_rms));
   ++fit.level;
   if (s.fill < o.min_fill)
-    return fail(Rejection::hollow, format("the region covers %.0f%% of its %.2f x %.2f m "
-                                          "rectangle (min %.0f%%)",
-                                          100.0 * s.fill, w, h, 100.0 * o.min_fill));
+    return fail(RegionRejection::hollow, format("the region covers %.0f%% of its %.2f x %.2f m "
+                                                "rectangle (min %.0f%%)",
+                                                100.0 * s.fill, w, h, 100.0 * o.min_fill));
   ++fit.level;
   if (m.flush) {
     static const char* const kSide[4] = {"left", "right", "bottom", "top"};
@@ -222,7 +223,7 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
       const int total = s.around[side], flush = s.around_flush[side];
       if (total >= 3 && flush < o.min_flush_share * total)
         return fail(
-            Rejection::not_flush,
+            RegionRejection::not_flush,
             format("%d of %d returns beyond its %s edge within %.2f m of its plane (min "
                    "%.0f%%)",
                    flush, total, kSide[side], o.flush_tolerance, 100.0 * o.min_flush_share));
@@ -233,18 +234,19 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
   const double eh = (h - m.size.y()) / m.size_tolerance.y();
   fit.score = ew * ew + eh * eh + (dc / m.chroma_tolerance) * (dc / m.chroma_tolerance);
   if (std::abs(ew) > 1.0 || std::abs(eh) > 1.0)
-    return fail(Rejection::size,
+    return fail(RegionRejection::size,
                 format("size %.3f x %.3f m, model %.2f x %.2f m +- %.2f x %.2f", w, h, m.size.x(),
                        m.size.y(), m.size_tolerance.x(), m.size_tolerance.y()));
   ++fit.level;
   const double ratio = (h / w) / (m.size.y() / m.size.x()) - 1.0;
   if (std::abs(ratio) > m.ratio_threshold)
-    return fail(Rejection::ratio, format("height/width %.3f is %.3f off the model's (max %.3f)",
-                                         h / w, ratio, m.ratio_threshold));
+    return fail(RegionRejection::ratio,
+                format("height/width %.3f is %.3f off the model's (max %.3f)", h / w, ratio,
+                       m.ratio_threshold));
   ++fit.level;
   if (s.distance < m.min_distance || s.distance > m.max_distance)
-    return fail(Rejection::distance, format("distance %.2f m outside %.2f..%.2f m", s.distance,
-                                            m.min_distance, m.max_distance));
+    return fail(RegionRejection::distance, format("distance %.2f m outside %.2f..%.2f m",
+                                                  s.distance, m.min_distance, m.max_distance));
   ++fit.level;
   return fit;
 }
@@ -252,16 +254,16 @@ Fit fit_model(const FeatureModel& m, const Measured& s, const ExtractionOptions&
 }  // namespace
 
 FeatureExtractor::FeatureExtractor(std::vector<FeatureModel> models,
-                                   const ExtractionOptions& options)
+                                   const FeatureExtractionOptions& options)
     : models_(std::move(models)), options_(options) {
   if (models_.empty()) throw std::invalid_argument("FeatureExtractor: no feature models");
 }
 
-ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
-                                           const Eigen::Isometry3d& T_world_sensor) const {
+FeatureExtraction FeatureExtractor::extract(const range::RangeImage& image,
+                                            const Eigen::Isometry3d& T_world_sensor) const {
   if (!image.is_consistent())
     throw std::invalid_argument("FeatureExtractor: range image sizes are inconsistent");
-  ExtractionResult result;
+  FeatureExtraction result;
   const std::size_t n = image.size();
   result.region_of_pixel.assign(n, -1);
   if (image.colours_rgb.empty()) return result;
@@ -631,7 +633,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
     report.around_flush = s.around_flush[0] + s.around_flush[1] + s.around_flush[3];
     report.centre_world = T_world_sensor * centre;
     keep[id] = 1;
-    if (best_fit.failure != Rejection::none) {
+    if (best_fit.failure != RegionRejection::none) {
       result.rejected.push_back(std::move(report));
       continue;
     }
@@ -654,7 +656,7 @@ ExtractionResult FeatureExtractor::extract(const range::RangeImage& image,
   return result;
 }
 
-void keep_feature_texture(const ExtractionResult& result, range::RangeImage& image) {
+void keep_feature_texture(const FeatureExtraction& result, range::RangeImage& image) {
   if (image.colour_seen.empty()) return;
   if (result.region_of_pixel.size() != image.size())
     throw std::invalid_argument("keep_feature_texture: result is not of this image");

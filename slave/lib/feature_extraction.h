@@ -68,7 +68,7 @@
 
 namespace comap::slave {
 
-struct ExtractionOptions {
+struct FeatureExtractionOptions {
   float chroma_tolerance = 0.05f;           // region growing: to the region's mean chromaticity
   float brightness_step_tolerance = 0.15f;  // region growing: |ln| brightness ratio to the
                                             // local brightness along the growth path
@@ -85,7 +85,7 @@ struct ExtractionOptions {
   double min_flush_share = 0.5;       // ... for this share of the returns beyond each side
 };
 
-enum class Rejection : std::uint8_t {
+enum class RegionRejection : std::uint8_t {
   none,             // accepted
   not_upright,      // plane not vertical (Algorithm 1)
   wider_than_tall,  // (Algorithm 1)
@@ -98,15 +98,15 @@ enum class Rejection : std::uint8_t {
   ratio,            // height / width outside the model's ratio threshold
   distance,         // outside the model's accepted distances
 };
-const char* to_string(Rejection rejection);
+const char* to_string(RegionRejection rejection);
 
 // One region that reached measurement, accepted or not.
 struct RegionReport {
-  int label = -1;  // in ExtractionResult::region_of_pixel
+  int label = -1;  // in FeatureExtraction::region_of_pixel
   int pixels = 0;
   int coloured = 0;  // of which the camera saw
   std::array<std::uint8_t, 3> mean_rgb{0, 0, 0};
-  Rejection rejection = Rejection::none;
+  RegionRejection rejection = RegionRejection::none;
   std::string model;   // the model accepted, or the one that came closest ("" if none)
   std::string detail;  // what failed, with the numbers
   double width = 0.0, height = 0.0;  // in the plane frame, metres
@@ -119,7 +119,7 @@ struct RegionReport {
   Eigen::Vector3d centre_world = Eigen::Vector3d::Zero();
 };
 
-struct ExtractionResult {
+struct FeatureExtraction {
   std::vector<scan::Feature> features;
   std::vector<RegionReport> accepted;  // one per feature, same order
   std::vector<RegionReport> rejected;
@@ -130,24 +130,24 @@ struct ExtractionResult {
 class FeatureExtractor {
  public:
   // Throws std::invalid_argument for an empty model list.
-  FeatureExtractor(std::vector<FeatureModel> models, const ExtractionOptions& options = {});
+  FeatureExtractor(std::vector<FeatureModel> models, const FeatureExtractionOptions& options = {});
 
   // Features of one textured image (a range image without colours gives none). Throws
   // std::invalid_argument for an inconsistent image.
-  ExtractionResult extract(const range::RangeImage& image,
-                           const Eigen::Isometry3d& T_world_sensor) const;
+  FeatureExtraction extract(const range::RangeImage& image,
+                            const Eigen::Isometry3d& T_world_sensor) const;
 
   const std::vector<FeatureModel>& models() const { return models_; }
-  const ExtractionOptions& options() const { return options_; }
+  const FeatureExtractionOptions& options() const { return options_; }
 
  private:
   std::vector<FeatureModel> models_;
-  ExtractionOptions options_;
+  FeatureExtractionOptions options_;
 };
 
 // "Texture only the accepted regions": keeps the camera colour of the returns of accepted
 // regions and clears it (colour_seen 0, RGB 0) everywhere else. `result` must come from
 // this image.
-void keep_feature_texture(const ExtractionResult& result, range::RangeImage& image);
+void keep_feature_texture(const FeatureExtraction& result, range::RangeImage& image);
 
 }  // namespace comap::slave

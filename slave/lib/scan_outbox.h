@@ -7,9 +7,9 @@
 #include <set>
 #include <string>
 
-namespace comap::slave {
+#include "scan/ack_status.h"
 
-enum class AckKind { stored, duplicate, rejected };
+namespace comap::slave {
 
 enum class AckEffect {
   completed,  // first acknowledgement of a pending scan: it may be released
@@ -20,7 +20,7 @@ enum class AckEffect {
 class ScanOutbox {
  public:
   void published(std::uint32_t seq);
-  AckEffect acknowledge(std::uint32_t seq, AckKind kind);
+  AckEffect acknowledge(std::uint32_t seq, scan::AckStatus status);
 
   std::size_t pending() const { return pending_.size(); }
   std::uint64_t published_count() const { return published_; }

@@ -31,7 +31,7 @@ struct ScanProcessorOptions {
 
 struct ProcessedScan {
   TextureStats texture;
-  ExtractionResult extraction;
+  FeatureExtraction extraction;
 };
 
 class ScanProcessor {

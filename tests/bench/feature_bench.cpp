@@ -75,7 +75,7 @@ BENCHMARK(BM_FeatureTextureProjection)->Unit(benchmark::kMillisecond);
 void BM_FeatureExtraction(benchmark::State& state) {
   const FeatureScene& s = scene();
   const slave::FeatureExtractor extractor(s.models);
-  slave::ExtractionResult result;
+  slave::FeatureExtraction result;
   for (auto _ : state) {
     result = extractor.extract(s.textured, s.T_world_sensor);
     benchmark::DoNotOptimize(result.features.data());

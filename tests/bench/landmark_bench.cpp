@@ -15,7 +15,7 @@ namespace {
 struct Fixture {
   sim::StereoRig rig;
   StereoInput input;
-  FeatureKnowledge knowledge;
+  LandmarkKnowledge knowledge;
   Preprocessed pre;
   Segmentation seg;
   cv::Mat right_grey;
@@ -79,7 +79,7 @@ void BM_LandmarkCorners(benchmark::State& state) {
     state.SkipWithError("no landmark in the fixture frame");
     return;
   }
-  const ExtractorOptions options;
+  const LandmarkExtractorOptions options;
   for (auto _ : state)
     for (const auto& lm : f.landmarks)
       benchmark::DoNotOptimize(landmark_corners(f.pre.grey, lm, method, options, nullptr));
@@ -89,7 +89,7 @@ BENCHMARK(BM_LandmarkCorners)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosec
 
 void BM_LandmarkExtractorNoDense(benchmark::State& state) {
   const Fixture& f = fixture();
-  ExtractorOptions o;
+  LandmarkExtractorOptions o;
   o.dense_stereo = false;
   const LandmarkExtractor ex(f.knowledge, o);
   for (auto _ : state) benchmark::DoNotOptimize(ex.extract(f.input));

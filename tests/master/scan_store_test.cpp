@@ -61,10 +61,10 @@ TEST_F(ScanStoreTest, PutDuplicateAndReopenKeepEverythingInArrivalOrder) {
   {
     ScanStore store(path());
     EXPECT_EQ(store.size(), 0u);
-    for (const auto& s : arrivals) EXPECT_EQ(store.put(s), PutResult::stored);
+    for (const auto& s : arrivals) EXPECT_EQ(store.put(s), scan::AckStatus::stored);
     // A duplicate with another payload never overwrites the stored one.
     StoredScan again = make_scan("slave_b", 5, 10);
-    EXPECT_EQ(store.put(again), PutResult::duplicate);
+    EXPECT_EQ(store.put(again), scan::AckStatus::duplicate);
     EXPECT_EQ(store.size(), arrivals.size());
     EXPECT_TRUE(store.contains("slave_b", 5));
     EXPECT_TRUE(store.contains("slave_a", 0));
@@ -78,24 +78,22 @@ TEST_F(ScanStoreTest, PutDuplicateAndReopenKeepEverythingInArrivalOrder) {
   for (std::size_t i = 0; i < stored.size(); ++i) expect_same(stored[i], arrivals[i]);
   EXPECT_TRUE(stored[3].payload.empty());
   EXPECT_EQ(store.robots(), (std::vector<std::string>{"slave_a", "slave_b"}));
-  EXPECT_EQ(store.put(make_scan("slave_a", 1)), PutResult::duplicate);
-  EXPECT_EQ(store.put(make_scan("slave_a", 2)), PutResult::stored);
+  EXPECT_EQ(store.put(make_scan("slave_a", 1)), scan::AckStatus::duplicate);
+  EXPECT_EQ(store.put(make_scan("slave_a", 2)), scan::AckStatus::stored);
   EXPECT_EQ(read_all(store).back().seq, 2u);
 }
 
 TEST_F(ScanStoreTest, BatchIsOneTransactionWithPerItemResults) {
   ScanStore store(path());
-  ASSERT_EQ(store.put(make_scan("r1", 3)), PutResult::stored);
+  ASSERT_EQ(store.put(make_scan("r1", 3)), scan::AckStatus::stored);
   std::vector<StoredScan> batch;
   for (std::uint32_t i = 0; i < 100; ++i) batch.push_back(make_scan(i % 2 ? "r1" : "r2", i));
   batch.push_back(make_scan("r2", 10));  // a repeat inside the batch
   const auto results = store.put_batch(batch);
   ASSERT_EQ(results.size(), batch.size());
   for (std::size_t i = 0; i < 100; ++i)
-    EXPECT_EQ(results[i], i == 3 ? PutResult::duplicate : PutResult::stored) << i;
-  EXPECT_EQ(results.back(), PutResult::duplicate);
-  EXPECT_EQ(put_result_name(results[3]), "duplicate");
-  EXPECT_EQ(put_result_name(results[0]), "stored");
+    EXPECT_EQ(results[i], i == 3 ? scan::AckStatus::duplicate : scan::AckStatus::stored) << i;
+  EXPECT_EQ(results.back(), scan::AckStatus::duplicate);
   EXPECT_EQ(store.size(), 100u);
   EXPECT_TRUE(store.put_batch({}).empty());
 
@@ -110,7 +108,7 @@ TEST_F(ScanStoreTest, BatchIsOneTransactionWithPerItemResults) {
 
 TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
   ScanStore store(path());
-  ASSERT_EQ(store.put(make_scan("r1", 1)), PutResult::stored);
+  ASSERT_EQ(store.put(make_scan("r1", 1)), scan::AckStatus::stored);
   {
     // Failure injection from outside: a trigger that aborts the insert of seq 666.
     sqlite3* db = nullptr;
@@ -140,7 +138,8 @@ TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
   EXPECT_THROW(reopened.put(make_scan("r1", 666)), StoreError);
   // Still usable: the next batch goes through.
   const auto results = reopened.put_batch({make_scan("r1", 2), make_scan("r1", 3)});
-  EXPECT_EQ(results, (std::vector<PutResult>{PutResult::stored, PutResult::stored}));
+  EXPECT_EQ(results,
+            (std::vector<scan::AckStatus>{scan::AckStatus::stored, scan::AckStatus::stored}));
   EXPECT_EQ(reopened.size(), 3u);
 }
 
@@ -207,7 +206,7 @@ TEST_F(ScanStoreTest, ACallbackThatThrowsLeavesTheStoreUsable) {
     if (++seen == 2) throw std::runtime_error("stop");
   }),
                std::runtime_error);
-  EXPECT_EQ(store.put(make_scan("r", 4)), PutResult::stored);
+  EXPECT_EQ(store.put(make_scan("r", 4)), scan::AckStatus::stored);
   EXPECT_EQ(read_all(store).size(), 4u);
 }
 

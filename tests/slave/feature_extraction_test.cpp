@@ -114,7 +114,7 @@ std::vector<FeatureModel> shipped_models() {
 }
 
 // The region whose centre is nearest `at`, among accepted and rejected.
-const RegionReport* region_near(const ExtractionResult& result, const Eigen::Vector3d& at,
+const RegionReport* region_near(const FeatureExtraction& result, const Eigen::Vector3d& at,
                                 double within = 0.3) {
   const RegionReport* best = nullptr;
   double best_d = within;
@@ -129,7 +129,7 @@ const RegionReport* region_near(const ExtractionResult& result, const Eigen::Vec
   return best;
 }
 
-void expect_true_door(const Scene& s, const ExtractionResult& result, const char* what) {
+void expect_true_door(const Scene& s, const FeatureExtraction& result, const char* what) {
   const sim::Door& door = s.world.spec().doors[0];
   const Eigen::Vector3d centre = door.face_centre(0.0);
   const RegionReport* near = region_near(result, centre);
@@ -166,7 +166,7 @@ TEST_P(DoorAtDistance, FoundWithTrueSizeAndCentre) {
   // A door 8 m away reaches 8.14 m at its top corners: the sensor's range must go beyond.
   const Scene s = scan_of(hall_yaml(), T, 12.0);
   const FeatureExtractor extractor(shipped_models());
-  const ExtractionResult result = extractor.extract(s.image, s.T_world_sensor);
+  const FeatureExtraction result = extractor.extract(s.image, s.T_world_sensor);
   char what[32];
   std::snprintf(what, sizeof what, "door at %.0f m", d);
   expect_true_door(s, result, what);
@@ -182,7 +182,7 @@ TEST(FeatureExtraction, DoorSeenFromTheSideIsRotatedToTheFront) {
   const double angle = 40.0 * M_PI / 180.0;
   const Eigen::Vector3d at = face + 5.0 * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0);
   const Scene s = scan_of(hall_yaml(), looking_at({at.x(), at.y(), 0.6}, face));
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   expect_true_door(s, result, "door at 5 m, 40 deg");
   ASSERT_EQ(result.accepted.size(), 1u);
@@ -192,12 +192,12 @@ TEST(FeatureExtraction, DoorSeenFromTheSideIsRotatedToTheFront) {
 TEST(FeatureExtraction, DoorAtTenMetresIsRejectedForItsDistance) {
   const Eigen::Vector3d face(0.01, 4.0, 1.025);
   const Scene s = scan_of(hall_yaml(), looking_at({10.01, 4.0, 0.6}, face), 12.0);
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   EXPECT_TRUE(result.features.empty());
   const RegionReport* door = region_near(result, face);
   ASSERT_NE(door, nullptr);
-  EXPECT_EQ(door->rejection, Rejection::distance) << door->detail;
+  EXPECT_EQ(door->rejection, RegionRejection::distance) << door->detail;
   EXPECT_EQ(door->model, "door-red");
   EXPECT_NEAR(door->distance, 10.0, 0.1);
   std::printf("[ measured ] door at 10 m: %s (%s)\n", to_string(door->rejection),
@@ -211,12 +211,12 @@ TEST(FeatureExtraction, WideBandIsRejectedAsWiderThanTall) {
       "material: red}\n";
   const Eigen::Vector3d face(12.0, 0.01, 1.25);
   const Scene s = scan_of(hall_yaml(band), looking_at({12.0, 4.0, 0.6}, face));
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   EXPECT_TRUE(result.features.empty());
   const RegionReport* region = region_near(result, face);
   ASSERT_NE(region, nullptr);
-  EXPECT_EQ(region->rejection, Rejection::wider_than_tall) << region->detail;
+  EXPECT_EQ(region->rejection, RegionRejection::wider_than_tall) << region->detail;
   EXPECT_NEAR(region->width, 3.0, 0.1);
   EXPECT_NEAR(region->height, 0.5, 0.05);
 }
@@ -229,12 +229,12 @@ TEST(FeatureExtraction, DoorSizedCabinetIsNotADoor) {
       "material: red}\n";
   const Eigen::Vector3d face(12.0, 0.45, 1.025);
   const Scene s = scan_of(hall_yaml(cabinet), looking_at({12.0, 4.5, 0.6}, face));
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   EXPECT_TRUE(result.features.empty());
   const RegionReport* region = region_near(result, face);
   ASSERT_NE(region, nullptr);
-  EXPECT_EQ(region->rejection, Rejection::not_flush) << region->detail;
+  EXPECT_EQ(region->rejection, RegionRejection::not_flush) << region->detail;
   EXPECT_NEAR(region->width, 0.9, 0.05);
   EXPECT_NEAR(region->height, 2.05, 0.05);
 }
@@ -245,7 +245,7 @@ TEST(FeatureExtraction, ExtinguisherIsFound) {
       "material: ext_red}\n";
   const Eigen::Vector3d centre(6.0, 0.1, 0.575);
   const Scene s = scan_of(hall_yaml(extinguisher), looking_at({6.0, 3.0, 0.6}, centre));
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   ASSERT_EQ(result.features.size(), 1u);
   const scan::Feature& f = result.features[0];
@@ -267,7 +267,7 @@ Eigen::Isometry3d camera_mount() {
 }
 
 struct OfficeView {
-  ExtractionResult result;
+  FeatureExtraction result;
   TextureStats texture;
   range::RangeImage image;
 };
@@ -360,10 +360,10 @@ TEST_P(OfficeChain, GreenDoorFromInsideRoomC) {
   }
   if (frame) {
     if (GetParam() == sim::Lighting::day) {
-      EXPECT_EQ(frame->rejection, Rejection::hollow) << frame->detail;
+      EXPECT_EQ(frame->rejection, RegionRejection::hollow) << frame->detail;
     } else {
-      EXPECT_TRUE(frame->rejection == Rejection::hollow ||
-                  frame->rejection == Rejection::no_colour_match)
+      EXPECT_TRUE(frame->rejection == RegionRejection::hollow ||
+                  frame->rejection == RegionRejection::no_colour_match)
           << frame->detail;
     }
     EXPECT_LT(frame->fill, 0.4);
@@ -401,7 +401,7 @@ TEST(FeatureExtraction, WithoutColourThereAreNoFeatures) {
   Scene s = scan_of(hall_yaml(), looking_at({5.01, 4.0, 0.6}, face));
   s.image.colours_rgb.clear();
   s.image.colour_seen.clear();
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   EXPECT_TRUE(result.features.empty());
   EXPECT_TRUE(result.rejected.empty());
@@ -411,7 +411,7 @@ TEST(FeatureExtraction, WithoutColourThereAreNoFeatures) {
 TEST(FeatureExtraction, TextureOnlyTheAcceptedRegions) {
   const Eigen::Vector3d face(0.01, 4.0, 1.025);
   Scene s = scan_of(hall_yaml(), looking_at({4.01, 4.0, 0.6}, face));
-  const ExtractionResult result =
+  const FeatureExtraction result =
       FeatureExtractor(shipped_models()).extract(s.image, s.T_world_sensor);
   ASSERT_EQ(result.accepted.size(), 1u);
   const int label = result.accepted[0].label;

@@ -9,11 +9,11 @@ TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
   ScanOutbox outbox;
   for (std::uint32_t seq = 0; seq < 5; ++seq) outbox.published(seq);
   EXPECT_EQ(outbox.pending(), 5u);
-  EXPECT_EQ(outbox.acknowledge(2, AckKind::stored), AckEffect::completed);
-  EXPECT_EQ(outbox.acknowledge(2, AckKind::duplicate), AckEffect::repeated);
-  EXPECT_EQ(outbox.acknowledge(9, AckKind::stored), AckEffect::unknown);
-  EXPECT_EQ(outbox.acknowledge(3, AckKind::rejected), AckEffect::completed);
-  EXPECT_EQ(outbox.acknowledge(4, AckKind::duplicate), AckEffect::completed);
+  EXPECT_EQ(outbox.acknowledge(2, scan::AckStatus::stored), AckEffect::completed);
+  EXPECT_EQ(outbox.acknowledge(2, scan::AckStatus::duplicate), AckEffect::repeated);
+  EXPECT_EQ(outbox.acknowledge(9, scan::AckStatus::stored), AckEffect::unknown);
+  EXPECT_EQ(outbox.acknowledge(3, scan::AckStatus::rejected), AckEffect::completed);
+  EXPECT_EQ(outbox.acknowledge(4, scan::AckStatus::duplicate), AckEffect::completed);
   EXPECT_EQ(outbox.pending(), 2u);
   EXPECT_EQ(outbox.stored(), 1u);
   EXPECT_EQ(outbox.rejected(), 1u);
@@ -24,7 +24,7 @@ TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
 TEST(ScanOutbox, RepublishingAnAcknowledgedScanDoesNotMakeItPendingAgain) {
   ScanOutbox outbox;
   outbox.published(1);
-  outbox.acknowledge(1, AckKind::stored);
+  outbox.acknowledge(1, scan::AckStatus::stored);
   outbox.published(1);
   EXPECT_EQ(outbox.pending(), 0u);
   EXPECT_EQ(outbox.published_count(), 1u);

@@ -64,21 +64,21 @@ const ColourPrototype* ClassModel::colour_match(const cv::Vec3f& c) const {
   return best;
 }
 
-const ClassModel* FeatureKnowledge::find(const std::string& name) const {
+const ClassModel* LandmarkKnowledge::find(const std::string& name) const {
   for (const auto& c : classes)
     if (c.name == name) return &c;
   return nullptr;
 }
 
-FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& examples,
-                                     const LearningOptions& o) {
+LandmarkKnowledge learn_from_examples(const std::vector<LabelledExample>& examples,
+                                      const LearningOptions& o) {
   std::map<std::string, std::vector<const LabelledExample*>> by_class;
   for (const auto& e : examples) {
     if (e.landmark_class.empty()) throw std::invalid_argument("learning: an example without class");
     if (!(e.size.minCoeff() > 0)) throw std::invalid_argument("learning: an example without size");
     by_class[e.landmark_class].push_back(&e);
   }
-  FeatureKnowledge k;
+  LandmarkKnowledge k;
   for (const auto& [name, list] : by_class) {
     ClassModel m;
     m.name = name;
@@ -248,7 +248,7 @@ std::vector<LabelledExample> load_measured_objects(const std::string& path) {
   return parse_measured_objects(config::read_text_file(path), path);
 }
 
-std::string knowledge_to_yaml(const FeatureKnowledge& k) {
+std::string knowledge_to_yaml(const LandmarkKnowledge& k) {
   YAML::Emitter y;
   y.SetDoublePrecision(5);
   y << YAML::Comment("comap landmark knowledge: per-class size and colour models from learning");
@@ -298,10 +298,10 @@ std::string knowledge_to_yaml(const FeatureKnowledge& k) {
   return std::string(y.c_str()) + "\n";
 }
 
-FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string& source) {
+LandmarkKnowledge parse_knowledge(const std::string& yaml_text, const std::string& source) {
   const YAML::Node root = config::parse_yaml(yaml_text, source);
   config::Fields top(root, source, "landmark knowledge");
-  FeatureKnowledge k;
+  LandmarkKnowledge k;
   k.min_visibility = top.number("min_visibility");
   if (k.min_visibility < 0 || k.min_visibility > 1)
     top.fail(root["min_visibility"], "min_visibility must be in 0..1");
@@ -356,18 +356,18 @@ FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string
   return k;
 }
 
-FeatureKnowledge load_knowledge(const std::string& path) {
+LandmarkKnowledge load_knowledge(const std::string& path) {
   return parse_knowledge(config::read_text_file(path), path);
 }
 
-void save_knowledge(const FeatureKnowledge& knowledge, const std::string& path) {
+void save_knowledge(const LandmarkKnowledge& knowledge, const std::string& path) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error(path + ": cannot write the knowledge file");
   out << knowledge_to_yaml(knowledge);
   if (!out) throw std::runtime_error(path + ": write failed");
 }
 
-bool plausible_region(const Region& r, const FeatureKnowledge& k) {
+bool plausible_region(const Region& r, const LandmarkKnowledge& k) {
   // Too few pixels to measure (an extinguisher beyond about 9 m): not a feature yet.
   if (r.box.height < 30 || r.box.width < 6 || r.area < 150) return false;
   for (const ClassModel& m : k.classes)
@@ -419,7 +419,8 @@ void measure(const camera::StereoCamera& cam, const Eigen::Isometry3d& T, Candid
         std::acos(std::clamp(-m->normal_camera.dot(m->centre_camera.normalized()), -1.0, 1.0));
 }
 
-Classification classify(const Candidate& c, const FeatureKnowledge& k, const ClassifierOptions& o) {
+Classification classify(const Candidate& c, const LandmarkKnowledge& k,
+                        const ClassifierOptions& o) {
   Classification best;
   best.reason = "no class";
   std::string reason;

@@ -53,7 +53,7 @@ struct ClassModel {
   const ColourPrototype* colour_match(const cv::Vec3f& hsv) const;
 };
 
-struct FeatureKnowledge {
+struct LandmarkKnowledge {
   std::vector<ClassModel> classes;
   double min_visibility = 0.75;  // share seen in both images for a feature to count
   const ClassModel* find(const std::string& name) const;
@@ -87,8 +87,8 @@ struct LearningOptions {
   float achromatic_saturation = 45.0f;
 };
 
-FeatureKnowledge learn_from_examples(const std::vector<LabelledExample>& examples,
-                                     const LearningOptions& options = {});
+LandmarkKnowledge learn_from_examples(const std::vector<LabelledExample>& examples,
+                                      const LearningOptions& options = {});
 
 // The example a labelled box gives in one frame: the region that overlaps the box best
 // (intersection over union >= min_iou) lends its observed colour and fill.
@@ -102,10 +102,10 @@ std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text
 std::vector<LabelledExample> load_measured_objects(const std::string& path);
 
 // The knowledge file (strict keys: unknown or missing keys are errors naming file:line).
-std::string knowledge_to_yaml(const FeatureKnowledge& knowledge);
-FeatureKnowledge parse_knowledge(const std::string& yaml_text, const std::string& source_name);
-FeatureKnowledge load_knowledge(const std::string& path);
-void save_knowledge(const FeatureKnowledge& knowledge, const std::string& path);
+std::string knowledge_to_yaml(const LandmarkKnowledge& knowledge);
+LandmarkKnowledge parse_knowledge(const std::string& yaml_text, const std::string& source_name);
+LandmarkKnowledge load_knowledge(const std::string& path);
+void save_knowledge(const LandmarkKnowledge& knowledge, const std::string& path);
 
 // A region's 3D measurement under one shape model (left camera frame).
 struct Measurement {
@@ -165,9 +165,9 @@ struct Classification {
 };
 
 // Image-level test before any stereo: could the region be any class (colour, fill, size)?
-bool plausible_region(const Region& region, const FeatureKnowledge& knowledge);
+bool plausible_region(const Region& region, const LandmarkKnowledge& knowledge);
 
-Classification classify(const Candidate& candidate, const FeatureKnowledge& knowledge,
+Classification classify(const Candidate& candidate, const LandmarkKnowledge& knowledge,
                         const ClassifierOptions& options = {});
 
 }  // namespace comap::master::landmarks

@@ -78,7 +78,7 @@ StereoInput to_input(const sim::StereoFrame& f, const sim::StereoRig& rig) {
 }
 
 std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
-                                                 const ExtractorOptions& options,
+                                                 const LandmarkExtractorOptions& options,
                                                  double min_visibility) {
   std::vector<LabelledExample> out;
   const Preprocessed pre = preprocess(frame.left, options.preprocess);
@@ -99,8 +99,8 @@ std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
   return out;
 }
 
-FeatureKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& o,
-                                int* examples_used) {
+LandmarkKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& o,
+                                 int* examples_used) {
   const sim::StereoRig rig;
   std::vector<LabelledExample> examples;
   for (const auto& f : render_frames(world, o.frames, sim::derive_seed(o.seed, 0x1ea2), rig)) {
@@ -112,9 +112,9 @@ FeatureKnowledge learn_from_sim(const sim::World& world, const SimLearningOption
 }
 
 nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& o,
-                                  const FeatureKnowledge* given) {
+                                  const LandmarkKnowledge* given) {
   nlohmann::json report;
-  FeatureKnowledge knowledge;
+  LandmarkKnowledge knowledge;
   int learned_examples = 0;
   if (given) {
     knowledge = *given;
@@ -148,7 +148,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
   for (std::size_t fi = 0; fi < frames.size(); ++fi) {
     const sim::StereoFrame& f = frames[fi];
     (f.lighting == sim::Lighting::day ? day_frames : night_frames)++;
-    const ExtractionResult res = extractor.extract(to_input(f, rig));
+    const LandmarkExtraction res = extractor.extract(to_input(f, rig));
     const std::size_t misses_before = misses.size(), fps_before = false_positives.size();
     stage_ms["preprocess"].push_back(res.timings.preprocess);
     stage_ms["dense_stereo"].push_back(res.timings.dense_stereo);

@@ -22,35 +22,35 @@ StereoInput to_input(const sim::StereoFrame& frame, const sim::StereoRig& rig);
 // Labelled examples from one frame: every landmark seen whole in both images (visibility
 // >= min_visibility) whose region the segmentation finds.
 std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
-                                                 const ExtractorOptions& options,
+                                                 const LandmarkExtractorOptions& options,
                                                  double min_visibility = 0.9);
 
 struct SimLearningOptions {
   int frames = 160;
   std::uint64_t seed = 0x1ea2;  // poses and noise; keep it apart from evaluation seeds
   LearningOptions learning;
-  ExtractorOptions extractor;
+  LandmarkExtractorOptions extractor;
 };
 
 // The learning phase on sim frames (half day, half night): the `comap-master learn` core.
-FeatureKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& options,
-                                int* examples_used = nullptr);
+LandmarkKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& options,
+                                 int* examples_used = nullptr);
 
 struct EvaluationOptions {
   int frames = 40;
   std::uint64_t seed = 1;
   double min_visibility = 0.75;  // truths seen less than this are not required
   double match_iou = 0.4;        // detection box vs truth box
-  ExtractorOptions extractor;
+  LandmarkExtractorOptions extractor;
   SimLearningOptions learning;  // used when no knowledge is given
   // Called for every frame with a missed truth or a false positive, with those errors (the
   // report's miss and false-positive entries of that frame). For debugging; may be empty.
-  std::function<void(const sim::StereoFrame&, const ExtractionResult&, const nlohmann::json&)>
+  std::function<void(const sim::StereoFrame&, const LandmarkExtraction&, const nlohmann::json&)>
       on_error_frame;
 };
 
 // Knowledge: learned on sim frames with learning.seed unless given.
 nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& options,
-                                  const FeatureKnowledge* knowledge = nullptr);
+                                  const LandmarkKnowledge* knowledge = nullptr);
 
 }  // namespace comap::master::landmarks

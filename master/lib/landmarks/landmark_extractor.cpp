@@ -269,7 +269,7 @@ std::array<cv::Point2f, 4> mask_quad(const cv::Mat& mask, const cv::Point& origi
 }
 
 std::array<cv::Point2f, 4> landmark_corners(const cv::Mat& grey, const DetectedLandmark& lm,
-                                            CornerMethod method, const ExtractorOptions& o,
+                                            CornerMethod method, const LandmarkExtractorOptions& o,
                                             std::array<bool, 4>* detected) {
   std::array<cv::Point2f, 4> quad = mask_quad(lm.mask, lm.mask_roi.tl());
   std::array<bool, 4> found{};
@@ -295,11 +295,11 @@ std::array<cv::Point2f, 4> landmark_corners(const cv::Mat& grey, const DetectedL
   return quad;
 }
 
-LandmarkExtractor::LandmarkExtractor(FeatureKnowledge knowledge, ExtractorOptions options)
+LandmarkExtractor::LandmarkExtractor(LandmarkKnowledge knowledge, LandmarkExtractorOptions options)
     : knowledge_(std::move(knowledge)), options_(std::move(options)) {}
 
-ExtractionResult LandmarkExtractor::extract(const StereoInput& in) const {
-  ExtractionResult out;
+LandmarkExtraction LandmarkExtractor::extract(const StereoInput& in) const {
+  LandmarkExtraction out;
   const auto t_start = Clock::now();
   const camera::StereoCamera& cam = in.camera;
 

@@ -12,7 +12,7 @@
 
 #include "landmarks/classifier.h"
 #include "landmarks/dense_stereo.h"
-#include "landmarks/knowledge_base.h"
+#include "landmarks/landmark_map.h"
 #include "landmarks/preprocess.h"
 #include "landmarks/region_growing.h"
 #include "landmarks/region_stereo.h"
@@ -27,7 +27,7 @@ struct StereoInput {
   std::int64_t stamp_ns = 0;
 };
 
-struct ExtractorOptions {
+struct LandmarkExtractorOptions {
   PreprocessOptions preprocess;
   RegionGrowingOptions regions;
   RegionStereoOptions stereo;
@@ -88,7 +88,7 @@ struct StageTimings {  // milliseconds
   double extraction() const { return total - dense_stereo; }
 };
 
-struct ExtractionResult {
+struct LandmarkExtraction {
   std::vector<DetectedLandmark> landmarks;
   std::vector<RejectedCandidate> rejected;
   StageTimings timings;
@@ -100,22 +100,23 @@ struct ExtractionResult {
 
 class LandmarkExtractor {
  public:
-  explicit LandmarkExtractor(FeatureKnowledge knowledge, ExtractorOptions options = {});
-  ExtractionResult extract(const StereoInput& input) const;
+  explicit LandmarkExtractor(LandmarkKnowledge knowledge, LandmarkExtractorOptions options = {});
+  LandmarkExtraction extract(const StereoInput& input) const;
 
-  const FeatureKnowledge& knowledge() const { return knowledge_; }
-  const ExtractorOptions& options() const { return options_; }
+  const LandmarkKnowledge& knowledge() const { return knowledge_; }
+  const LandmarkExtractorOptions& options() const { return options_; }
 
  private:
-  FeatureKnowledge knowledge_;
-  ExtractorOptions options_;
+  LandmarkKnowledge knowledge_;
+  LandmarkExtractorOptions options_;
 };
 
 // The four corners of a detected landmark as `method` finds them inside its region:
 // each of the region's corners is replaced by the nearest detected corner within the gate.
 // `detected` says which were found. Pixels of the left image.
 std::array<cv::Point2f, 4> landmark_corners(const cv::Mat& left_grey, const DetectedLandmark& lm,
-                                            CornerMethod method, const ExtractorOptions& options,
+                                            CornerMethod method,
+                                            const LandmarkExtractorOptions& options,
                                             std::array<bool, 4>* detected);
 
 // The quadrilateral (TL, TR, BR, BL) of a region mask: lines fitted to its four sides.

@@ -11,7 +11,7 @@ namespace comap::master::landmarks {
 namespace {
 
 TEST(ClassifierLearning, MeasuredObjectsGiveSizeColourAndHandleModels) {
-  const FeatureKnowledge k = testing::measured_knowledge();
+  const LandmarkKnowledge k = testing::measured_knowledge();
   ASSERT_EQ(k.classes.size(), 2u);
   const ClassModel* door = k.find("door");
   const ClassModel* ext = k.find("fire_extinguisher");
@@ -54,7 +54,7 @@ TEST(ClassifierLearning, ObservedColoursClusterByHueAndSaturation) {
   LabelledExample pale = ex.front();
   pale.observed_hsv = cv::Vec3f(222.0f, 60.0f, 150.0f);  // same hue, far less saturated
   ex.push_back(pale);
-  const FeatureKnowledge k = learn_from_examples(ex);
+  const LandmarkKnowledge k = learn_from_examples(ex);
   ASSERT_EQ(k.classes.size(), 1u);
   EXPECT_EQ(k.classes[0].colours.size(), 3u);
   EXPECT_NEAR(k.classes[0].min_fill, 0.85, 1e-9);
@@ -62,9 +62,9 @@ TEST(ClassifierLearning, ObservedColoursClusterByHueAndSaturation) {
 }
 
 TEST(ClassifierKnowledge, YamlRoundTripAndStrictKeys) {
-  const FeatureKnowledge k = testing::measured_knowledge();
+  const LandmarkKnowledge k = testing::measured_knowledge();
   const std::string text = knowledge_to_yaml(k);
-  const FeatureKnowledge back = parse_knowledge(text, "k.yaml");
+  const LandmarkKnowledge back = parse_knowledge(text, "k.yaml");
   ASSERT_EQ(back.classes.size(), k.classes.size());
   for (std::size_t i = 0; i < k.classes.size(); ++i) {
     const auto& a = k.classes[i];
@@ -149,7 +149,7 @@ Candidate candidate(double w, double h, double bottom, cv::Vec3f hsv, float fill
 }
 
 TEST(Classifier, AcceptsADoorAndAnExtinguisherRejectsAWideRectangleAndABin) {
-  const FeatureKnowledge k = testing::measured_knowledge();
+  const LandmarkKnowledge k = testing::measured_knowledge();
   const cv::Vec3f blue(223.0f, 210.0f, 160.0f), red(0.0f, 225.0f, 170.0f);
   EXPECT_EQ(classify(candidate(0.9, 2.05, 0.0, blue), k).landmark_class, "door");
   EXPECT_EQ(classify(candidate(0.16, 0.55, 0.3, red, 0.85f), k).landmark_class,

@@ -13,7 +13,7 @@ const char* kKnowledge = COMAP_SOURCE_ROOT "/master/models/landmarks.yaml";
 
 TEST(LandmarkEvaluation, SmallSimRunMeetsSaneBounds) {
   const sim::World world = sim::load_world(kWorld);
-  const FeatureKnowledge knowledge = load_knowledge(kKnowledge);
+  const LandmarkKnowledge knowledge = load_knowledge(kKnowledge);
   EvaluationOptions o;
   o.frames = 8;
   o.seed = 3;
@@ -52,7 +52,7 @@ TEST(LandmarkEvaluation, LearningOnSimFramesGivesBothClasses) {
   SimLearningOptions o;
   o.frames = 12;
   int used = 0;
-  const FeatureKnowledge k = learn_from_sim(world, o, &used);
+  const LandmarkKnowledge k = learn_from_sim(world, o, &used);
   EXPECT_GT(used, 5);
   const ClassModel* door = k.find("door");
   const ClassModel* ext = k.find("fire_extinguisher");

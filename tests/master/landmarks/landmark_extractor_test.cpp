@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "landmarks/evaluation.h"
-#include "landmarks/knowledge_base.h"
+#include "landmarks/landmark_map.h"
 #include "measured_objects.h"
 #include "random.h"
 #include "synthetic_scene.h"
@@ -60,7 +60,7 @@ StereoInput input_of(const DrawnScene& s, std::uint64_t seed) {
   return in;
 }
 
-const DetectedLandmark* find(const ExtractionResult& r, const std::string& cls) {
+const DetectedLandmark* find(const LandmarkExtraction& r, const std::string& cls) {
   for (const auto& l : r.landmarks)
     if (l.landmark_class == cls) return &l;
   return nullptr;
@@ -69,7 +69,7 @@ const DetectedLandmark* find(const ExtractionResult& r, const std::string& cls) 
 TEST(LandmarkExtractor, FindsTheDrawnDoorAndExtinguisherIn3DAndRejectsTheBin) {
   const LandmarkExtractor ex(testing::measured_knowledge());
   const DrawnScene scene = office_scene();
-  const ExtractionResult r = ex.extract(input_of(scene, 3));
+  const LandmarkExtraction r = ex.extract(input_of(scene, 3));
   ASSERT_EQ(r.landmarks.size(), 2u);
   const DetectedLandmark* door = find(r, "door");
   const DetectedLandmark* ext = find(r, "fire_extinguisher");
@@ -126,7 +126,7 @@ TEST(LandmarkExtractor, RejectsAWideDoorColouredRectangleAndAHandlelessOne) {
   locker.red_boxes.clear();
   locker.doors[0].handle = cv::Rect(0, 0, 1, 1);  // no lever on the face
   locker.doors[0].highlight = false;
-  const ExtractionResult r = ex.extract(input_of(locker, 6));
+  const LandmarkExtraction r = ex.extract(input_of(locker, 6));
   EXPECT_EQ(find(r, "door"), nullptr);
   bool no_handle = false;
   for (const auto& rej : r.rejected) no_handle |= rej.reason.find("no handle") != std::string::npos;
@@ -141,7 +141,7 @@ TEST(LandmarkExtractor, ADoorWhoseLeverSideIsCutByTheBorderIsStillADoor) {
   cut.red_boxes.clear();
   cut.doors[0].leaf = cv::Rect(499, 91, 157, 359);
   cut.doors[0].handle = cv::Rect(624 + 21, 264, 21, 4);
-  const ExtractionResult r = ex.extract(input_of(cut, 8));
+  const LandmarkExtraction r = ex.extract(input_of(cut, 8));
   const DetectedLandmark* door = find(r, "door");
   ASSERT_NE(door, nullptr);
   EXPECT_TRUE(door->clipped[1]);
@@ -153,7 +153,7 @@ TEST(LandmarkExtractor, NightFrameStillGivesTheDoor) {
   DrawnScene night = office_scene();
   night.brightness = 0.35;
   night.noise_sigma = 4.0;
-  const ExtractionResult r = ex.extract(input_of(night, 7));
+  const LandmarkExtraction r = ex.extract(input_of(night, 7));
   const DetectedLandmark* door = find(r, "door");
   ASSERT_NE(door, nullptr);
   EXPECT_NEAR(door->distance, kDepth, 0.1);
@@ -162,10 +162,10 @@ TEST(LandmarkExtractor, NightFrameStillGivesTheDoor) {
 
 TEST(LandmarkExtractor, RepeatedViewsMergeIntoOneKnowledgeBasePatch) {
   const LandmarkExtractor ex(testing::measured_knowledge());
-  KnowledgeBase kb;
+  LandmarkMap kb;
   const DrawnScene scene = office_scene();
   for (std::uint64_t seed = 10; seed < 15; ++seed) {
-    const ExtractionResult r = ex.extract(input_of(scene, seed));
+    const LandmarkExtraction r = ex.extract(input_of(scene, seed));
     for (const auto& l : r.landmarks) kb.add(l.observation(static_cast<std::int64_t>(seed)));
   }
   ASSERT_EQ(kb.patches().size(), 2u);
@@ -181,7 +181,7 @@ TEST(LandmarkExtractor, CornerDetectorsAgreeOnTheDrawnDoor) {
   const LandmarkExtractor ex(testing::measured_knowledge());
   const DrawnScene scene = office_scene();
   const StereoInput in = input_of(scene, 21);
-  const ExtractionResult r = ex.extract(in);
+  const LandmarkExtraction r = ex.extract(in);
   const DetectedLandmark* door = find(r, "door");
   ASSERT_NE(door, nullptr);
   cv::Mat grey;
@@ -214,7 +214,7 @@ namespace {
 // may count as an occluder, or the door's outline would be unseen.
 TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
   const sim::World world = sim::load_world(COMAP_SOURCE_ROOT "/sim/worlds/office.yaml");
-  const FeatureKnowledge knowledge =
+  const LandmarkKnowledge knowledge =
       load_knowledge(COMAP_SOURCE_ROOT "/master/models/landmarks.yaml");
   const sim::StereoRig rig;
   const sim::Door* exit = nullptr;
@@ -229,14 +229,14 @@ TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
       sim::render_stereo(world, rig, poses[11], night, sim::derive_seed(seed, 11));
   const StereoInput in = to_input(f, rig);
 
-  const auto exit_door = [&](const ExtractionResult& r) -> const DetectedLandmark* {
+  const auto exit_door = [&](const LandmarkExtraction& r) -> const DetectedLandmark* {
     for (const auto& l : r.landmarks)
       if (l.landmark_class == "door" &&
           (l.centre_world - exit->face_centre(0.0)).head<2>().norm() < 0.3)
         return &l;
     return nullptr;
   };
-  const ExtractionResult r = LandmarkExtractor(knowledge).extract(in);
+  const LandmarkExtraction r = LandmarkExtractor(knowledge).extract(in);
   const DetectedLandmark* door = exit_door(r);
   ASSERT_NE(door, nullptr);
   EXPECT_FALSE(door->occluded[3]) << "the floor taken for an occluder";
@@ -246,12 +246,12 @@ TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
   // Dense stereo puts the floor strip below the door 2.5 px nearer than the door (1.7 px
   // of it noise on the dark carpet). Allowing for that noise, the strip can be the floor;
   // without the allowance the bottom is taken for hidden (the test sees what it claims to).
-  const auto bottom_hidden = [&](const ExtractorOptions& o) {
-    const ExtractionResult res = LandmarkExtractor(knowledge, o).extract(in);
+  const auto bottom_hidden = [&](const LandmarkExtractorOptions& o) {
+    const LandmarkExtraction res = LandmarkExtractor(knowledge, o).extract(in);
     if (const DetectedLandmark* d = exit_door(res)) return d->occluded[3];
     return true;  // lost (its outline unseen)
   };
-  ExtractorOptions neither;
+  LandmarkExtractorOptions neither;
   neither.dense_disparity_noise = 0.0;
   neither.floor_tolerance = -1.0;
   EXPECT_TRUE(bottom_hidden(neither));

@@ -16,7 +16,7 @@ inline const char* kMeasuredObjects = R"(objects:
      colour_rgb: [200, 20, 20]}
 )";
 
-inline FeatureKnowledge measured_knowledge() {
+inline LandmarkKnowledge measured_knowledge() {
   return learn_from_examples(parse_measured_objects(kMeasuredObjects, "measured.yaml"));
 }
 

@@ -1,4 +1,4 @@
-#include "landmarks/knowledge_base.h"
+#include "landmarks/landmark_map.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 namespace comap::master::landmarks {
 
-KnowledgeBase::Update KnowledgeBase::add(const LandmarkObservation& o) {
+LandmarkMap::Update LandmarkMap::add(const LandmarkObservation& o) {
   if (o.landmark_class.empty()) throw std::invalid_argument("landmark observation without class");
   if (!o.centre.allFinite() || !o.size.allFinite() || !(o.weight > 0))
     throw std::invalid_argument("landmark observation with non-finite values or weight <= 0");
@@ -58,15 +58,15 @@ KnowledgeBase::Update KnowledgeBase::add(const LandmarkObservation& o) {
   return {p.id, false};
 }
 
-const LandmarkPatch* KnowledgeBase::find(std::uint32_t id) const {
+const LandmarkPatch* LandmarkMap::find(std::uint32_t id) const {
   for (const auto& p : patches_)
     if (p.id == id) return &p;
   return nullptr;
 }
 
-std::vector<LandmarkPatch> KnowledgeBase::query(const std::string& landmark_class,
-                                                const std::optional<Eigen::Vector3d>& near,
-                                                double radius) const {
+std::vector<LandmarkPatch> LandmarkMap::query(const std::string& landmark_class,
+                                              const std::optional<Eigen::Vector3d>& near,
+                                              double radius) const {
   std::vector<LandmarkPatch> out;
   for (const auto& p : patches_) {
     if (!landmark_class.empty() && p.landmark_class != landmark_class) continue;

@@ -1,6 +1,6 @@
 #pragma once
-// The master's landmark knowledge base: every landmark is one patch (world position,
-// corners, colour, size, class, how visible it was, how often it was seen). A new
+// The master's landmark map (the feature map slaves localize on): every landmark is one patch
+// (world position, corners, colour, size, class, how visible it was, how often it was seen). A new
 // observation updates the matching patch (same class, centre within the gate) by a weighted
 // running mean instead of adding a duplicate. Queries by class and by distance to a point.
 #include <Eigen/Core>
@@ -39,14 +39,14 @@ struct LandmarkPatch {
   std::int64_t first_seen_ns = 0, last_seen_ns = 0;
 };
 
-struct KnowledgeBaseOptions {
+struct LandmarkMapOptions {
   double min_gate = 0.35;           // metres
   double gate_size_fraction = 0.3;  // gate = max(min_gate, fraction * largest size)
 };
 
-class KnowledgeBase {
+class LandmarkMap {
  public:
-  explicit KnowledgeBase(KnowledgeBaseOptions options = {}) : options_(options) {}
+  explicit LandmarkMap(LandmarkMapOptions options = {}) : options_(options) {}
 
   struct Update {
     std::uint32_t id = 0;
@@ -63,7 +63,7 @@ class KnowledgeBase {
                                    double radius = 0.0) const;
 
  private:
-  KnowledgeBaseOptions options_;
+  LandmarkMapOptions options_;
   std::vector<LandmarkPatch> patches_;
   std::uint32_t next_id_ = 1;
 };

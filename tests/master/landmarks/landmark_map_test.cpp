@@ -1,4 +1,4 @@
-#include "landmarks/knowledge_base.h"
+#include "landmarks/landmark_map.h"
 
 #include <gtest/gtest.h>
 
@@ -18,8 +18,8 @@ LandmarkObservation door_at(const Eigen::Vector3d& c) {
   return o;
 }
 
-TEST(KnowledgeBase, RepeatedObservationsOfOneDoorMergeIntoOnePatch) {
-  KnowledgeBase kb;
+TEST(LandmarkMap, RepeatedObservationsOfOneDoorMergeIntoOnePatch) {
+  LandmarkMap kb;
   const Eigen::Vector3d truth(5.0, 3.95, 1.025);
   const double noise[5][3] = {{0.03, -0.02, 0.01},
                               {-0.04, 0.01, 0.0},
@@ -44,8 +44,8 @@ TEST(KnowledgeBase, RepeatedObservationsOfOneDoorMergeIntoOnePatch) {
   EXPECT_NEAR(p.normal.norm(), 1.0, 1e-12);
 }
 
-TEST(KnowledgeBase, OtherClassOrFarCentreMakesANewPatch) {
-  KnowledgeBase kb;
+TEST(LandmarkMap, OtherClassOrFarCentreMakesANewPatch) {
+  LandmarkMap kb;
   kb.add(door_at({5, 4, 1}));
   kb.add(door_at({6.5, 4, 1}));  // the next door, 1.5 m away
   auto ext = door_at({5.1, 4, 1});
@@ -56,8 +56,8 @@ TEST(KnowledgeBase, OtherClassOrFarCentreMakesANewPatch) {
   EXPECT_THROW(kb.add(LandmarkObservation{}), std::invalid_argument);
 }
 
-TEST(KnowledgeBase, QueriesByClassAndNearAPoint) {
-  KnowledgeBase kb;
+TEST(LandmarkMap, QueriesByClassAndNearAPoint) {
+  LandmarkMap kb;
   kb.add(door_at({5, 4, 1}));
   kb.add(door_at({15, 4, 1}));
   auto ext = door_at({10, 6, 0.6});

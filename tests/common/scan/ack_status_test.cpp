@@ -1,0 +1,15 @@
+#include "scan/ack_status.h"
+
+#include <gtest/gtest.h>
+
+namespace comap::scan {
+namespace {
+
+TEST(AckStatus, NamesAreTheCounterAndReportKeys) {
+  EXPECT_EQ(ack_status_name(AckStatus::stored), "stored");
+  EXPECT_EQ(ack_status_name(AckStatus::duplicate), "duplicate");
+  EXPECT_EQ(ack_status_name(AckStatus::rejected), "rejected");
+}
+
+}  // namespace
+}  // namespace comap::scan
