@@ -26,10 +26,10 @@
 #include "dds/scan_convert.h"
 #include "dds/shutdown.h"
 #include "dds/waitset.h"
-#include "eval_landmarks.h"
+#include "eval_landmarks_command.h"
 #include "fleet_config.h"
+#include "landmark_evaluation.h"
 #include "landmark_mapper.h"
-#include "landmarks/evaluation.h"
 #include "map_report.h"
 #include "mesh_fusion.h"
 #include "scan_ingest.h"
@@ -90,8 +90,8 @@ StereoSource simulated_stereo(const std::string& scenario_path, int frames, std:
     const std::size_t i = (*next)++;
     sim::RenderOptions options;
     options.lighting = i % 2 ? sim::Lighting::night : sim::Lighting::day;
-    auto input = master::landmarks::to_input(
-        sim::render_stereo(*world, *rig, (*poses)[i], options, seed + i), *rig);
+    auto input =
+        sim::to_input(sim::render_stereo(*world, *rig, (*poses)[i], options, seed + i), *rig);
     input.stamp_ns = wall_ns();
     return input;
   };
@@ -501,10 +501,10 @@ int main(int argc, char** argv) {
   try {
     if (learn->parsed()) {
       const sim::World world = sim::load_scenario_world(sim::load_scenario(learn_scenario));
-      master::landmarks::SimLearningOptions options;
+      sim::SimLearningOptions options;
       options.frames = learn_frames;
       int used = 0;
-      const auto knowledge = master::landmarks::learn_from_sim(world, options, &used);
+      const auto knowledge = sim::learn_from_sim(world, options, &used);
       master::landmarks::save_knowledge(knowledge, learn_out);
       std::cout << nlohmann::json{{"out", learn_out},
                                   {"frames", learn_frames},
@@ -516,7 +516,7 @@ int main(int argc, char** argv) {
     }
     if (eval->parsed()) {
       const auto scenario = sim::load_scenario(learn_scenario);
-      return master::run_eval_landmarks(
+      return sim::run_eval_landmarks(
           eval_frames, eval_seed, scenario.world_path,
           std::filesystem::exists(knowledge_path) ? knowledge_path : std::string(), eval_dump,
           std::cout);
@@ -562,8 +562,8 @@ int main(int argc, char** argv) {
       } else if (!stereo_sim.empty()) {
         spdlog::warn("no knowledge file {}: learning the landmark models from sim frames",
                      knowledge_path);
-        knowledge = master::landmarks::learn_from_sim(
-            sim::load_scenario_world(sim::load_scenario(stereo_sim)), {});
+        knowledge =
+            sim::learn_from_sim(sim::load_scenario_world(sim::load_scenario(stereo_sim)), {});
       } else {
         throw std::runtime_error("--stereo-log needs --knowledge (comap-master learn writes one)");
       }

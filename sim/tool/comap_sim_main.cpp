@@ -47,9 +47,9 @@ int record(const std::string& scenario_path, const std::string& out_dir,
       dds::ScanLogWriter log(tmp);
       std::uint32_t seq = 0;
       for (const sim::Station& station : sim::robot_stations(scenario, robot)) {
-        const scan::ScanRecord record = slave::simulate_station_scan(
-            scenario, world, robot, station, seq++, from_nanoseconds(kScenarioEpochNs), processor,
-            with_camera);
+        const scan::ScanRecord record =
+            sim::simulate_station_scan(scenario, world, robot, station, seq++,
+                                       from_nanoseconds(kScenarioEpochNs), processor, with_camera);
         features += record.features.size();
         log.write(record);
       }

@@ -73,7 +73,7 @@ class SimSource : public ScanSource {
   std::optional<OutgoingScan> next() override {
     if (index_ >= stations_.size()) return std::nullopt;
     const auto seq = static_cast<std::uint32_t>(index_);
-    const scan::ScanRecord record = slave::simulate_station_scan(
+    const scan::ScanRecord record = sim::simulate_station_scan(
         scenario_, world_, robot_, stations_[index_++], seq, start_, processor_);
     OutgoingScan out;
     out.wire = std::make_unique<dds::WireScan>(record);

@@ -5,7 +5,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "landmarks/evaluation.h"
+#include "landmark_evaluation.h"
 #include "landmarks/landmark_extractor.h"
 #include "random.h"
 
@@ -26,7 +26,7 @@ struct Fixture {
     const sim::World world = sim::load_world(COMAP_SOURCE_ROOT "/sim/worlds/office.yaml");
     knowledge = load_knowledge(COMAP_SOURCE_ROOT "/master/models/landmarks.yaml");
     const auto poses = sim::landmark_survey_poses(world, 1, 42);
-    input = to_input(sim::render_stereo(world, rig, poses.at(0), {}, 42), rig);
+    input = sim::to_input(sim::render_stereo(world, rig, poses.at(0), {}, 42), rig);
     pre = preprocess(input.left);
     seg = grow_regions(pre);
     cv::cvtColor(input.right, right_grey, cv::COLOR_BGR2GRAY);

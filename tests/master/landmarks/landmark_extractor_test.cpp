@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "landmarks/evaluation.h"
+#include "landmark_evaluation.h"
 #include "landmarks/landmark_map.h"
 #include "measured_objects.h"
 #include "random.h"
@@ -227,7 +227,7 @@ TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
   night.lighting = sim::Lighting::night;
   const sim::StereoFrame f =
       sim::render_stereo(world, rig, poses[11], night, sim::derive_seed(seed, 11));
-  const StereoInput in = to_input(f, rig);
+  const StereoInput in = sim::to_input(f, rig);
 
   const auto exit_door = [&](const LandmarkExtraction& r) -> const DetectedLandmark* {
     for (const auto& l : r.landmarks)

@@ -1,4 +1,4 @@
-#include "landmarks/evaluation.h"
+#include "landmark_evaluation.h"
 
 #include <algorithm>
 #include <chrono>
@@ -10,7 +10,9 @@
 
 #include "random.h"
 
-namespace comap::master::landmarks {
+namespace comap::sim {
+
+using namespace master::landmarks;
 
 namespace {
 
@@ -43,22 +45,22 @@ double iou(const cv::Rect& a, const cv::Rect& b) {
   return inter <= 0 ? 0.0 : inter / (a.area() + b.area() - inter);
 }
 
-bool countable(const sim::LandmarkTruth& t, double min_visibility) {
+bool countable(const LandmarkTruth& t, double min_visibility) {
   return t.visible_left >= min_visibility && t.visible_right >= min_visibility;
 }
 
-std::vector<sim::StereoFrame> render_frames(const sim::World& world, int n, std::uint64_t seed,
-                                            const sim::StereoRig& rig,
-                                            std::vector<double>* render_ms = nullptr) {
-  std::vector<sim::StereoFrame> frames;
-  const auto poses = sim::landmark_survey_poses(world, n, seed);
+std::vector<StereoFrame> render_frames(const World& world, int n, std::uint64_t seed,
+                                       const StereoRig& rig,
+                                       std::vector<double>* render_ms = nullptr) {
+  std::vector<StereoFrame> frames;
+  const auto poses = landmark_survey_poses(world, n, seed);
   for (std::size_t i = 0; i < poses.size(); ++i) {
-    sim::RenderOptions ro;
+    RenderOptions ro;
     // Day, day, night, night, ...: the survey poses take the landmarks in turn, so plain
     // alternation would show each landmark in one lighting only.
-    ro.lighting = i % 4 < 2 ? sim::Lighting::day : sim::Lighting::night;
+    ro.lighting = i % 4 < 2 ? Lighting::day : Lighting::night;
     const auto t = std::chrono::steady_clock::now();
-    frames.push_back(sim::render_stereo(world, rig, poses[i], ro, sim::derive_seed(seed, i)));
+    frames.push_back(render_stereo(world, rig, poses[i], ro, derive_seed(seed, i)));
     if (render_ms)
       render_ms->push_back(
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
@@ -68,7 +70,7 @@ std::vector<sim::StereoFrame> render_frames(const sim::World& world, int n, std:
 
 }  // namespace
 
-StereoInput to_input(const sim::StereoFrame& f, const sim::StereoRig& rig) {
+StereoInput to_input(const StereoFrame& f, const StereoRig& rig) {
   StereoInput in;
   in.left = f.left;
   in.right = f.right;
@@ -77,7 +79,7 @@ StereoInput to_input(const sim::StereoFrame& f, const sim::StereoRig& rig) {
   return in;
 }
 
-std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
+std::vector<LabelledExample> examples_from_frame(const StereoFrame& frame,
                                                  const LandmarkExtractorOptions& options,
                                                  double min_visibility) {
   std::vector<LabelledExample> out;
@@ -93,17 +95,17 @@ std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
     // The sim's doors carry a lever near the latch edge (world.cpp: 0.12 m in, at
     // kHandleHeight or 60 % of the height).
     if (t.landmark_class == "door")
-      label.handle = Eigen::Vector2d(std::min(sim::Door::kHandleHeight, 0.6 * t.size.y()), 0.12);
+      label.handle = Eigen::Vector2d(std::min(Door::kHandleHeight, 0.6 * t.size.y()), 0.12);
     if (auto e = observe_example(seg, t.box_left, label)) out.push_back(*e);
   }
   return out;
 }
 
-LandmarkKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& o,
+LandmarkKnowledge learn_from_sim(const World& world, const SimLearningOptions& o,
                                  int* examples_used) {
-  const sim::StereoRig rig;
+  const StereoRig rig;
   std::vector<LabelledExample> examples;
-  for (const auto& f : render_frames(world, o.frames, sim::derive_seed(o.seed, 0x1ea2), rig)) {
+  for (const auto& f : render_frames(world, o.frames, derive_seed(o.seed, 0x1ea2), rig)) {
     auto e = examples_from_frame(f, o.extractor);
     examples.insert(examples.end(), e.begin(), e.end());
   }
@@ -111,7 +113,7 @@ LandmarkKnowledge learn_from_sim(const sim::World& world, const SimLearningOptio
   return learn_from_examples(examples, o.learning);
 }
 
-nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& o,
+nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o,
                                   const LandmarkKnowledge* given) {
   nlohmann::json report;
   LandmarkKnowledge knowledge;
@@ -123,10 +125,9 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
   }
   knowledge.min_visibility = o.min_visibility;
   const LandmarkExtractor extractor(knowledge, o.extractor);
-  const sim::StereoRig rig;
+  const StereoRig rig;
   std::vector<double> render_ms;
-  const auto frames =
-      render_frames(world, o.frames, sim::derive_seed(o.seed, 0xe7a1), rig, &render_ms);
+  const auto frames = render_frames(world, o.frames, derive_seed(o.seed, 0xe7a1), rig, &render_ms);
 
   struct ClassCounts {
     int tp = 0, fp = 0, fn = 0, truths = 0, partial_accepted = 0;
@@ -146,8 +147,8 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
   int day_frames = 0, night_frames = 0;
 
   for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-    const sim::StereoFrame& f = frames[fi];
-    (f.lighting == sim::Lighting::day ? day_frames : night_frames)++;
+    const StereoFrame& f = frames[fi];
+    (f.lighting == Lighting::day ? day_frames : night_frames)++;
     const LandmarkExtraction res = extractor.extract(to_input(f, rig));
     const std::size_t misses_before = misses.size(), fps_before = false_positives.size();
     stage_ms["preprocess"].push_back(res.timings.preprocess);
@@ -190,7 +191,7 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
         continue;
       }
       truth_used[best] = true;
-      const sim::LandmarkTruth& t = f.truth[best];
+      const LandmarkTruth& t = f.truth[best];
       if (!countable(t, o.min_visibility)) {
         ++cc.partial_accepted;  // a real landmark, but seen less than required
         continue;
@@ -360,4 +361,4 @@ nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptio
   return report;
 }
 
-}  // namespace comap::master::landmarks
+}  // namespace comap::sim

@@ -1,18 +1,22 @@
 // The evaluation on the simulated stereo camera of the office world (a small run).
+#include "landmark_evaluation.h"
+
 #include <gtest/gtest.h>
 
 #include <opencv2/core/utility.hpp>
 
-#include "landmarks/evaluation.h"
-
-namespace comap::master::landmarks {
+namespace comap::sim {
 namespace {
+
+using master::landmarks::ClassModel;
+using master::landmarks::LandmarkKnowledge;
+using master::landmarks::load_knowledge;
 
 const char* kWorld = COMAP_SOURCE_ROOT "/sim/worlds/office.yaml";
 const char* kKnowledge = COMAP_SOURCE_ROOT "/master/models/landmarks.yaml";
 
 TEST(LandmarkEvaluation, SmallSimRunMeetsSaneBounds) {
-  const sim::World world = sim::load_world(kWorld);
+  const World world = load_world(kWorld);
   const LandmarkKnowledge knowledge = load_knowledge(kKnowledge);
   EvaluationOptions o;
   o.frames = 8;
@@ -48,7 +52,7 @@ TEST(LandmarkEvaluation, SmallSimRunMeetsSaneBounds) {
 }
 
 TEST(LandmarkEvaluation, LearningOnSimFramesGivesBothClasses) {
-  const sim::World world = sim::load_world(kWorld);
+  const World world = load_world(kWorld);
   SimLearningOptions o;
   o.frames = 12;
   int used = 0;
@@ -64,4 +68,4 @@ TEST(LandmarkEvaluation, LearningOnSimFramesGivesBothClasses) {
 }
 
 }  // namespace
-}  // namespace comap::master::landmarks
+}  // namespace comap::sim

@@ -1,5 +1,5 @@
 #pragma once
-// `comap-master eval-landmarks`: renders frames of the simulated stereo camera in a world
+// `comap-sim eval-landmarks`: renders frames of the simulated stereo camera in a world
 // (half by day, half by night), runs the landmark extractor on one core and prints the
 // evaluation JSON (precision/recall per class, 3D centre and size errors, corner errors per
 // detector, frames per second per stage).
@@ -7,7 +7,7 @@
 #include <ostream>
 #include <string>
 
-namespace comap::master {
+namespace comap::sim {
 
 // Knowledge: from `knowledge_path` (a `comap-master learn` file) when not empty, else
 // learned on sim frames whose seed is kept apart from the evaluation's. When `dump_dir` is
@@ -18,4 +18,4 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
                        const std::string& knowledge_path, const std::string& dump_dir,
                        std::ostream& out);
 
-}  // namespace comap::master
+}  // namespace comap::sim

@@ -14,43 +14,46 @@
 #include "stereo_renderer.h"
 #include "world.h"
 
-namespace comap::master::landmarks {
+namespace comap::sim {
+
+namespace landmarks = master::landmarks;
 
 // The extractor's input for one simulated frame.
-StereoInput to_input(const sim::StereoFrame& frame, const sim::StereoRig& rig);
+landmarks::StereoInput to_input(const StereoFrame& frame, const StereoRig& rig);
 
 // Labelled examples from one frame: every landmark seen whole in both images (visibility
 // >= min_visibility) whose region the segmentation finds.
-std::vector<LabelledExample> examples_from_frame(const sim::StereoFrame& frame,
-                                                 const LandmarkExtractorOptions& options,
-                                                 double min_visibility = 0.9);
+std::vector<landmarks::LabelledExample> examples_from_frame(
+    const StereoFrame& frame, const landmarks::LandmarkExtractorOptions& options,
+    double min_visibility = 0.9);
 
 struct SimLearningOptions {
   int frames = 160;
   std::uint64_t seed = 0x1ea2;  // poses and noise; keep it apart from evaluation seeds
-  LearningOptions learning;
-  LandmarkExtractorOptions extractor;
+  landmarks::LearningOptions learning;
+  landmarks::LandmarkExtractorOptions extractor;
 };
 
 // The learning phase on sim frames (half day, half night): the `comap-master learn` core.
-LandmarkKnowledge learn_from_sim(const sim::World& world, const SimLearningOptions& options,
-                                 int* examples_used = nullptr);
+landmarks::LandmarkKnowledge learn_from_sim(const World& world, const SimLearningOptions& options,
+                                            int* examples_used = nullptr);
 
 struct EvaluationOptions {
   int frames = 40;
   std::uint64_t seed = 1;
   double min_visibility = 0.75;  // truths seen less than this are not required
   double match_iou = 0.4;        // detection box vs truth box
-  LandmarkExtractorOptions extractor;
+  landmarks::LandmarkExtractorOptions extractor;
   SimLearningOptions learning;  // used when no knowledge is given
   // Called for every frame with a missed truth or a false positive, with those errors (the
   // report's miss and false-positive entries of that frame). For debugging; may be empty.
-  std::function<void(const sim::StereoFrame&, const LandmarkExtraction&, const nlohmann::json&)>
+  std::function<void(const StereoFrame&, const landmarks::LandmarkExtraction&,
+                     const nlohmann::json&)>
       on_error_frame;
 };
 
 // Knowledge: learned on sim frames with learning.seed unless given.
-nlohmann::json evaluate_landmarks(const sim::World& world, const EvaluationOptions& options,
-                                  const LandmarkKnowledge* knowledge = nullptr);
+nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& options,
+                                  const landmarks::LandmarkKnowledge* knowledge = nullptr);
 
-}  // namespace comap::master::landmarks
+}  // namespace comap::sim

@@ -1,4 +1,4 @@
-#include "eval_landmarks.h"
+#include "eval_landmarks_command.h"
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -7,11 +7,11 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "landmark_evaluation.h"
 #include "landmarks/classifier.h"
-#include "landmarks/evaluation.h"
 #include "world.h"
 
-namespace comap::master {
+namespace comap::sim {
 
 namespace {
 
@@ -22,8 +22,9 @@ cv::Rect box_of(const nlohmann::json& j) {
 
 // Left image with boxes (truth missed: red with its reason; detected: green; rejected
 // candidates: yellow) beside the segmentation in false colours.
-void write_error_frame(const std::filesystem::path& dir, const sim::StereoFrame& frame,
-                       const landmarks::LandmarkExtraction& result, const nlohmann::json& errors) {
+void write_error_frame(const std::filesystem::path& dir, const StereoFrame& frame,
+                       const master::landmarks::LandmarkExtraction& result,
+                       const nlohmann::json& errors) {
   cv::Mat left = frame.left.clone();
   for (const auto& r : result.rejected) cv::rectangle(left, r.box, cv::Scalar(0, 220, 255), 1);
   for (const auto& d : result.landmarks) cv::rectangle(left, d.box_left, cv::Scalar(0, 255, 0), 2);
@@ -53,7 +54,7 @@ void write_error_frame(const std::filesystem::path& dir, const sim::StereoFrame&
   const int index = errors.at(0)["frame"].get<int>();
   char name[64];
   std::snprintf(name, sizeof name, "frame_%04d_%s.png", index,
-                frame.lighting == sim::Lighting::day ? "day" : "night");
+                frame.lighting == Lighting::day ? "day" : "night");
   cv::imwrite((dir / name).string(), both);
 }
 
@@ -68,23 +69,23 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
   int status = 0;
   try {
     if (frames <= 0) throw std::invalid_argument("--frames must be > 0");
-    const sim::World world = sim::load_world(world_path);
-    landmarks::EvaluationOptions options;
+    const World world = load_world(world_path);
+    EvaluationOptions options;
     options.frames = frames;
     options.seed = seed;
     if (!dump_dir.empty()) {
       std::filesystem::create_directories(dump_dir);
       options.on_error_frame =
-          [&](const sim::StereoFrame& f, const landmarks::LandmarkExtraction& r,
+          [&](const StereoFrame& f, const master::landmarks::LandmarkExtraction& r,
               const nlohmann::json& errors) { write_error_frame(dump_dir, f, r, errors); };
     }
     nlohmann::json report;
     if (!knowledge_path.empty()) {
-      const auto knowledge = landmarks::load_knowledge(knowledge_path);
-      report = landmarks::evaluate_landmarks(world, options, &knowledge);
+      const auto knowledge = master::landmarks::load_knowledge(knowledge_path);
+      report = evaluate_landmarks(world, options, &knowledge);
       report["knowledge"] = knowledge_path;
     } else {
-      report = landmarks::evaluate_landmarks(world, options);
+      report = evaluate_landmarks(world, options);
     }
     report["world"] = world_path;
     out << report.dump(2) << "\n";
@@ -96,4 +97,4 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
   return status;
 }
 
-}  // namespace comap::master
+}  // namespace comap::sim

@@ -8,17 +8,17 @@
 #include "scenario.h"
 #include "world.h"
 
-namespace comap::slave {
+namespace comap::sim {
 
-cv::Mat simulate_camera_image(const sim::World& world, const SlaveCamera& camera,
+cv::Mat simulate_camera_image(const World& world, const slave::SlaveCamera& camera,
                               const Eigen::Isometry3d& T_world_sensor, std::uint64_t seed);
 
 // The scan `robot` takes at `station`, stamped `start` + the station's offset, with the
 // logged pose estimate, processed as a slave does (camera texture and features when
 // with_camera, mesh recipe always).
-scan::ScanRecord simulate_station_scan(const sim::Scenario& scenario, const sim::World& world,
-                                       const sim::RobotSpec& robot, const sim::Station& station,
-                                       std::uint32_t seq, Stamp start, ScanProcessor& processor,
-                                       bool with_camera = true);
+scan::ScanRecord simulate_station_scan(const Scenario& scenario, const World& world,
+                                       const RobotSpec& robot, const Station& station,
+                                       std::uint32_t seq, Stamp start,
+                                       slave::ScanProcessor& processor, bool with_camera = true);
 
-}  // namespace comap::slave
+}  // namespace comap::sim
