@@ -37,8 +37,9 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
                                   std::move(batch[i].payload)});
     stored_index.push_back(i);
   }
-  const std::vector<scan::AckStatus> results = store_.put_batch(to_store);
-  for (const auto& [reason, n] : rejected) store_.count_rejection(reason, n);
+  // One transaction for the scans and the rejection counters: a failure leaves neither, so
+  // the caller's retry of the batch stores and fuses it as if it came for the first time.
+  const std::vector<scan::AckStatus> results = store_.put_batch(to_store, rejected);
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::size_t i = stored_index[k];
     if (results[k] == scan::AckStatus::duplicate) {

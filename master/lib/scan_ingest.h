@@ -1,7 +1,8 @@
 #pragma once
-// The master's ingest step (DESIGN.md data flow): validate -> store durably -> fuse. A batch
-// is stored in one transaction before anything in it is acknowledged or fused, so an
-// acknowledged scan is always on disk and a scan is fused at most once (the store's key).
+// The master's ingest step (docs/architecture.md data flow): validate -> store durably -> fuse.
+// A batch is stored, with the counts of its rejected scans, in one transaction before anything
+// in it is acknowledged or fused, so an acknowledged scan is always on disk, a scan is fused at
+// most once (the store's key) and a batch that failed to store is retried whole.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -45,7 +46,7 @@ class ScanIngest {
   }
 
   // Throws StoreError when the batch could not be stored; then nothing of it was stored,
-  // acknowledged or fused and the caller may retry the same batch.
+  // counted, acknowledged or fused and the caller may retry the same batch.
   std::vector<IngestOutcome> ingest(std::vector<IncomingScan> batch);
 
   std::uint64_t scans_fused() const { return scans_fused_; }

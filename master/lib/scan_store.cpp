@@ -207,12 +207,18 @@ scan::AckStatus ScanStore::insert(const StoredScan& scan) {
 scan::AckStatus ScanStore::put(const StoredScan& scan) { return insert(scan); }
 
 std::vector<scan::AckStatus> ScanStore::put_batch(const std::vector<StoredScan>& scans) {
+  return put_batch(scans, {});
+}
+
+std::vector<scan::AckStatus> ScanStore::put_batch(
+    const std::vector<StoredScan>& scans, const std::map<std::string, int>& rejection_counts) {
   std::vector<scan::AckStatus> results;
   results.reserve(scans.size());
-  if (scans.empty()) return results;
+  if (scans.empty() && rejection_counts.empty()) return results;
   exec("BEGIN IMMEDIATE", "begin a batch of scans");
   try {
     for (const StoredScan& scan : scans) results.push_back(insert(scan));
+    for (const auto& [reason, n] : rejection_counts) add_rejections(reason, n);
     exec("COMMIT", "commit a batch of scans");
   } catch (...) {
     // Only this batch is undone; everything committed before stays.
@@ -266,7 +272,10 @@ std::vector<std::string> ScanStore::robots() {
   }
 }
 
-void ScanStore::count_rejection(std::string_view reason, int n) {
+// In autocommit mode its own transaction; inside put_batch part of the batch's.
+void ScanStore::count_rejection(std::string_view reason, int n) { add_rejections(reason, n); }
+
+void ScanStore::add_rejections(std::string_view reason, int n) {
   if (n <= 0) return;
   Use use(st_->count_rejection.get());
   sqlite3_bind_text(use.stmt, 1, reason.data(), static_cast<int>(reason.size()), SQLITE_STATIC);

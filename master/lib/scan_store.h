@@ -52,6 +52,11 @@ class ScanStore {
   // per item, in order (a repeat inside the batch is a duplicate). On an error nothing of
   // the batch is stored and StoreError is thrown.
   std::vector<scan::AckStatus> put_batch(const std::vector<StoredScan>& scans);
+  // The same, counting the batch's rejected scans (reason -> number) in the SAME transaction:
+  // either the scans are stored and the rejections counted, or neither, so a retried batch
+  // neither finds its scans stored unfused nor counts its rejections twice.
+  std::vector<scan::AckStatus> put_batch(const std::vector<StoredScan>& scans,
+                                         const std::map<std::string, int>& rejection_counts);
 
   bool contains(std::string_view robot_id, std::uint32_t seq);
   // Every stored scan in arrival order. The callback may throw; the store stays usable.
@@ -71,6 +76,7 @@ class ScanStore {
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;
   scan::AckStatus insert(const StoredScan& scan);
+  void add_rejections(std::string_view reason, int n);
 
   std::string path_;
   sqlite3* db_ = nullptr;

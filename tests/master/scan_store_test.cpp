@@ -143,6 +143,33 @@ TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
   EXPECT_EQ(reopened.size(), 3u);
 }
 
+TEST_F(ScanStoreTest, ABatchCountsItsRejectionsInItsOwnTransaction) {
+  ScanStore store(path());
+  const std::map<std::string, int> counts = {{"bad_size", 2}, {"non_finite", 1}};
+  EXPECT_EQ(store.put_batch({make_scan("r1", 1), make_scan("r1", 1)}, counts),
+            (std::vector<scan::AckStatus>{scan::AckStatus::stored, scan::AckStatus::duplicate}));
+  // A batch of rejections only is counted too.
+  EXPECT_TRUE(store.put_batch({}, {{"bad_size", 1}}).empty());
+  EXPECT_EQ(store.rejections(),
+            (std::map<std::string, std::uint64_t>{{"bad_size", 3}, {"non_finite", 1}}));
+  {
+    // When counting fails, the batch's scans are not stored either.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "CREATE TRIGGER boom BEFORE UPDATE ON rejections "
+                           "BEGIN SELECT RAISE(ABORT, 'injected failure'); END",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  EXPECT_THROW(store.put_batch({make_scan("r1", 2)}, counts), StoreError);
+  EXPECT_FALSE(store.contains("r1", 2));
+  EXPECT_EQ(store.size(), 1u);
+  EXPECT_EQ(store.rejections(),
+            (std::map<std::string, std::uint64_t>{{"bad_size", 3}, {"non_finite", 1}}));
+}
+
 TEST_F(ScanStoreTest, RejectionCountersSurviveReopen) {
   {
     ScanStore store(path());

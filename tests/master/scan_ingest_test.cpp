@@ -1,0 +1,209 @@
+#include "scan_ingest.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace comap::scan {
+void PrintTo(AckStatus status, std::ostream* os) { *os << ack_status_name(status); }
+}  // namespace comap::scan
+
+namespace comap::master {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small valid scan (8 x 16 returns 2 m away) of robot `robot`; its payload is its seq as
+// one byte, which decode() turns back into the same scan.
+scan::ScanRecord make_record(const std::string& robot, std::uint32_t seq) {
+  scan::ScanRecord record;
+  record.robot_id = robot;
+  record.seq = seq;
+  record.stamp = from_nanoseconds(1'700'000'000'000'000'000 + seq * 6'000'000'000LL);
+  record.image.rows = 8;
+  record.image.cols = 16;
+  for (int c = 0; c < record.image.cols; ++c) record.image.beam_angles.push_back(0.05f * c);
+  for (int r = 0; r < record.image.rows; ++r) record.image.row_angles.push_back(0.1f * r);
+  record.image.ranges.assign(8 * 16, 2.0f + 0.1f * static_cast<float>(seq));
+  scan::Feature door;
+  door.feature_class = "door";
+  for (auto& corner : door.corners) corner = door.centre;
+  record.features.push_back(door);
+  return record;
+}
+
+IncomingScan incoming(const scan::ScanRecord& record) {
+  return IncomingScan{record, {static_cast<std::uint8_t>(record.seq)}};
+}
+
+scan::ScanRecord with_nan_range(scan::ScanRecord record) {
+  record.image.ranges[3] = std::numeric_limits<float>::quiet_NaN();
+  return record;
+}
+
+class ScanIngestTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::path(testing::TempDir()) /
+           ("comap_scan_ingest_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path() const { return (dir_ / "scans.db").string(); }
+
+  // Runs sql on a second connection to the store's file (the way an outside fault is made).
+  void exec_on_second_connection(const std::string& sql) const {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
+    char* message = nullptr;
+    const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+    const std::string text = message ? message : "";
+    sqlite3_free(message);
+    sqlite3_close(db);
+    ASSERT_EQ(rc, SQLITE_OK) << text;
+  }
+
+  fs::path dir_;
+};
+
+std::vector<scan::AckStatus> statuses(const std::vector<IngestOutcome>& outcomes) {
+  std::vector<scan::AckStatus> out;
+  for (const auto& o : outcomes) out.push_back(o.status);
+  return out;
+}
+
+using scan::AckStatus;
+
+TEST_F(ScanIngestTest, StoresAndFusesValidScansAndRejectsInvalidOnes) {
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map);
+  const auto outcomes = ingest.ingest({incoming(make_record("slave_1", 1)),
+                                       incoming(with_nan_range(make_record("slave_1", 2))),
+                                       incoming(make_record("slave_2", 1))});
+  ASSERT_EQ(outcomes.size(), 3u);
+  EXPECT_EQ(statuses(outcomes),
+            (std::vector<AckStatus>{AckStatus::stored, AckStatus::rejected, AckStatus::stored}));
+  EXPECT_EQ(outcomes[1].robot_id, "slave_1");
+  EXPECT_EQ(outcomes[1].seq, 2u);
+  EXPECT_EQ(outcomes[1].reason, "non_finite");
+  EXPECT_NE(outcomes[1].detail.find("range[3] = nan"), std::string::npos) << outcomes[1].detail;
+  EXPECT_TRUE(outcomes[0].reason.empty());
+  EXPECT_TRUE(outcomes[0].detail.empty());
+
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_FALSE(store.contains("slave_1", 2));
+  EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
+  EXPECT_EQ(ingest.scans_fused(), 2u);
+  EXPECT_EQ(ingest.scans_per_robot(),
+            (std::map<std::string, std::uint64_t>{{"slave_1", 1}, {"slave_2", 1}}));
+  EXPECT_EQ(ingest.features_per_class(), (std::map<std::string, std::uint64_t>{{"door", 2}}));
+  EXPECT_FALSE(map.empty());
+}
+
+TEST_F(ScanIngestTest, ARepeatedScanIsADuplicateAndIsNotFusedTwice) {
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map);
+  const auto record = make_record("slave_1", 7);
+  EXPECT_EQ(statuses(ingest.ingest({incoming(record)})),
+            (std::vector<AckStatus>{AckStatus::stored}));
+  const std::uint64_t points = map.points_inserted();
+  // Again alone, and twice within one batch.
+  EXPECT_EQ(statuses(ingest.ingest({incoming(record)})),
+            (std::vector<AckStatus>{AckStatus::duplicate}));
+  EXPECT_EQ(statuses(ingest.ingest(
+                {incoming(make_record("slave_1", 8)), incoming(make_record("slave_1", 8))})),
+            (std::vector<AckStatus>{AckStatus::stored, AckStatus::duplicate}));
+  EXPECT_EQ(ingest.scans_fused(), 2u);
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_GT(map.points_inserted(), points);
+  EXPECT_TRUE(store.rejections().empty());
+}
+
+TEST_F(ScanIngestTest, AnEmptyBatchAndAnAllRejectedBatchStoreNothing) {
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map);
+  EXPECT_TRUE(ingest.ingest({}).empty());
+  auto bad_id = make_record("slave 1", 1);
+  const auto outcomes = ingest.ingest({incoming(bad_id)});
+  ASSERT_EQ(outcomes.size(), 1u);
+  EXPECT_EQ(outcomes[0].status, AckStatus::rejected);
+  EXPECT_EQ(outcomes[0].reason, "unknown_robot");
+  EXPECT_EQ(store.size(), 0u);
+  EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"unknown_robot", 1}}));
+  EXPECT_EQ(ingest.scans_fused(), 0u);
+  EXPECT_TRUE(map.empty());
+}
+
+TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
+  std::vector<scan::ScanRecord> records = {make_record("slave_1", 1), make_record("slave_2", 2),
+                                           make_record("slave_1", 3)};
+  map::VoxelMap first(0.05);
+  {
+    ScanStore store(path());
+    ScanIngest ingest(store, ValidationLimits{}, first);
+    std::vector<IncomingScan> batch;
+    for (const auto& r : records) batch.push_back(incoming(r));
+    batch.push_back(incoming(with_nan_range(make_record("slave_2", 4))));
+    ingest.ingest(std::move(batch));
+  }
+  ScanStore store(path());
+  map::VoxelMap again(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, again);
+  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
+    for (const auto& r : records)
+      if (r.seq == payload.at(0)) return r;
+    ADD_FAILURE() << "unknown payload";
+    return records[0];
+  };
+  EXPECT_EQ(ingest.reload(decode), 3u);
+  EXPECT_EQ(ingest.scans_fused(), 3u);
+  EXPECT_EQ(ingest.scans_per_robot(),
+            (std::map<std::string, std::uint64_t>{{"slave_1", 2}, {"slave_2", 1}}));
+  EXPECT_EQ(again.size(), first.size());
+  EXPECT_EQ(again.points_inserted(), first.points_inserted());
+  // Reloading does not count the rejections again.
+  EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
+}
+
+// The rejection counters are written in the batch's own transaction: when counting fails,
+// nothing of the batch is stored, so the retry stores, acknowledges and fuses the valid scan
+// and counts the rejection once (before, the retry found it already stored -- a duplicate
+// that nothing would fuse until a restart).
+TEST_F(ScanIngestTest, AFailureToCountRejectionsStoresNothingAndTheRetryFusesOnce) {
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map);
+  const std::vector<IncomingScan> batch = {incoming(make_record("slave_1", 1)),
+                                           incoming(with_nan_range(make_record("slave_1", 2)))};
+  // The counter is an UPSERT: fail both its insert and its update.
+  exec_on_second_connection(
+      "CREATE TRIGGER fail_insert BEFORE INSERT ON rejections "
+      "BEGIN SELECT RAISE(ABORT, 'injected'); END;"
+      "CREATE TRIGGER fail_update BEFORE UPDATE ON rejections "
+      "BEGIN SELECT RAISE(ABORT, 'injected'); END;");
+  EXPECT_THROW(ingest.ingest(batch), StoreError);
+  EXPECT_EQ(store.size(), 0u);
+  EXPECT_EQ(ingest.scans_fused(), 0u);
+  EXPECT_TRUE(map.empty());
+
+  exec_on_second_connection("DROP TRIGGER fail_insert; DROP TRIGGER fail_update;");
+  const auto outcomes = ingest.ingest(batch);
+  EXPECT_EQ(statuses(outcomes), (std::vector<AckStatus>{AckStatus::stored, AckStatus::rejected}));
+  EXPECT_FALSE(map.empty());
+  EXPECT_EQ(ingest.scans_fused(), 1u);
+  EXPECT_EQ(store.size(), 1u);
+  EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
+}
+
+}  // namespace
+}  // namespace comap::master
