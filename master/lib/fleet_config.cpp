@@ -3,6 +3,8 @@
 #include <set>
 
 #include "config/yaml_fields.h"
+#include "scan/robot_id.h"
+#include "text/printable.h"
 
 namespace comap::master {
 
@@ -17,6 +19,12 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     config::Fields f(node, source_name, "robot entry");
     RobotEntry robot;
     robot.id = f.text("id");
+    // The same rule the master's validator applies to every scan: a fleet naming a robot the
+    // master would reject is a config error, not a robot whose scans are all refused.
+    if (!scan::is_well_formed_robot_id(robot.id))
+      f.fail_key("id", "robot id '" + text::escape_for_display(robot.id) +
+                           "' is not a well-formed robot id (1.." +
+                           std::to_string(scan::kMaxRobotIdLength) + " of [A-Za-z0-9_.-])");
     robot.sensor = f.text("sensor", robot.sensor);
     if (robot.sensor != "rosi")
       f.fail_key("sensor", "unknown sensor '" + robot.sensor + "' (known: rosi)");

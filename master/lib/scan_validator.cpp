@@ -1,13 +1,14 @@
 #include "scan_validator.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
 #include <utility>
 
 #include "geometry/pose.h"
+#include "scan/robot_id.h"
+#include "text/printable.h"
 
 namespace comap::master {
 namespace {
@@ -24,13 +25,6 @@ std::string format(const char* fmt, ...) {
 
 ScanRejection reject(RejectReason reason, std::string detail) {
   return {reason, std::move(detail)};
-}
-
-bool well_formed_id(const std::string& id, std::size_t max_length) {
-  if (id.empty() || id.size() > max_length) return false;
-  for (unsigned char c : id)
-    if (!(std::isalnum(c) || c == '_' || c == '-' || c == '.')) return false;
-  return true;
 }
 
 // The first non-finite entry of a matrix, as "name(r,c) = value".
@@ -60,6 +54,7 @@ const std::vector<RejectReason>& reject_reasons() {
       RejectReason::non_rigid_pose, RejectReason::pose_out_of_bounds,
       RejectReason::bad_covariance, RejectReason::range_out_of_bounds,
       RejectReason::empty_scan,     RejectReason::bad_mesh_recipe,
+      RejectReason::bad_text,
   };
   return all;
 }
@@ -86,6 +81,8 @@ std::string_view reject_reason_name(RejectReason reason) {
       return "empty_scan";
     case RejectReason::bad_mesh_recipe:
       return "bad_mesh_recipe";
+    case RejectReason::bad_text:
+      return "bad_text";
   }
   return "unknown";
 }
@@ -103,9 +100,10 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                            const ValidationLimits& limits) {
   using R = RejectReason;
   // Identity.
-  if (!well_formed_id(scan.robot_id, limits.max_robot_id_length))
-    return reject(R::unknown_robot,
-                  "robot_id '" + scan.robot_id.substr(0, 80) + "' is not a well-formed robot id");
+  if (!scan::is_well_formed_robot_id(scan.robot_id, limits.max_robot_id_length))
+    return reject(R::unknown_robot, "robot_id '" +
+                                        text::escape_for_display(scan.robot_id.substr(0, 80)) +
+                                        "' is not a well-formed robot id");
   if (!limits.allowed_robots.empty() && !limits.allowed_robots.count(scan.robot_id))
     return reject(R::unknown_robot, "robot_id '" + scan.robot_id + "' is not an allowed robot");
 
@@ -229,6 +227,16 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                                  static_cast<double>(r), limits.max_range));
   }
   if (valid == 0) return reject(R::empty_scan, format("no valid return in %zu ranges", n));
+
+  // Text, last: every scan rejected before this check existed keeps its reason. Feature
+  // classes become map keys, counters and JSON strings (which must be UTF-8).
+  for (std::size_t i = 0; i < scan.features.size(); ++i) {
+    const std::string& name = scan.features[i].feature_class;
+    if (!text::is_printable_utf8(name))
+      return reject(R::bad_text, format("features[%zu].feature_class '", i) +
+                                     text::escape_for_display(name.substr(0, 80)) +
+                                     "' is not printable UTF-8");
+  }
   return std::nullopt;
 }
 

@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "scan/robot_id.h"
 #include "scan/scan_record.h"
 
 namespace comap::master {
@@ -24,6 +25,7 @@ enum class RejectReason {
   range_out_of_bounds,  // a range below 0 or above max_range
   empty_scan,           // no valid return at all
   bad_mesh_recipe,      // triangulation parameters that are non-finite or out of range
+  bad_text,             // a text field (a feature class) not printable UTF-8
 };
 
 // The stable snake_case name ("bad_size", ...): counter keys and log fields.
@@ -44,8 +46,8 @@ struct ValidationLimits {
   std::size_t max_points = std::size_t{1} << 20;  // rows*cols; the RoSi gives 48,000
   std::size_t max_features = 1024;
   double max_range = 80.0;  // metres: the LMS 200's own maximum (indoors ranges stay < 8 m)
-  std::set<std::string> allowed_robots;         // empty: any well-formed id
-  std::size_t max_robot_id_length = 64;         // well-formed: 1..max of [A-Za-z0-9_.-]
+  std::set<std::string> allowed_robots;                       // empty: any well-formed id
+  std::size_t max_robot_id_length = scan::kMaxRobotIdLength;  // scan::is_well_formed_robot_id
   double max_translation = 10'000.0;            // metres, |T_world_robot.translation()|
   double max_sensor_offset = 10.0;              // metres, |T_robot_sensor.translation()|
   double rigid_tolerance = 1e-5;                // for geometry::is_rigid (poses cross the wire)
@@ -53,7 +55,8 @@ struct ValidationLimits {
 };
 
 // Nothing when the scan may be used, else the first problem found. Checks run cheapest and
-// most fundamental first (identity, sizes, then values); values in one linear pass.
+// most fundamental first (identity, sizes, then values); values in one linear pass. Text is
+// checked last, and shown escaped (text::escape_for_display) in every detail.
 std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                            const ValidationLimits& limits = {});
 

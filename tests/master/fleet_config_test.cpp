@@ -35,6 +35,16 @@ TEST(FleetConfig, RejectsUnknownKeysDuplicatesAndBadValues) {
   expect_error("fleet: [unclosed\n", "fleet.yaml");
 }
 
+TEST(FleetConfig, RejectsARobotIdTheMasterWouldReject) {
+  expect_error("fleet: x\nrobots:\n  - id: a\n  - id: slave 2\n", "fleet.yaml:4");
+  expect_error("fleet: x\nrobots:\n  - id: \"slave\\n2\"\n", "not a well-formed robot id");
+  expect_error("fleet: x\nrobots:\n  - id: " + std::string(65, 'r') + "\n",
+               "not a well-formed robot id");
+  expect_error("fleet: x\nrobots:\n  - id: \"\"\n", "fleet.yaml:3");
+  EXPECT_EQ(parse_fleet_config("fleet: x\nrobots:\n  - id: R2-D2.v3_a\n", "f.yaml").robots[0].id,
+            "R2-D2.v3_a");
+}
+
 TEST(FleetConfig, ShippedConfigsLoad) {
   const auto c = load_fleet_config(COMAP_SOURCE_ROOT "/deployments/fleets/office.yaml");
   EXPECT_EQ(c.robots.size(), 3u);

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -173,6 +174,24 @@ TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
   EXPECT_EQ(again.points_inserted(), first.points_inserted());
   // Reloading does not count the rejections again.
   EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
+}
+
+// A feature class that is not UTF-8 is refused at the door: before, the scan was fused and
+// its class became a key of features_per_class, which the master's JSON stats dump then
+// failed on at every request.
+TEST_F(ScanIngestTest, AFeatureClassThatIsNotUtf8IsRejectedAndTheStatsStayJson) {
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map);
+  auto record = make_record("slave_1", 1);
+  record.features[0].feature_class = "door\xC3";
+  const auto outcomes = ingest.ingest({incoming(record), incoming(make_record("slave_1", 2))});
+  EXPECT_EQ(statuses(outcomes), (std::vector<AckStatus>{AckStatus::rejected, AckStatus::stored}));
+  EXPECT_EQ(outcomes[0].reason, "bad_text");
+  EXPECT_EQ(ingest.features_per_class(), (std::map<std::string, std::uint64_t>{{"door", 1}}));
+  nlohmann::json stats;
+  stats["scan_features_per_class"] = ingest.features_per_class();
+  EXPECT_NO_THROW(stats.dump());
 }
 
 // The rejection counters are written in the batch's own transaction: when counting fails,

@@ -59,7 +59,7 @@ TEST(ScanValidator, ReasonNamesAreStableSnakeCaseAndComplete) {
   const std::vector<std::string_view> expected = {
       "unknown_robot",  "oversized",          "bad_size",       "non_finite",
       "non_rigid_pose", "pose_out_of_bounds", "bad_covariance", "range_out_of_bounds",
-      "empty_scan",     "bad_mesh_recipe"};
+      "empty_scan",     "bad_mesh_recipe",    "bad_text"};
   EXPECT_EQ(reject_reason_names(), expected);
   ASSERT_EQ(reject_reasons().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
@@ -105,6 +105,12 @@ std::vector<Corruption> corruptions() {
                    l = {};
                  },
                  RR::unknown_robot, "not a well-formed"},
+      Corruption{"robot_id_with_newline",
+                 [](S& s, L& l) {
+                   s.robot_id = "slave_1\n[info] forged";
+                   l = {};
+                 },
+                 RR::unknown_robot, "robot_id 'slave_1\\x0A[info] forged'"},
       Corruption{"mesh_edge_factor_zero",
                  [](S& s, L&) {
                    s.mesh_recipe = comap::range::TriangulationOptions{};
@@ -172,6 +178,12 @@ std::vector<Corruption> corruptions() {
                  RR::range_out_of_bounds, "range[7] = -0.5"},
       Corruption{"range_beyond_max", [](S& s, L&) { s.image.ranges[100] = 200.0f; },
                  RR::range_out_of_bounds, "range[100] = 200"},
+      Corruption{"feature_class_not_utf8",
+                 [](S& s, L&) { s.features[0].feature_class = "door\xFF"; }, RR::bad_text,
+                 "features[0].feature_class 'door\\xFF' is not printable UTF-8"},
+      Corruption{"feature_class_with_newline",
+                 [](S& s, L&) { s.features[0].feature_class = "door\n[info] forged"; },
+                 RR::bad_text, "features[0].feature_class 'door\\x0A[info] forged'"},
       Corruption{"no_return",
                  [](S& s, L&) { std::fill(s.image.ranges.begin(), s.image.ranges.end(), 0.0f); },
                  RR::empty_scan, "48000"},
