@@ -96,19 +96,25 @@ const std::vector<std::string_view>& reject_reason_names() {
   return names;
 }
 
-std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
-                                           const ValidationLimits& limits) {
-  using R = RejectReason;
-  // Identity.
+namespace {
+
+using R = RejectReason;
+using Verdict = std::optional<ScanRejection>;
+
+// Identity: a well-formed id (shown escaped: it may hold anything), then one of the fleet.
+Verdict check_identity(const scan::ScanRecord& scan, const ValidationLimits& limits) {
   if (!scan::is_well_formed_robot_id(scan.robot_id, limits.max_robot_id_length))
     return reject(R::unknown_robot, "robot_id '" +
                                         text::escape_for_display(scan.robot_id.substr(0, 80)) +
                                         "' is not a well-formed robot id");
   if (!limits.allowed_robots.empty() && !limits.allowed_robots.count(scan.robot_id))
     return reject(R::unknown_robot, "robot_id '" + scan.robot_id + "' is not an allowed robot");
+  return std::nullopt;
+}
 
-  // Sizes: first against the limits (so no huge allocation is ever trusted), then for
-  // agreement with rows x cols.
+// Sizes: first against the limits (so no huge allocation is ever trusted), then for
+// agreement with rows x cols.
+Verdict check_sizes(const scan::ScanRecord& scan, const ValidationLimits& limits) {
   const range::RangeImage& image = scan.image;
   if (image.rows > limits.max_rows)
     return reject(R::oversized, format("rows = %d > %d", image.rows, limits.max_rows));
@@ -143,36 +149,45 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
     return reject(R::bad_size, format("colours_rgb.size() = %zu, colour_seen.size() = %zu, "
                                       "rows x cols = %zu",
                                       image.colours_rgb.size(), image.colour_seen.size(), n));
+  return std::nullopt;
+}
 
-  // Poses and covariance.
+// Every pose and covariance entry is finite.
+Verdict check_pose_values(const scan::ScanRecord& scan, const ValidationLimits&) {
   if (auto bad = first_non_finite(scan.T_world_robot.matrix(), "T_world_robot"))
     return reject(R::non_finite, *bad);
   if (auto bad = first_non_finite(scan.T_robot_sensor.matrix(), "T_robot_sensor"))
     return reject(R::non_finite, *bad);
   if (auto bad = first_non_finite(scan.pose_covariance, "pose_covariance"))
     return reject(R::non_finite, *bad);
+  return std::nullopt;
+}
+
+// How far a pose's rotation is from one, as "name: |R^T R - I| = ..., det R = ...".
+std::string rigidity_detail(const char* name, const Eigen::Isometry3d& T) {
+  return format(
+      "%s: |R^T R - I| = %g, det R = %g", name,
+      (T.linear().transpose() * T.linear() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff(),
+      T.linear().determinant());
+}
+
+// Both poses are a rotation and a translation, within the distance limits.
+Verdict check_pose(const scan::ScanRecord& scan, const ValidationLimits& limits) {
   if (!geometry::is_rigid(scan.T_world_robot, limits.rigid_tolerance))
-    return reject(R::non_rigid_pose,
-                  format("T_world_robot: |R^T R - I| = %g, det R = %g",
-                         (scan.T_world_robot.linear().transpose() * scan.T_world_robot.linear() -
-                          Eigen::Matrix3d::Identity())
-                             .cwiseAbs()
-                             .maxCoeff(),
-                         scan.T_world_robot.linear().determinant()));
+    return reject(R::non_rigid_pose, rigidity_detail("T_world_robot", scan.T_world_robot));
   if (!geometry::is_rigid(scan.T_robot_sensor, limits.rigid_tolerance))
-    return reject(R::non_rigid_pose,
-                  format("T_robot_sensor: |R^T R - I| = %g, det R = %g",
-                         (scan.T_robot_sensor.linear().transpose() * scan.T_robot_sensor.linear() -
-                          Eigen::Matrix3d::Identity())
-                             .cwiseAbs()
-                             .maxCoeff(),
-                         scan.T_robot_sensor.linear().determinant()));
+    return reject(R::non_rigid_pose, rigidity_detail("T_robot_sensor", scan.T_robot_sensor));
   if (const double t = scan.T_world_robot.translation().norm(); t > limits.max_translation)
     return reject(R::pose_out_of_bounds,
                   format("|T_world_robot.translation| = %g m > %g m", t, limits.max_translation));
   if (const double t = scan.T_robot_sensor.translation().norm(); t > limits.max_sensor_offset)
     return reject(R::pose_out_of_bounds, format("|T_robot_sensor.translation| = %g m > %g m", t,
                                                 limits.max_sensor_offset));
+  return std::nullopt;
+}
+
+// The pose covariance is symmetric (relative to its largest entry) with no negative variance.
+Verdict check_covariance(const scan::ScanRecord& scan, const ValidationLimits& limits) {
   const geometry::Matrix6d& C = scan.pose_covariance;
   const double scale = std::max(1.0, C.cwiseAbs().maxCoeff());
   for (int r = 0; r < 6; ++r) {
@@ -183,8 +198,11 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
         return reject(R::bad_covariance, format("pose_covariance(%d,%d) = %g != (%d,%d) = %g", r, c,
                                                 C(r, c), c, r, C(c, r)));
   }
+  return std::nullopt;
+}
 
-  // Features.
+// Every number of every feature is finite.
+Verdict check_feature_values(const scan::ScanRecord& scan, const ValidationLimits&) {
   for (std::size_t i = 0; i < scan.features.size(); ++i) {
     const scan::Feature& f = scan.features[i];
     bool finite = f.centre.allFinite() && f.normal.allFinite() && f.size.allFinite() &&
@@ -192,25 +210,34 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
     for (const auto& corner : f.corners) finite = finite && corner.allFinite();
     if (!finite) return reject(R::non_finite, format("features[%zu] has a non-finite value", i));
   }
+  return std::nullopt;
+}
 
-  // The mesh recipe the master rebuilds the slave's mesh with.
-  if (const auto& m = scan.mesh_recipe) {
-    const bool finite = std::isfinite(m->edge_factor) && std::isfinite(m->range_noise) &&
-                        std::isfinite(m->noise_factor);
-    if (!finite) return reject(R::non_finite, "mesh recipe has a non-finite value");
-    if (!(m->edge_factor >= 1.0f && m->edge_factor <= 50.0f) ||
-        !(m->range_noise > 0.0f && m->range_noise <= 1.0f) ||
-        !(m->noise_factor >= 0.0f && m->noise_factor <= 100.0f))
-      return reject(R::bad_mesh_recipe,
-                    format("mesh recipe edge_factor %g, range_noise %g, noise_factor %g",
-                           m->edge_factor, m->range_noise, m->noise_factor));
-  }
+// The mesh recipe the master rebuilds the slave's mesh with: finite and within range.
+Verdict check_mesh_recipe(const scan::ScanRecord& scan, const ValidationLimits&) {
+  const auto& m = scan.mesh_recipe;
+  if (!m) return std::nullopt;
+  const bool finite = std::isfinite(m->edge_factor) && std::isfinite(m->range_noise) &&
+                      std::isfinite(m->noise_factor);
+  if (!finite) return reject(R::non_finite, "mesh recipe has a non-finite value");
+  if (!(m->edge_factor >= 1.0f && m->edge_factor <= 50.0f) ||
+      !(m->range_noise > 0.0f && m->range_noise <= 1.0f) ||
+      !(m->noise_factor >= 0.0f && m->noise_factor <= 100.0f))
+    return reject(R::bad_mesh_recipe,
+                  format("mesh recipe edge_factor %g, range_noise %g, noise_factor %g",
+                         m->edge_factor, m->range_noise, m->noise_factor));
+  return std::nullopt;
+}
 
-  // Angles, then ranges in one pass.
+// Angles, then ranges in one pass: each finite and within [0, max_range], at least one > 0.
+// Runs after check_sizes, so ranges.size() == rows x cols.
+Verdict check_ranges(const scan::ScanRecord& scan, const ValidationLimits& limits) {
+  const range::RangeImage& image = scan.image;
   if (auto bad = first_non_finite(image.beam_angles, "beam_angles"))
     return reject(R::non_finite, *bad);
   if (auto bad = first_non_finite(image.row_angles, "row_angles"))
     return reject(R::non_finite, *bad);
+  const std::size_t n = static_cast<std::size_t>(image.rows) * static_cast<std::size_t>(image.cols);
   const float max_range = static_cast<float>(limits.max_range);
   const float* ranges = image.ranges.data();
   std::size_t valid = 0;
@@ -227,9 +254,12 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                                  static_cast<double>(r), limits.max_range));
   }
   if (valid == 0) return reject(R::empty_scan, format("no valid return in %zu ranges", n));
+  return std::nullopt;
+}
 
-  // Text, last: every scan rejected before this check existed keeps its reason. Feature
-  // classes become map keys, counters and JSON strings (which must be UTF-8).
+// Text, last: every scan rejected before this check existed keeps its reason. Feature
+// classes become map keys, counters and JSON strings (which must be UTF-8).
+Verdict check_text(const scan::ScanRecord& scan, const ValidationLimits&) {
   for (std::size_t i = 0; i < scan.features.size(); ++i) {
     const std::string& name = scan.features[i].feature_class;
     if (!text::is_printable_utf8(name))
@@ -237,6 +267,20 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                      text::escape_for_display(name.substr(0, 80)) +
                                      "' is not printable UTF-8");
   }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
+                                           const ValidationLimits& limits) {
+  using Check = Verdict (*)(const scan::ScanRecord&, const ValidationLimits&);
+  // The order is the contract: cheapest and most fundamental first, text last.
+  static constexpr Check kChecks[] = {check_identity,    check_sizes,      check_pose_values,
+                                      check_pose,        check_covariance, check_feature_values,
+                                      check_mesh_recipe, check_ranges,     check_text};
+  for (const Check check : kChecks)
+    if (auto rejection = check(scan, limits)) return rejection;
   return std::nullopt;
 }
 
