@@ -10,6 +10,7 @@
 #include "landmark_evaluation.h"
 #include "landmarks/classifier.h"
 #include "world.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 

@@ -8,6 +8,7 @@
 #include "config/yaml_fields.h"
 #include "geometry/pose.h"
 #include "random.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 

@@ -4,7 +4,7 @@
 // into walls, fire extinguishers as upright cylinders, and flat decals (posters, windows) on
 // wall faces. Every surface carries a material (colour for cameras, reflectivity for laser
 // intensity). The world answers rays (the simulated RoSi, visibility), point-to-surface
-// distances and surface samples (map evaluation).
+// distances and surface samples (map evaluation). World files are read by world_reader.h.
 //
 // World frame: z up, floor at `floor.height` (0 in the shipped worlds). Angles in the YAML
 // are degrees and named `*_deg`; everything else is SI.
@@ -246,13 +246,5 @@ class World {
   std::vector<std::uint32_t> cell_start_;  // nx*ny + 1
   std::vector<std::uint32_t> cell_items_;
 };
-
-// Loading: `load_world` reads a file; `parse_world` reads YAML text, naming `source_name`
-// in errors. Both throw ConfigError (common/config/yaml_fields.h): unknown keys, missing required
-// keys, bad values and unknown material names, each with `file:line:col`, and impossible geometry
-// (a decal off any wall) naming the file and the element.
-World load_world(const std::string& path);
-World parse_world(const std::string& yaml_text, const std::string& source_name);
-WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source_name);
 
 }  // namespace comap::sim

@@ -20,6 +20,7 @@
 #include "scenario.h"
 #include "simulated_slave.h"
 #include "stereo_renderer.h"
+#include "world_reader.h"
 
 namespace {
 

@@ -18,6 +18,7 @@
 #include "range_texture.h"
 #include "rosi_simulator.h"
 #include "world.h"
+#include "world_reader.h"
 
 namespace {
 

@@ -8,6 +8,7 @@
 #include "landmark_evaluation.h"
 #include "landmarks/landmark_extractor.h"
 #include "random.h"
+#include "world_reader.h"
 
 namespace comap::master::landmarks {
 namespace {

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "test_worlds.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

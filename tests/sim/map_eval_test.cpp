@@ -5,6 +5,7 @@
 #include "geometry/pose.h"
 #include "rosi_simulator.h"
 #include "test_worlds.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

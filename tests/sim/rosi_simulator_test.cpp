@@ -8,6 +8,7 @@
 
 #include "geometry/pose.h"
 #include "test_worlds.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

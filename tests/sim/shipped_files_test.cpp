@@ -10,6 +10,7 @@
 #include "rosi_simulator.h"
 #include "scenario.h"
 #include "world.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

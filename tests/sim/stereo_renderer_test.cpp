@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "test_worlds.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

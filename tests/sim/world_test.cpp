@@ -9,6 +9,7 @@
 
 #include "config/yaml_fields.h"
 #include "test_worlds.h"
+#include "world_reader.h"
 
 namespace comap::sim {
 namespace {

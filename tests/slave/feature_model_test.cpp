@@ -9,6 +9,7 @@
 
 #include "config/yaml_fields.h"
 #include "world.h"
+#include "world_reader.h"
 
 namespace comap::slave {
 namespace {

@@ -13,6 +13,7 @@
 #include "feature_model.h"
 #include "rosi_simulator.h"
 #include "world.h"
+#include "world_reader.h"
 
 namespace comap::slave {
 namespace {

@@ -7,6 +7,7 @@
 #include "measured_objects.h"
 #include "random.h"
 #include "synthetic_scene.h"
+#include "world_reader.h"
 
 namespace comap::master::landmarks {
 namespace {

@@ -5,6 +5,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "world_reader.h"
+
 namespace comap::sim {
 namespace {
 
