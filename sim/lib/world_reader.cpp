@@ -82,6 +82,111 @@ std::vector<YAML::Node> optional_list(Fields& f, const char* key) {
   return sequence(node, f.source(), key);
 }
 
+// One element of each list; the item's Fields names it in every error.
+Wall parse_wall(Fields& f, std::size_t i, double storey, const MaterialTable& materials) {
+  Wall w;
+  w.name = f.text("name", "wall-" + std::to_string(i + 1));
+  w.from = f.vec2("from");
+  w.to = f.vec2("to");
+  if ((w.to - w.from).norm() <= 0.0) f.fail_key("to", "'from' and 'to' must differ");
+  w.thickness = f.positive("thickness");
+  w.height = f.positive_or("height", 0.0);
+  if (w.height > storey + 1e-9) f.fail_key("height", "wall is taller than the storey");
+  w.material = materials.get(f, "material");
+  f.finish();
+  return w;
+}
+
+Furniture parse_furniture(Fields& f, double floor_height, const MaterialTable& materials) {
+  Furniture b;
+  b.name = f.text("name");
+  b.centre = f.vec2("centre");
+  const std::string shape = f.text("shape", "box");
+  if (shape == "cylinder") {
+    for (const char* key : {"size", "yaw_deg"})
+      if (f.has(key))
+        f.fail_key(key, std::string("a cylinder takes 'radius' and 'height', not '") + key + "'");
+    const double radius = f.positive("radius");
+    b.size = Eigen::Vector3d(2 * radius, 2 * radius, f.positive("height"));
+    b.cylinder = true;
+  } else if (shape == "box") {
+    for (const char* key : {"radius", "height"})
+      if (f.has(key)) f.fail_key(key, std::string("a box takes 'size', not '") + key + "'");
+    b.size = f.vec3("size");
+    if (b.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
+    b.yaw = f.number("yaw_deg", 0.0) * M_PI / 180.0;
+  } else {
+    f.fail_key("shape", "key 'shape' must be 'box' or 'cylinder'");
+  }
+  b.base = f.number("base", floor_height);
+  b.material = materials.get(f, "material");
+  f.finish();
+  return b;
+}
+
+Door parse_door(Fields& f, double storey, const MaterialTable& materials) {
+  Door d;
+  d.name = f.text("name");
+  d.centre = f.vec2("centre");
+  const Eigen::Vector2d n = f.vec2("normal");
+  if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
+  d.normal = n.normalized();
+  d.width = f.positive("width");
+  d.height = f.positive("height");
+  if (d.height + Door::kFrameWidth > storey)
+    f.fail_key("height", "door and frame do not fit under the ceiling");
+  d.wall_thickness = f.positive_or("wall_thickness", d.wall_thickness);
+  const std::string handle = f.text("handle", "right");
+  if (handle != "left" && handle != "right")
+    f.fail_key("handle", "key 'handle' must be 'left' or 'right'");
+  d.handle_right = handle == "right";
+  d.leaf = materials.get(f, "material");
+  d.frame = materials.get(f, "frame_material");
+  d.handle = materials.get(f, "handle_material");
+  f.finish();
+  return d;
+}
+
+Extinguisher parse_extinguisher(Fields& f, double floor_height, const MaterialTable& materials) {
+  Extinguisher x;
+  x.name = f.text("name");
+  const auto base = f.numbers("base", 3, 2);
+  x.base = Eigen::Vector3d(base[0], base[1], base.size() == 3 ? base[2] : floor_height);
+  x.radius = f.positive("radius");
+  x.height = f.positive("height");
+  x.material = materials.get(f, "material");
+  f.finish();
+  return x;
+}
+
+Decal parse_decal(Fields& f, const MaterialTable& materials) {
+  Decal d;
+  d.name = f.text("name");
+  const std::string type = f.text("type");
+  if (type == "poster") {
+    d.type = Decal::Type::poster;
+  } else if (type == "window") {
+    d.type = Decal::Type::window;
+  } else {
+    f.fail_key("type", "key 'type' must be 'poster' or 'window'");
+  }
+  d.centre = f.vec3("centre");
+  const Eigen::Vector2d n = f.vec2("normal");
+  if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
+  d.normal = n.normalized();
+  d.size = f.vec2("size");
+  if (d.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
+  d.material = materials.get(f, "material");
+  if (f.has("frame_material")) {
+    d.has_frame = true;
+    d.frame = materials.get(f, "frame_material");
+    if (d.size.minCoeff() <= 3 * Decal::kFrameWidth)
+      f.fail_key("size", "a framed decal must be wider and taller than three frame widths");
+  }
+  f.finish();
+  return d;
+}
+
 }  // namespace
 
 WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& source) {
@@ -103,115 +208,28 @@ WorldSpec parse_world_spec(const std::string& yaml_text, const std::string& sour
   if (spec.ceiling.height <= spec.floor.height)
     top.fail_key("ceiling", "ceiling height must be above the floor height");
   const double storey = spec.ceiling.height - spec.floor.height;
+  const double floor_height = spec.floor.height;
 
   const auto walls = sequence(top.node("walls"), source, "walls");
   for (std::size_t i = 0; i < walls.size(); ++i) {
     Fields f(walls[i], source, item_name(walls[i], "wall", i));
-    Wall w;
-    w.name = f.text("name", "wall-" + std::to_string(i + 1));
-    w.from = f.vec2("from");
-    w.to = f.vec2("to");
-    if ((w.to - w.from).norm() <= 0.0) f.fail_key("to", "'from' and 'to' must differ");
-    w.thickness = f.positive("thickness");
-    w.height = f.positive_or("height", 0.0);
-    if (w.height > storey + 1e-9) f.fail_key("height", "wall is taller than the storey");
-    w.material = materials.get(f, "material");
-    f.finish();
-    spec.walls.push_back(w);
+    spec.walls.push_back(parse_wall(f, i, storey, materials));
   }
-
   for (const YAML::Node& item : optional_list(top, "furniture")) {
     Fields f(item, source, item_name(item, "furniture", spec.furniture.size()));
-    Furniture b;
-    b.name = f.text("name");
-    b.centre = f.vec2("centre");
-    const std::string shape = f.text("shape", "box");
-    if (shape == "cylinder") {
-      for (const char* key : {"size", "yaw_deg"})
-        if (f.has(key))
-          f.fail_key(key, std::string("a cylinder takes 'radius' and 'height', not '") + key + "'");
-      const double radius = f.positive("radius");
-      b.size = Eigen::Vector3d(2 * radius, 2 * radius, f.positive("height"));
-      b.cylinder = true;
-    } else if (shape == "box") {
-      for (const char* key : {"radius", "height"})
-        if (f.has(key)) f.fail_key(key, std::string("a box takes 'size', not '") + key + "'");
-      b.size = f.vec3("size");
-      if (b.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
-      b.yaw = f.number("yaw_deg", 0.0) * M_PI / 180.0;
-    } else {
-      f.fail_key("shape", "key 'shape' must be 'box' or 'cylinder'");
-    }
-    b.base = f.number("base", spec.floor.height);
-    b.material = materials.get(f, "material");
-    f.finish();
-    spec.furniture.push_back(b);
+    spec.furniture.push_back(parse_furniture(f, floor_height, materials));
   }
-
   for (const YAML::Node& item : optional_list(top, "doors")) {
     Fields f(item, source, item_name(item, "door", spec.doors.size()));
-    Door d;
-    d.name = f.text("name");
-    d.centre = f.vec2("centre");
-    const Eigen::Vector2d n = f.vec2("normal");
-    if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
-    d.normal = n.normalized();
-    d.width = f.positive("width");
-    d.height = f.positive("height");
-    if (d.height + Door::kFrameWidth > storey)
-      f.fail_key("height", "door and frame do not fit under the ceiling");
-    d.wall_thickness = f.positive_or("wall_thickness", d.wall_thickness);
-    const std::string handle = f.text("handle", "right");
-    if (handle != "left" && handle != "right")
-      f.fail_key("handle", "key 'handle' must be 'left' or 'right'");
-    d.handle_right = handle == "right";
-    d.leaf = materials.get(f, "material");
-    d.frame = materials.get(f, "frame_material");
-    d.handle = materials.get(f, "handle_material");
-    f.finish();
-    spec.doors.push_back(d);
+    spec.doors.push_back(parse_door(f, storey, materials));
   }
-
   for (const YAML::Node& item : optional_list(top, "extinguishers")) {
     Fields f(item, source, item_name(item, "extinguisher", spec.extinguishers.size()));
-    Extinguisher x;
-    x.name = f.text("name");
-    const auto base = f.numbers("base", 3, 2);
-    x.base = Eigen::Vector3d(base[0], base[1], base.size() == 3 ? base[2] : spec.floor.height);
-    x.radius = f.positive("radius");
-    x.height = f.positive("height");
-    x.material = materials.get(f, "material");
-    f.finish();
-    spec.extinguishers.push_back(x);
+    spec.extinguishers.push_back(parse_extinguisher(f, floor_height, materials));
   }
-
   for (const YAML::Node& item : optional_list(top, "decals")) {
     Fields f(item, source, item_name(item, "decal", spec.decals.size()));
-    Decal d;
-    d.name = f.text("name");
-    const std::string type = f.text("type");
-    if (type == "poster") {
-      d.type = Decal::Type::poster;
-    } else if (type == "window") {
-      d.type = Decal::Type::window;
-    } else {
-      f.fail_key("type", "key 'type' must be 'poster' or 'window'");
-    }
-    d.centre = f.vec3("centre");
-    const Eigen::Vector2d n = f.vec2("normal");
-    if (n.norm() < 1e-9) f.fail_key("normal", "key 'normal' must not be zero");
-    d.normal = n.normalized();
-    d.size = f.vec2("size");
-    if (d.size.minCoeff() <= 0.0) f.fail_key("size", "key 'size' must be positive");
-    d.material = materials.get(f, "material");
-    if (f.has("frame_material")) {
-      d.has_frame = true;
-      d.frame = materials.get(f, "frame_material");
-      if (d.size.minCoeff() <= 3 * Decal::kFrameWidth)
-        f.fail_key("size", "a framed decal must be wider and taller than three frame widths");
-    }
-    f.finish();
-    spec.decals.push_back(d);
+    spec.decals.push_back(parse_decal(f, materials));
   }
   top.finish();
   return spec;
