@@ -38,51 +38,56 @@ bool strictly_inside(const World::Primitive& p, const Eigen::Vector3d& x) {
   return std::abs(lx) < p.half.x() && std::abs(ly) < p.half.y();
 }
 
-// Ray against one primitive: entering distance in (kMinT, t_max) and the outward normal.
-bool intersect(const World::Primitive& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-               const Eigen::Vector3d& inv_d, double t_max, double& t_out, Eigen::Vector3d& n_out) {
-  const Eigen::Vector3d rel = o - p.centre;
-  if (p.cylinder) {
-    const double r = p.half.x(), hz = p.half.z();
-    double best = kInf;
-    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-    // Side: |rel_xy + t d_xy| = r.
-    const double a = d.x() * d.x() + d.y() * d.y();
-    if (a > 1e-18) {
-      const double b = rel.x() * d.x() + rel.y() * d.y();
-      const double c = rel.x() * rel.x() + rel.y() * rel.y() - r * r;
-      const double disc = b * b - a * c;
-      if (disc >= 0.0 && c > 0.0) {  // c <= 0: the origin is inside the infinite cylinder
-        const double t = (-b - std::sqrt(disc)) / a;
-        if (t > kMinT && t < t_max) {
-          const double z = rel.z() + t * d.z();
-          if (std::abs(z) <= hz) {
-            best = t;
-            normal = Eigen::Vector3d(rel.x() + t * d.x(), rel.y() + t * d.y(), 0.0) / r;
-          }
+// Ray against an upright cylinder (rel = origin - its mid-axis point): the side, or a cap
+// entered from outside, at kMinT < t < t_max, with the outward normal.
+bool intersect_cylinder(const World::Primitive& p, const Eigen::Vector3d& rel,
+                        const Eigen::Vector3d& d, const Eigen::Vector3d& inv_d, double t_max,
+                        double& t_out, Eigen::Vector3d& n_out) {
+  const double r = p.half.x(), hz = p.half.z();
+  double best = kInf;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  // Side: |rel_xy + t d_xy| = r.
+  const double a = d.x() * d.x() + d.y() * d.y();
+  if (a > 1e-18) {
+    const double b = rel.x() * d.x() + rel.y() * d.y();
+    const double c = rel.x() * rel.x() + rel.y() * rel.y() - r * r;
+    const double disc = b * b - a * c;
+    if (disc >= 0.0 && c > 0.0) {  // c <= 0: the origin is inside the infinite cylinder
+      const double t = (-b - std::sqrt(disc)) / a;
+      if (t > kMinT && t < t_max) {
+        const double z = rel.z() + t * d.z();
+        if (std::abs(z) <= hz) {
+          best = t;
+          normal = Eigen::Vector3d(rel.x() + t * d.x(), rel.y() + t * d.y(), 0.0) / r;
         }
       }
     }
-    // Caps, entered from outside only.
-    if (d.z() != 0.0) {
-      const double cap = d.z() < 0.0 ? hz : -hz;
-      if ((cap > 0.0 && rel.z() > hz) || (cap < 0.0 && rel.z() < -hz)) {
-        const double t = (cap - rel.z()) * inv_d.z();
-        if (t > kMinT && t < std::min(best, t_max)) {
-          const double x = rel.x() + t * d.x(), y = rel.y() + t * d.y();
-          if (x * x + y * y <= r * r) {
-            best = t;
-            normal = Eigen::Vector3d(0.0, 0.0, cap > 0.0 ? 1.0 : -1.0);
-          }
-        }
-      }
-    }
-    if (best == kInf) return false;
-    t_out = best;
-    n_out = normal;
-    return true;
   }
+  // Caps, entered from outside only.
+  if (d.z() != 0.0) {
+    const double cap = d.z() < 0.0 ? hz : -hz;
+    if ((cap > 0.0 && rel.z() > hz) || (cap < 0.0 && rel.z() < -hz)) {
+      const double t = (cap - rel.z()) * inv_d.z();
+      if (t > kMinT && t < std::min(best, t_max)) {
+        const double x = rel.x() + t * d.x(), y = rel.y() + t * d.y();
+        if (x * x + y * y <= r * r) {
+          best = t;
+          normal = Eigen::Vector3d(0.0, 0.0, cap > 0.0 ? 1.0 : -1.0);
+        }
+      }
+    }
+  }
+  if (best == kInf) return false;
+  t_out = best;
+  n_out = normal;
+  return true;
+}
 
+// Ray against a box (rel = origin - its centre), slab test in the box's own frame: the
+// entering face at kMinT < t < t_max, with its outward normal in the world frame.
+bool intersect_box(const World::Primitive& p, const Eigen::Vector3d& rel, const Eigen::Vector3d& d,
+                   const Eigen::Vector3d& inv_d, double t_max, double& t_out,
+                   Eigen::Vector3d& n_out) {
   Eigen::Vector3d lo, ld, li;
   if (p.axis_aligned) {
     lo = rel;
@@ -314,7 +319,9 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
 bool World::intersect(const Primitive& primitive, const Eigen::Vector3d& origin,
                       const Eigen::Vector3d& unit_dir, const Eigen::Vector3d& inv_d, double t_max,
                       double& t, Eigen::Vector3d& normal) {
-  return sim::intersect(primitive, origin, unit_dir, inv_d, t_max, t, normal);
+  const Eigen::Vector3d rel = origin - primitive.centre;
+  return primitive.cylinder ? intersect_cylinder(primitive, rel, unit_dir, inv_d, t_max, t, normal)
+                            : intersect_box(primitive, rel, unit_dir, inv_d, t_max, t, normal);
 }
 
 int World::decal_at(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const {
@@ -400,41 +407,32 @@ void World::build_grid() {
   cell_start_.back() = static_cast<std::uint32_t>(cell_items_.size());
 }
 
-std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
-                                  double max_range) const {
-  const Eigen::Vector3d inv_d = d.cwiseInverse();
-  double best_t = kInf;
-  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
-  int best_prim = -1;
-  SurfaceKind plane_kind = SurfaceKind::floor;
+std::optional<World::PlaneHit> World::floor_or_ceiling_hit(const Eigen::Vector3d& o,
+                                                           const Eigen::Vector3d& d,
+                                                           const Eigen::Vector3d& inv_d,
+                                                           double max_range) const {
+  if (d.z() == 0.0) return std::nullopt;
+  const bool down = d.z() < 0.0;
+  const double h = down ? spec_.floor.height : spec_.ceiling.height;
+  const double t = (h - o.z()) * inv_d.z();
+  if (!(t > kMinT && t <= max_range)) return std::nullopt;
+  const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
+  if (!(x >= spec_.footprint_min.x() && x <= spec_.footprint_max.x() &&
+        y >= spec_.footprint_min.y() && y <= spec_.footprint_max.y()))
+    return std::nullopt;
+  return PlaneHit{t, Eigen::Vector3d(0, 0, down ? 1.0 : -1.0),
+                  down ? SurfaceKind::floor : SurfaceKind::ceiling};
+}
 
-  // Floor or ceiling first: they bound every ray that leaves the horizontal.
-  if (d.z() != 0.0) {
-    const bool down = d.z() < 0.0;
-    const double h = down ? spec_.floor.height : spec_.ceiling.height;
-    const double t = (h - o.z()) * inv_d.z();
-    if (t > kMinT && t <= max_range) {
-      const double x = o.x() + t * d.x(), y = o.y() + t * d.y();
-      if (x >= spec_.footprint_min.x() && x <= spec_.footprint_max.x() &&
-          y >= spec_.footprint_min.y() && y <= spec_.footprint_max.y()) {
-        best_t = t;
-        best_n = Eigen::Vector3d(0, 0, down ? 1.0 : -1.0);
-        plane_kind = down ? SurfaceKind::floor : SurfaceKind::ceiling;
-      }
-    }
-  }
-  const double t_limit = std::min(best_t, max_range);
-
-  // Clip the ray to the grid rectangle, then walk its cells (Amanatides-Woo).
-  double t_enter = 0.0, t_exit = t_limit;
+bool World::clip_to_grid(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                         const Eigen::Vector3d& inv_d, double& t_enter, double& t_exit) const {
   const double gx[2] = {grid_min_.x(), grid_min_.x() + nx_ * cell_};
   const double gy[2] = {grid_min_.y(), grid_min_.y() + ny_ * cell_};
-  bool walk = true;
-  for (int a = 0; a < 2 && walk; ++a) {
+  for (int a = 0; a < 2; ++a) {
     const double oa = o[a], da = d[a];
     const double* g = a == 0 ? gx : gy;
     if (da == 0.0) {
-      walk = oa >= g[0] && oa <= g[1];
+      if (!(oa >= g[0] && oa <= g[1])) return false;
     } else {
       double t1 = (g[0] - oa) * inv_d[a], t2 = (g[1] - oa) * inv_d[a];
       if (t1 > t2) std::swap(t1, t2);
@@ -442,45 +440,86 @@ std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3
       t_exit = std::min(t_exit, t2);
     }
   }
-  if (walk && t_enter <= t_exit) {
-    const double px = o.x() + t_enter * d.x(), py = o.y() + t_enter * d.y();
-    int ix = std::clamp(static_cast<int>(std::floor((px - grid_min_.x()) / cell_)), 0, nx_ - 1);
-    int iy = std::clamp(static_cast<int>(std::floor((py - grid_min_.y()) / cell_)), 0, ny_ - 1);
-    const int step_x = d.x() > 0.0 ? 1 : -1, step_y = d.y() > 0.0 ? 1 : -1;
-    double next_x = kInf, next_y = kInf, delta_x = kInf, delta_y = kInf;
-    if (d.x() != 0.0) {
-      next_x = (grid_min_.x() + (ix + (d.x() > 0.0 ? 1 : 0)) * cell_ - o.x()) * inv_d.x();
-      delta_x = cell_ * std::abs(inv_d.x());
-    }
-    if (d.y() != 0.0) {
-      next_y = (grid_min_.y() + (iy + (d.y() > 0.0 ? 1 : 0)) * cell_ - o.y()) * inv_d.y();
-      delta_y = cell_ * std::abs(inv_d.y());
-    }
-    for (;;) {
-      const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
-      for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const std::uint32_t id = cell_items_[k];
-        double t;
-        Eigen::Vector3d n;
-        if (intersect(primitives_[id], o, d, inv_d, std::min(best_t, max_range), t, n)) {
-          best_t = t;
-          best_n = n;
-          best_prim = static_cast<int>(id);
-        }
+  return t_enter <= t_exit;
+}
+
+int World::nearest_primitive_hit(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                 const Eigen::Vector3d& inv_d, double max_range, double& best_t,
+                                 Eigen::Vector3d& best_n) const {
+  double t_enter = 0.0, t_exit = std::min(best_t, max_range);
+  if (!clip_to_grid(o, d, inv_d, t_enter, t_exit)) return -1;
+  int best_prim = -1;
+  const double px = o.x() + t_enter * d.x(), py = o.y() + t_enter * d.y();
+  int ix = std::clamp(static_cast<int>(std::floor((px - grid_min_.x()) / cell_)), 0, nx_ - 1);
+  int iy = std::clamp(static_cast<int>(std::floor((py - grid_min_.y()) / cell_)), 0, ny_ - 1);
+  const int step_x = d.x() > 0.0 ? 1 : -1, step_y = d.y() > 0.0 ? 1 : -1;
+  double next_x = kInf, next_y = kInf, delta_x = kInf, delta_y = kInf;
+  if (d.x() != 0.0) {
+    next_x = (grid_min_.x() + (ix + (d.x() > 0.0 ? 1 : 0)) * cell_ - o.x()) * inv_d.x();
+    delta_x = cell_ * std::abs(inv_d.x());
+  }
+  if (d.y() != 0.0) {
+    next_y = (grid_min_.y() + (iy + (d.y() > 0.0 ? 1 : 0)) * cell_ - o.y()) * inv_d.y();
+    delta_y = cell_ * std::abs(inv_d.y());
+  }
+  for (;;) {
+    const std::size_t c = static_cast<std::size_t>(iy) * nx_ + ix;
+    for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+      const std::uint32_t id = cell_items_[k];
+      double t;
+      Eigen::Vector3d n;
+      if (intersect(primitives_[id], o, d, inv_d, std::min(best_t, max_range), t, n)) {
+        best_t = t;
+        best_n = n;
+        best_prim = static_cast<int>(id);
       }
-      const double cell_exit = std::min(next_x, next_y);
-      if (best_t <= cell_exit || cell_exit >= t_exit) break;
-      if (next_x < next_y) {
-        ix += step_x;
-        next_x += delta_x;
-        if (ix < 0 || ix >= nx_) break;
-      } else {
-        iy += step_y;
-        next_y += delta_y;
-        if (iy < 0 || iy >= ny_) break;
-      }
+    }
+    // A hit inside this cell is nearer than anything in the cells beyond.
+    const double cell_exit = std::min(next_x, next_y);
+    if (best_t <= cell_exit || cell_exit >= t_exit) break;
+    if (next_x < next_y) {
+      ix += step_x;
+      next_x += delta_x;
+      if (ix < 0 || ix >= nx_) break;
+    } else {
+      iy += step_y;
+      next_y += delta_y;
+      if (iy < 0 || iy >= ny_) break;
     }
   }
+  return best_prim;
+}
+
+void World::shade_primitive_hit(const Primitive& p, Hit& hit) const {
+  hit.reflectivity = p.reflectivity;
+  hit.colour = p.colour;
+  hit.kind = p.kind;
+  hit.element = p.element;
+  if (spec_.decals.empty() || p.cylinder ||
+      (p.kind != SurfaceKind::wall && p.kind != SurfaceKind::furniture))
+    return;
+  hit.decal = decal_at(hit.point, hit.normal);
+  if (hit.decal >= 0) {
+    const Material& m = spec_.decals[hit.decal].material_at(hit.point);
+    hit.reflectivity = m.reflectivity;
+    hit.colour = m.colour;
+  }
+}
+
+std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                  double max_range) const {
+  const Eigen::Vector3d inv_d = d.cwiseInverse();
+  double best_t = kInf;
+  Eigen::Vector3d best_n = Eigen::Vector3d::UnitZ();
+  SurfaceKind plane_kind = SurfaceKind::floor;
+  // Floor or ceiling first: they bound every ray that leaves the horizontal, and so shorten
+  // the walk through the solids.
+  if (const auto plane = floor_or_ceiling_hit(o, d, inv_d, max_range)) {
+    best_t = plane->distance;
+    best_n = plane->normal;
+    plane_kind = plane->kind;
+  }
+  const int best_prim = nearest_primitive_hit(o, d, inv_d, max_range, best_t, best_n);
 
   if (best_t > max_range) return std::nullopt;
   Hit hit;
@@ -488,20 +527,7 @@ std::optional<Hit> World::raycast(const Eigen::Vector3d& o, const Eigen::Vector3
   hit.point = o + best_t * d;
   hit.normal = best_n;
   if (best_prim >= 0) {
-    const Primitive& p = primitives_[best_prim];
-    hit.reflectivity = p.reflectivity;
-    hit.colour = p.colour;
-    hit.kind = p.kind;
-    hit.element = p.element;
-    if (!spec_.decals.empty() && !p.cylinder &&
-        (p.kind == SurfaceKind::wall || p.kind == SurfaceKind::furniture)) {
-      hit.decal = decal_at(hit.point, hit.normal);
-      if (hit.decal >= 0) {
-        const Material& m = spec_.decals[hit.decal].material_at(hit.point);
-        hit.reflectivity = m.reflectivity;
-        hit.colour = m.colour;
-      }
-    }
+    shade_primitive_hit(primitives_[best_prim], hit);
   } else {
     const Plane& plane = plane_kind == SurfaceKind::floor ? spec_.floor : spec_.ceiling;
     hit.reflectivity = plane.material.reflectivity;

@@ -229,12 +229,36 @@ class World {
   // The decal under a surface point with its outward normal (wall and furniture faces), or -1.
   int decal_at(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
 
+  // The floor (a ray going down) or the ceiling (going up) where the ray meets it over the
+  // footprint at kMinT < t <= max_range, with the normal facing the room; the first test
+  // raycast makes (inv_d = d.cwiseInverse()).
+  struct PlaneHit {
+    double distance = 0.0;
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+    SurfaceKind kind = SurfaceKind::floor;
+  };
+  std::optional<PlaneHit> floor_or_ceiling_hit(const Eigen::Vector3d& origin,
+                                               const Eigen::Vector3d& unit_dir,
+                                               const Eigen::Vector3d& inv_d,
+                                               double max_range) const;
+
  private:
   void add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double yaw,
                const Material& material, SurfaceKind kind, int element);
   void add_cylinder(const Eigen::Vector3d& base, double radius, double height,
                     const Material& material, SurfaceKind kind, int element);
   void build_grid();
+  // The ray's span [t_enter, t_exit] (narrowed in place) inside the grid rectangle; false
+  // when it misses the grid.
+  bool clip_to_grid(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
+                    const Eigen::Vector3d& inv_d, double& t_enter, double& t_exit) const;
+  // The grid walk (Amanatides-Woo over the cells the ray crosses): the nearest primitive hit
+  // before min(best_t, max_range), which then replaces best_t and best_n; its index, or -1.
+  int nearest_primitive_hit(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
+                            const Eigen::Vector3d& inv_d, double max_range, double& best_t,
+                            Eigen::Vector3d& best_n) const;
+  // The primitive's material, or the decal's where the hit point lies on one.
+  void shade_primitive_hit(const Primitive& primitive, Hit& hit) const;
   bool inside_any(const Eigen::Vector3d& p) const;
 
   WorldSpec spec_;

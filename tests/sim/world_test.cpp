@@ -144,6 +144,38 @@ TEST_F(RoomRays, FloorAndCeiling) {
   EXPECT_TRUE(ceiling->normal.isApprox(Eigen::Vector3d(0, 0, -1)));
 }
 
+TEST_F(RoomRays, FloorOrCeilingHitIsThePlaneAloneWithinTheFootprint) {
+  const auto plane_hit = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d, double range) {
+    return world.floor_or_ceiling_hit(o, d, d.cwiseInverse(), range);
+  };
+  const auto down = plane_hit({3.0, 3.0, 1.0}, {0, 0, -1}, 20.0);
+  ASSERT_TRUE(down);
+  EXPECT_DOUBLE_EQ(down->distance, 1.0);
+  EXPECT_EQ(down->kind, SurfaceKind::floor);
+  EXPECT_EQ(down->normal, Eigen::Vector3d(0, 0, 1));
+  const Eigen::Vector3d up = Eigen::Vector3d(1, 0, 1).normalized();
+  const auto ceiling = plane_hit({3.0, 3.0, 1.0}, up, 20.0);
+  ASSERT_TRUE(ceiling);
+  EXPECT_NEAR(ceiling->distance, 2.0 * std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(ceiling->kind, SurfaceKind::ceiling);
+  EXPECT_EQ(ceiling->normal, Eigen::Vector3d(0, 0, -1));
+  // A horizontal ray meets neither; beyond max_range or outside the footprint is no hit.
+  EXPECT_FALSE(plane_hit({3.0, 3.0, 1.0}, {1, 0, 0}, 20.0));
+  EXPECT_FALSE(plane_hit({3.0, 3.0, 1.0}, {0, 0, -1}, 0.999));
+  EXPECT_TRUE(plane_hit({3.0, 3.0, 1.0}, {0, 0, -1}, 1.0));
+  EXPECT_FALSE(plane_hit({-1.0, 3.0, 1.0}, {0, 0, -1}, 20.0));
+  EXPECT_FALSE(plane_hit({9.0, 3.0, 1.0}, up, 20.0));  // the ceiling at x = 11, past the room
+  // It ignores the solids: the floor under the wall's ray is still found.
+  const Eigen::Vector3d towards_wall = Eigen::Vector3d(-1, 0, -1).normalized();
+  const auto wall = world.raycast({0.5, 2.0, 1.5}, towards_wall, 20.0);
+  ASSERT_TRUE(wall);
+  EXPECT_EQ(wall->kind, SurfaceKind::wall);
+  EXPECT_FALSE(plane_hit({0.5, 2.0, 1.5}, towards_wall, 20.0));  // the floor at x = -1
+  const auto floor = plane_hit({1.6, 2.0, 1.5}, towards_wall, 20.0);
+  ASSERT_TRUE(floor);
+  EXPECT_NEAR(floor->distance, 1.5 * std::sqrt(2.0), 1e-12);
+}
+
 TEST_F(RoomRays, DoorLeafFrameAndHandle) {
   // The east wall's inside face is x = 10; the leaf stands 1 cm proud of it.
   const auto leaf = world.raycast({6.0, 3.0, 1.5}, {1, 0, 0}, 20.0);
