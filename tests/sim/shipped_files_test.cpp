@@ -1,11 +1,21 @@
-// Every shipped world and scenario loads, and the office scenario is what the demo needs.
+// Every shipped config loads with its loader (and no shipped config is one that nothing
+// loads), and the office scenario is what the demo needs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <set>
+#include <string>
+#include <vector>
 
+#include "feature_model.h"
+#include "fleet_config.h"
 #include "geometry/pose.h"
+#include "landmarks/classifier.h"
 #include "map_eval.h"
 #include "rosi_simulator.h"
 #include "scenario.h"
@@ -56,6 +66,109 @@ TEST(ShippedFiles, EveryScenarioLoadsWithItsWorld) {
       }
     }
   }
+}
+
+// Which loader reads the configs of which folder (relative to the repository, searched
+// recursively): every shipped .yaml/.yml must be claimed by one of them, so a config that no
+// test ever loads cannot ship (in the manner of Cartographer's configuration_files_test,
+// which loads every shipped configuration).
+struct ConfigLoader {
+  const char* folder;
+  const char* what;
+  std::function<void(const std::string& path)> load;
+};
+
+const std::vector<ConfigLoader>& config_loaders() {
+  static const std::vector<ConfigLoader> loaders = {
+      {"sim/worlds", "world (sim::load_world)", [](const std::string& path) { load_world(path); }},
+      {"sim/scenarios", "scenario (sim::load_scenario, with its world)",
+       [](const std::string& path) { load_scenario_world(load_scenario(path)); }},
+      {"slave/models", "feature models (slave::load_feature_models)",
+       [](const std::string& path) {
+         if (slave::load_feature_models(path).empty()) throw std::runtime_error("no models");
+       }},
+      {"master/models", "landmark knowledge (master::landmarks::load_knowledge)",
+       [](const std::string& path) { master::landmarks::load_knowledge(path); }},
+      {"deployments/fleets", "fleet (master::load_fleet_config)",
+       [](const std::string& path) {
+         if (master::load_fleet_config(path).robots.empty()) throw std::runtime_error("no robots");
+       }},
+  };
+  return loaders;
+}
+
+bool is_yaml(const fs::path& path) {
+  return path.extension() == ".yaml" || path.extension() == ".yml";
+}
+
+// Every .yaml/.yml of the repository, relative to it and sorted, outside what is not shipped:
+// build trees (build*/ at the top), out/ (ignored by .gitignore like build/), tests/,
+// node_modules/ and .git/.
+std::vector<std::string> shipped_yaml_files() {
+  const fs::path root = fs::path(COMAP_SOURCE_ROOT);
+  std::vector<std::string> out;
+  for (auto it = fs::recursive_directory_iterator(root); it != fs::recursive_directory_iterator();
+       ++it) {
+    const std::string name = it->path().filename().string();
+    if (it->is_directory()) {
+      const bool top = it.depth() == 0;
+      if (name == ".git" || name == "node_modules" ||
+          (top && (name == "tests" || name == "out" || name.rfind("build", 0) == 0)))
+        it.disable_recursion_pending();
+      continue;
+    }
+    if (is_yaml(it->path())) out.push_back(fs::relative(it->path(), root).generic_string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+const ConfigLoader* loader_for(const std::string& relative) {
+  for (const ConfigLoader& loader : config_loaders()) {
+    const std::string prefix = std::string(loader.folder) + "/";
+    if (relative.rfind(prefix, 0) == 0) return &loader;
+  }
+  return nullptr;
+}
+
+TEST(ShippedFiles, EveryShippedConfigLoadsWithItsLoader) {
+  const auto files = shipped_yaml_files();
+  std::set<std::string> folders_used;
+  for (const std::string& relative : files) {
+    SCOPED_TRACE(relative);
+    const ConfigLoader* loader = loader_for(relative);
+    if (!loader) {
+      ADD_FAILURE() << relative
+                    << ": a shipped YAML file that no loader claims. Load it in "
+                       "tests/sim/shipped_files_test.cpp (config_loaders) or do not ship it.";
+      continue;
+    }
+    folders_used.insert(loader->folder);
+    try {
+      loader->load((fs::path(COMAP_SOURCE_ROOT) / relative).string());
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << relative << " does not load as a " << loader->what << ": " << e.what();
+    }
+  }
+  // Each loader still finds its files: a moved folder must move here too.
+  for (const ConfigLoader& loader : config_loaders())
+    EXPECT_TRUE(folders_used.count(loader.folder))
+        << "no shipped config under " << loader.folder << " (" << loader.what << ")";
+}
+
+TEST(ShippedFiles, TheWalkFindsTheShippedConfigsAndSkipsWhatIsNotShipped) {
+  const auto files = shipped_yaml_files();
+  for (const char* shipped : {"sim/worlds/office.yaml", "deployments/fleets/office.yaml",
+                              "master/models/landmarks.yaml", "slave/models/features.yaml"})
+    EXPECT_NE(std::find(files.begin(), files.end(), shipped), files.end()) << shipped;
+  for (const std::string& f : files) {
+    EXPECT_NE(f.rfind("tests/", 0), 0u) << f;
+    EXPECT_NE(f.rfind("build", 0), 0u) << f;
+  }
+  EXPECT_EQ(loader_for("deployments/cyclone/extra.yaml"), nullptr);
+  EXPECT_EQ(loader_for("README.yaml"), nullptr);
+  ASSERT_NE(loader_for("deployments/fleets/site/a.yml"), nullptr);
+  EXPECT_STREQ(loader_for("deployments/fleets/site/a.yml")->folder, "deployments/fleets");
 }
 
 TEST(ShippedFiles, OfficeScenarioHasThreeRobots) {
