@@ -222,15 +222,28 @@ Eigen::Vector3d Door::face_centre(double floor_height) const {
   return {front.x(), front.y(), floor_height + height / 2};
 }
 
-World::World(WorldSpec spec) : spec_(std::move(spec)) {
-  const WorldSpec& s = spec_;
-  const auto require = [](bool ok, const std::string& what) {
-    if (!ok) throw std::invalid_argument("world: " + what);
-  };
-  require(s.ceiling.height > s.floor.height, "ceiling must be above the floor");
-  require((s.footprint_max - s.footprint_min).minCoeff() > 0.0, "footprint is empty");
-  const double storey = s.ceiling.height - s.floor.height;
+namespace {
 
+void require(bool ok, const std::string& what) {
+  if (!ok) throw std::invalid_argument("world: " + what);
+}
+
+}  // namespace
+
+World::World(WorldSpec spec) : spec_(std::move(spec)) {
+  require(spec_.ceiling.height > spec_.floor.height, "ceiling must be above the floor");
+  require((spec_.footprint_max - spec_.footprint_min).minCoeff() > 0.0, "footprint is empty");
+  add_walls();
+  add_furniture();
+  for (std::size_t i = 0; i < spec_.doors.size(); ++i) add_door(i);
+  add_extinguishers();
+  build_grid();
+  check_decals_lie_flat();
+}
+
+void World::add_walls() {
+  const WorldSpec& s = spec_;
+  const double storey = s.ceiling.height - s.floor.height;
   for (std::size_t i = 0; i < s.walls.size(); ++i) {
     const Wall& w = s.walls[i];
     const Eigen::Vector2d along = w.to - w.from;
@@ -242,6 +255,10 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
             {length / 2 + w.thickness / 2, w.thickness / 2, height / 2},
             std::atan2(along.y(), along.x()), w.material, SurfaceKind::wall, static_cast<int>(i));
   }
+}
+
+void World::add_furniture() {
+  const WorldSpec& s = spec_;
   for (std::size_t i = 0; i < s.furniture.size(); ++i) {
     const Furniture& f = s.furniture[i];
     require(f.size.minCoeff() > 0.0, "bad furniture '" + f.name + "'");
@@ -254,50 +271,55 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
     add_box({f.centre.x(), f.centre.y(), f.base + f.size.z() / 2}, f.size / 2, f.yaw, f.material,
             SurfaceKind::furniture, static_cast<int>(i));
   }
-  for (std::size_t i = 0; i < s.doors.size(); ++i) {
-    const Door& d = s.doors[i];
-    require(d.width > 0.0 && d.height > 0.0 && d.wall_thickness > 0.0 &&
-                std::abs(d.normal.norm() - 1.0) < 1e-6,
-            "bad door '" + d.name + "'");
-    const int e = static_cast<int>(i);
-    const Eigen::Vector2d u = right_of(d.normal);
-    const double yaw = std::atan2(u.y(), u.x());  // local x along u, local y along the normal
-    const double z0 = s.floor.height;
-    const double fw = Door::kFrameWidth;
-    const auto at = [&](double along, double z) {
-      const Eigen::Vector2d xy = d.centre + u * along;
-      return Eigen::Vector3d(xy.x(), xy.y(), z);
-    };
-    add_box(at(0, z0 + d.height / 2),
-            {d.width / 2, d.wall_thickness / 2 + Door::kLeafProud, d.height / 2}, yaw, d.leaf,
-            SurfaceKind::door_leaf, e);
-    const double frame_depth = d.wall_thickness / 2 + Door::kFrameProud;
-    for (const double side : {-1.0, 1.0})
-      add_box(at(side * (d.width + fw) / 2, z0 + (d.height + fw) / 2),
-              {fw / 2, frame_depth, (d.height + fw) / 2}, yaw, d.frame, SurfaceKind::door_frame, e);
-    add_box(at(0, z0 + d.height + fw / 2), {d.width / 2, frame_depth, fw / 2}, yaw, d.frame,
-            SurfaceKind::door_frame, e);
-    // A lever on both faces near the latch edge.
-    const double along = (d.handle_right ? 1.0 : -1.0) * (d.width / 2 - 0.12);
-    const double leaf_face = d.wall_thickness / 2 + Door::kLeafProud;
-    for (const double side : {-1.0, 1.0}) {
-      const Eigen::Vector3d c = at(along, z0 + std::min(Door::kHandleHeight, d.height * 0.6));
-      const Eigen::Vector2d off = d.normal * side * (leaf_face + 0.025);
-      add_box(c + Eigen::Vector3d(off.x(), off.y(), 0.0), {0.06, 0.025, 0.012}, yaw, d.handle,
-              SurfaceKind::door_handle, e);
-    }
+}
+
+void World::add_door(std::size_t i) {
+  const WorldSpec& s = spec_;
+  const Door& d = s.doors[i];
+  require(d.width > 0.0 && d.height > 0.0 && d.wall_thickness > 0.0 &&
+              std::abs(d.normal.norm() - 1.0) < 1e-6,
+          "bad door '" + d.name + "'");
+  const int e = static_cast<int>(i);
+  const Eigen::Vector2d u = right_of(d.normal);
+  const double yaw = std::atan2(u.y(), u.x());  // local x along u, local y along the normal
+  const double z0 = s.floor.height;
+  const double fw = Door::kFrameWidth;
+  const auto at = [&](double along, double z) {
+    const Eigen::Vector2d xy = d.centre + u * along;
+    return Eigen::Vector3d(xy.x(), xy.y(), z);
+  };
+  add_box(at(0, z0 + d.height / 2),
+          {d.width / 2, d.wall_thickness / 2 + Door::kLeafProud, d.height / 2}, yaw, d.leaf,
+          SurfaceKind::door_leaf, e);
+  const double frame_depth = d.wall_thickness / 2 + Door::kFrameProud;
+  for (const double side : {-1.0, 1.0})
+    add_box(at(side * (d.width + fw) / 2, z0 + (d.height + fw) / 2),
+            {fw / 2, frame_depth, (d.height + fw) / 2}, yaw, d.frame, SurfaceKind::door_frame, e);
+  add_box(at(0, z0 + d.height + fw / 2), {d.width / 2, frame_depth, fw / 2}, yaw, d.frame,
+          SurfaceKind::door_frame, e);
+  // A lever on both faces near the latch edge.
+  const double along = (d.handle_right ? 1.0 : -1.0) * (d.width / 2 - 0.12);
+  const double leaf_face = d.wall_thickness / 2 + Door::kLeafProud;
+  for (const double side : {-1.0, 1.0}) {
+    const Eigen::Vector3d c = at(along, z0 + std::min(Door::kHandleHeight, d.height * 0.6));
+    const Eigen::Vector2d off = d.normal * side * (leaf_face + 0.025);
+    add_box(c + Eigen::Vector3d(off.x(), off.y(), 0.0), {0.06, 0.025, 0.012}, yaw, d.handle,
+            SurfaceKind::door_handle, e);
   }
+}
+
+void World::add_extinguishers() {
+  const WorldSpec& s = spec_;
   for (std::size_t i = 0; i < s.extinguishers.size(); ++i) {
     const Extinguisher& x = s.extinguishers[i];
     require(x.radius > 0.0 && x.height > 0.0, "bad extinguisher '" + x.name + "'");
     add_cylinder(x.base, x.radius, x.height, x.material, SurfaceKind::extinguisher,
                  static_cast<int>(i));
   }
-  build_grid();
+}
 
-  // Each decal lies flat on a wall or furniture face: rays from 5 cm in front of its centre
-  // and of its (1 mm inset) corners meet that face square on, with nothing in between.
-  for (const Decal& d : s.decals) {
+void World::check_decals_lie_flat() const {
+  for (const Decal& d : spec_.decals) {
     require(d.size.minCoeff() > 0.0 && std::abs(d.normal.norm() - 1.0) < 1e-6,
             "bad decal '" + d.name + "'");
     const Eigen::Vector3d n(d.normal.x(), d.normal.y(), 0.0);

@@ -247,7 +247,16 @@ class World {
                const Material& material, SurfaceKind kind, int element);
   void add_cylinder(const Eigen::Vector3d& base, double radius, double height,
                     const Material& material, SurfaceKind kind, int element);
+  // The solids of each list of the spec, in the spec's order (walls, furniture, doors,
+  // extinguishers): primitive ids follow it.
+  void add_walls();
+  void add_furniture();
+  void add_door(std::size_t index);  // leaf, two jambs, head, two handles
+  void add_extinguishers();
   void build_grid();
+  // Each decal lies flat on a wall or furniture face: rays from 5 cm in front of its centre
+  // and of its (1 mm inset) corners meet that face square on, with nothing in between.
+  void check_decals_lie_flat() const;
   // The ray's span [t_enter, t_exit] (narrowed in place) inside the grid rectangle; false
   // when it misses the grid.
   bool clip_to_grid(const Eigen::Vector3d& origin, const Eigen::Vector3d& unit_dir,
