@@ -74,95 +74,107 @@ ScanStore::ScanStore(const std::string& path) : path_(path), st_(std::make_uniqu
       fail("cannot open");
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, 5000);
-
-    // The first read of the header tells a foreign file ("file is not a database") and a
-    // foreign SQLite database (tables, but no comap_meta) from a fresh or comap file.
-    int tables = -1;
-    bool has_meta = false;
-    {
-      sqlite3_stmt* raw = nullptr;
-      if (sqlite3_prepare_v2(db_,
-                             "SELECT count(*), count(CASE WHEN name = 'comap_meta' THEN 1 END) "
-                             "FROM sqlite_schema WHERE type = 'table'",
-                             -1, &raw, nullptr) != SQLITE_OK)
-        fail("not a comap scan store (cannot read the schema)");
-      Stmt s(raw);
-      if (sqlite3_step(s.get()) != SQLITE_ROW)
-        fail("not a comap scan store (cannot read the schema)");
-      tables = sqlite3_column_int(s.get(), 0);
-      has_meta = sqlite3_column_int(s.get(), 1) > 0;
-    }
-    if (tables > 0 && !has_meta)
-      throw StoreError("scan store '" + path_ +
-                       "': not a comap scan store (an SQLite database without comap_meta)");
-
-    // WAL: readers never block the writer, and a commit is one append to the log.
-    // synchronous=FULL: in WAL mode NORMAL syncs only at checkpoints, so a power cut can
-    // roll back the last commits -- scans the master has already acknowledged and the slave
-    // has therefore deleted. FULL syncs the log at every commit; put_batch amortizes that
-    // one fsync over a whole batch, which is how ingest stays above 100 scans/s.
-    exec("PRAGMA journal_mode = WAL", "set journal_mode=WAL");
-    exec("PRAGMA synchronous = FULL", "set synchronous=FULL");
-    exec("PRAGMA foreign_keys = ON", "set foreign_keys");
-
-    if (tables == 0) {
-      // IF NOT EXISTS / OR IGNORE: two processes creating the same fresh store both succeed.
-      exec("BEGIN IMMEDIATE", "begin creating the schema");
-      try {
-        exec(kSchema, "create the schema");
-        const std::string meta =
-            std::string("INSERT OR IGNORE INTO comap_meta VALUES ('schema', '") + kSchemaName +
-            "'), ('version', '" + std::to_string(kSchemaVersion) + "')";
-        exec(meta.c_str(), "write the schema version");
-        exec("COMMIT", "commit the schema");
-      } catch (...) {
-        sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-        throw;
-      }
-    }
-
-    {
-      sqlite3_stmt* raw = nullptr;
-      if (sqlite3_prepare_v2(db_,
-                             "SELECT (SELECT value FROM comap_meta WHERE key = 'schema'), "
-                             "(SELECT value FROM comap_meta WHERE key = 'version')",
-                             -1, &raw, nullptr) != SQLITE_OK)
-        fail("read comap_meta");
-      Stmt s(raw);
-      if (sqlite3_step(s.get()) != SQLITE_ROW) fail("read comap_meta");
-      const std::string name = column_text(s.get(), 0);
-      const std::string version = column_text(s.get(), 1);
-      if (name != kSchemaName)
-        throw StoreError("scan store '" + path_ + "': not a comap scan store (schema '" + name +
-                         "')");
-      if (version != std::to_string(kSchemaVersion))
-        throw StoreError("scan store '" + path_ + "': schema version " + version +
-                         ", this build reads version " + std::to_string(kSchemaVersion));
-    }
-
-    auto prepare = [&](Stmt& out, const char* sql) {
-      sqlite3_stmt* raw = nullptr;
-      if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &raw, nullptr) != SQLITE_OK)
-        fail(std::string("prepare '") + sql + "'");
-      out.reset(raw);
-    };
-    prepare(st_->insert,
-            "INSERT INTO scans(robot_id, seq, stamp_ns, payload) VALUES (?1, ?2, ?3, ?4) "
-            "ON CONFLICT(robot_id, seq) DO NOTHING");
-    prepare(st_->contains, "SELECT 1 FROM scans WHERE robot_id = ?1 AND seq = ?2");
-    prepare(st_->for_each, "SELECT robot_id, seq, stamp_ns, payload FROM scans ORDER BY arrival");
-    prepare(st_->size, "SELECT count(*) FROM scans");
-    prepare(st_->robots, "SELECT DISTINCT robot_id FROM scans ORDER BY robot_id");
-    prepare(st_->count_rejection,
-            "INSERT INTO rejections(reason, count) VALUES (?1, ?2) "
-            "ON CONFLICT(reason) DO UPDATE SET count = count + excluded.count");
-    prepare(st_->rejections, "SELECT reason, count FROM rejections ORDER BY reason");
+    const bool fresh = is_fresh_store();
+    set_durability();
+    if (fresh) create_schema();
+    check_schema_version();
+    prepare_statements();
   } catch (...) {
     st_.reset();
     if (db_) sqlite3_close_v2(db_);
     db_ = nullptr;
     throw;
   }
+}
+
+// True for a fresh file (no table yet). The first read of the header tells a foreign file
+// ("file is not a database") and a foreign SQLite database (tables, but no comap_meta) from a
+// fresh or comap file: both throw StoreError.
+bool ScanStore::is_fresh_store() {
+  int tables = -1;
+  bool has_meta = false;
+  {
+    sqlite3_stmt* raw = nullptr;
+    if (sqlite3_prepare_v2(db_,
+                           "SELECT count(*), count(CASE WHEN name = 'comap_meta' THEN 1 END) "
+                           "FROM sqlite_schema WHERE type = 'table'",
+                           -1, &raw, nullptr) != SQLITE_OK)
+      fail("not a comap scan store (cannot read the schema)");
+    Stmt s(raw);
+    if (sqlite3_step(s.get()) != SQLITE_ROW)
+      fail("not a comap scan store (cannot read the schema)");
+    tables = sqlite3_column_int(s.get(), 0);
+    has_meta = sqlite3_column_int(s.get(), 1) > 0;
+  }
+  if (tables > 0 && !has_meta)
+    throw StoreError("scan store '" + path_ +
+                     "': not a comap scan store (an SQLite database without comap_meta)");
+  return tables == 0;
+}
+
+// WAL: readers never block the writer, and a commit is one append to the log.
+// synchronous=FULL: in WAL mode NORMAL syncs only at checkpoints, so a power cut can roll back
+// the last commits -- scans the master has already acknowledged and the slave has therefore
+// deleted. FULL syncs the log at every commit; put_batch amortizes that one fsync over a whole
+// batch, which is how ingest stays above 100 scans/s.
+void ScanStore::set_durability() {
+  exec("PRAGMA journal_mode = WAL", "set journal_mode=WAL");
+  exec("PRAGMA synchronous = FULL", "set synchronous=FULL");
+  exec("PRAGMA foreign_keys = ON", "set foreign_keys");
+}
+
+// IF NOT EXISTS / OR IGNORE: two processes creating the same fresh store both succeed.
+void ScanStore::create_schema() {
+  exec("BEGIN IMMEDIATE", "begin creating the schema");
+  try {
+    exec(kSchema, "create the schema");
+    const std::string meta = std::string("INSERT OR IGNORE INTO comap_meta VALUES ('schema', '") +
+                             kSchemaName + "'), ('version', '" + std::to_string(kSchemaVersion) +
+                             "')";
+    exec(meta.c_str(), "write the schema version");
+    exec("COMMIT", "commit the schema");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+void ScanStore::check_schema_version() {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db_,
+                         "SELECT (SELECT value FROM comap_meta WHERE key = 'schema'), "
+                         "(SELECT value FROM comap_meta WHERE key = 'version')",
+                         -1, &raw, nullptr) != SQLITE_OK)
+    fail("read comap_meta");
+  Stmt s(raw);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) fail("read comap_meta");
+  const std::string name = column_text(s.get(), 0);
+  const std::string version = column_text(s.get(), 1);
+  if (name != kSchemaName)
+    throw StoreError("scan store '" + path_ + "': not a comap scan store (schema '" + name + "')");
+  if (version != std::to_string(kSchemaVersion))
+    throw StoreError("scan store '" + path_ + "': schema version " + version +
+                     ", this build reads version " + std::to_string(kSchemaVersion));
+}
+
+void ScanStore::prepare_statements() {
+  auto prepare = [&](Stmt& out, const char* sql) {
+    sqlite3_stmt* raw = nullptr;
+    if (sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &raw, nullptr) != SQLITE_OK)
+      fail(std::string("prepare '") + sql + "'");
+    out.reset(raw);
+  };
+  prepare(st_->insert,
+          "INSERT INTO scans(robot_id, seq, stamp_ns, payload) VALUES (?1, ?2, ?3, ?4) "
+          "ON CONFLICT(robot_id, seq) DO NOTHING");
+  prepare(st_->contains, "SELECT 1 FROM scans WHERE robot_id = ?1 AND seq = ?2");
+  prepare(st_->for_each, "SELECT robot_id, seq, stamp_ns, payload FROM scans ORDER BY arrival");
+  prepare(st_->size, "SELECT count(*) FROM scans");
+  prepare(st_->robots, "SELECT DISTINCT robot_id FROM scans ORDER BY robot_id");
+  prepare(st_->count_rejection,
+          "INSERT INTO rejections(reason, count) VALUES (?1, ?2) "
+          "ON CONFLICT(reason) DO UPDATE SET count = count + excluded.count");
+  prepare(st_->rejections, "SELECT reason, count FROM rejections ORDER BY reason");
 }
 
 ScanStore::~ScanStore() {

@@ -73,6 +73,12 @@ class ScanStore {
 
  private:
   struct Statements;
+  // The steps of opening (the constructor, in this order).
+  bool is_fresh_store();
+  void set_durability();
+  void create_schema();
+  void check_schema_version();
+  void prepare_statements();
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;
   scan::AckStatus insert(const StoredScan& scan);
