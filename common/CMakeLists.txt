@@ -21,4 +21,5 @@ target_link_libraries(comap_common_pcl PUBLIC comap_common comap_pcl)
 # The one adapter to Cyclone DDS: RAII entities, QoS profiles, IDL <-> core conversion.
 file(GLOB COMAP_DDS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dds/*.cpp)
 add_library(comap_dds STATIC ${COMAP_DDS_SOURCES} ${COMAP_SCHEMA_SOURCE})
-target_link_libraries(comap_dds PUBLIC comap_common comap_idl CycloneDDS::ddsc CLI11::CLI11)
+target_link_libraries(comap_dds PUBLIC comap_common comap_idl CycloneDDS::ddsc CLI11::CLI11
+  PRIVATE nlohmann_json::nlohmann_json)

@@ -1,11 +1,18 @@
-# Slave cores (sources, outbox, range processing) and the comap-slave process.
+# The slave: its cores (texture, features, 3DTK import, outbox; slave/lib), its DDS node
+# (slave/node) and comap-slave (slave/app). None of them links the simulator.
 file(GLOB_RECURSE COMAP_SLAVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
-list(FILTER COMAP_SLAVE_SOURCES EXCLUDE REGEX "_pcl\\.cpp$")
-comap_folder_library(comap_slave "${COMAP_SLAVE_SOURCES}" ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_slave ${COMAP_LINK_SCOPE} comap_common comap_config ${OpenCV_LIBS})
+add_library(comap_slave STATIC ${COMAP_SLAVE_SOURCES})
+target_include_directories(comap_slave PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
+target_link_libraries(comap_slave PUBLIC comap_common comap_config ${OpenCV_LIBS})
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
-  add_executable(comap-slave ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
-  target_link_libraries(comap-slave PRIVATE comap_slave comap_dds comap_sim_harness CLI11::CLI11 spdlog::spdlog)
-  target_compile_definitions(comap-slave PRIVATE COMAP_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
-endif()
+file(GLOB COMAP_SLAVE_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/node/*.cpp)
+add_library(comap_slave_node STATIC ${COMAP_SLAVE_NODE_SOURCES})
+target_include_directories(comap_slave_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node)
+target_link_libraries(comap_slave_node PUBLIC comap_slave comap_dds spdlog::spdlog
+  nlohmann_json::nlohmann_json CLI11::CLI11)
+
+add_executable(comap-slave ${CMAKE_CURRENT_SOURCE_DIR}/app/comap_slave_main.cpp)
+target_link_libraries(comap-slave PRIVATE comap_slave_node CLI11::CLI11 spdlog::spdlog)
+
+comap_ship_data(slave/models/features.yaml)
+install(TARGETS comap-slave RUNTIME DESTINATION bin)

@@ -19,17 +19,25 @@ function(comap_test_binary name folder)
 endfunction()
 
 comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds)
-comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common)
-comap_test_binary(comap_master_tests master comap_master comap_sim_harness comap_common)
-comap_test_binary(comap_slave_tests slave comap_slave comap_sim comap_common)
+comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common comap_common_pcl)
+comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_common)
+comap_test_binary(comap_slave_tests slave comap_slave_node comap_sim comap_common)
 comap_test_binary(comap_integration_tests integration comap_dds comap_common nlohmann_json::nlohmann_json)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
   file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
   add_executable(comap-bench ${bench_sources})
-  target_link_libraries(comap-bench PRIVATE comap_sim_harness comap_master comap_slave comap_sim comap_dds
+  target_link_libraries(comap-bench PRIVATE comap_sim_harness comap_master_node comap_slave_node comap_sim comap_dds
     comap_common comap_common_pcl benchmark::benchmark nlohmann_json::nlohmann_json CLI11::CLI11)
   target_compile_definitions(comap-bench PRIVATE COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
     COMAP_SHARED_DATA="${COMAP_SHARED_DATA}" COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   target_include_directories(comap-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+endif()
+
+# A hostile or suspended client for the robustness tests (tests/integration/robustness_test.cpp).
+add_executable(comap-stuck-reader ${CMAKE_CURRENT_SOURCE_DIR}/tools/stuck-reader/stuck_reader_main.cpp)
+target_link_libraries(comap-stuck-reader PRIVATE comap_dds CLI11::CLI11)
+add_dependencies(comap_integration_tests comap-stuck-reader)
+if(TARGET comap-bench)
+  add_dependencies(comap_integration_tests comap-bench)
 endif()

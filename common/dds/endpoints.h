@@ -32,11 +32,27 @@ class Writer {
   void write(const T& sample) const {
     check(dds_write(writer_.get(), &sample), std::string("writing ") + TopicTraits<T>::name);
   }
+  // As write, but a timeout (a reader that does not keep up with a keep-all writer, or a full
+  // reader in this process) returns false instead of throwing; other errors still throw.
+  bool try_write(const T& sample) const {
+    const dds_return_t rc = dds_write(writer_.get(), &sample);
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, std::string("writing ") + TopicTraits<T>::name);
+    return true;
+  }
   // Sends what Cyclone may still hold packed for a later datagram (before a process exits).
   void flush() const { dds_write_flush(writer_.get()); }  // returns nothing to check
   void unregister(const T& key_sample) const {
     check(dds_unregister_instance(writer_.get(), &key_sample),
           std::string("unregistering an instance of ") + TopicTraits<T>::name);
+  }
+  // Waits until every matched reader has acknowledged what was written; false on timeout.
+  bool wait_for_acks(double timeout_seconds) const {
+    const dds_return_t rc =
+        dds_wait_for_acks(writer_.get(), static_cast<dds_duration_t>(timeout_seconds * 1e9));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, std::string("waiting for acknowledgements on ") + TopicTraits<T>::name);
+    return true;
   }
   // Number of readers currently matched.
   std::uint32_t matched_readers() const {

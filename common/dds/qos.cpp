@@ -3,18 +3,25 @@
 namespace comap::dds {
 
 namespace {
+
 Qos make() { return Qos(dds_create_qos()); }
+
+Qos reliable(dds_durability_kind_t durability, dds_duration_t max_blocking) {
+  Qos q = make();
+  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, max_blocking);
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
+  dds_qset_durability(q.get(), durability);
+  return q;
+}
+
 }  // namespace
 
 Qos scan_qos() {
-  Qos q = make();
-  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
+  Qos q = reliable(DDS_DURABILITY_TRANSIENT_LOCAL, DDS_SECS(10));
   // Keep-all for reliable delivery; the durability service keeps the last sample of each
   // instance (each scan is its own instance), so an unregistered, i.e. acknowledged, scan
   // leaves the transient-local history. Keep-last history would do that too but costs
   // ten times the throughput in Cyclone 0.10.
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
   dds_qset_durability_service(q.get(), 0, DDS_HISTORY_KEEP_LAST, 1, DDS_LENGTH_UNLIMITED,
                               DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   // Each scan is its own instance (key robot_id + seq); no bound on how many wait.
@@ -24,13 +31,31 @@ Qos scan_qos() {
   return q;
 }
 
-Qos reliable_qos() {
-  Qos q = make();
-  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-  dds_qset_durability(q.get(), DDS_DURABILITY_VOLATILE);
+Qos scan_reader_qos() {
+  Qos q = scan_qos();
+  dds_qset_resource_limits(q.get(), kScanReaderSamples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   return q;
 }
+
+Qos ack_qos() {
+  Qos q = reliable(DDS_DURABILITY_VOLATILE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kAcksPerRobot);
+  return q;
+}
+
+Qos reply_qos() {
+  Qos q = reliable(DDS_DURABILITY_VOLATILE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kRepliesPerClient);
+  return q;
+}
+
+Qos request_reader_qos() {
+  Qos q = reliable(DDS_DURABILITY_VOLATILE, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kRequestsPerClient);
+  return q;
+}
+
+Qos reliable_qos() { return reliable(DDS_DURABILITY_VOLATILE, DDS_SECS(10)); }
 
 Qos status_qos(double lease_seconds) {
   Qos q = make();
@@ -42,10 +67,16 @@ Qos status_qos(double lease_seconds) {
 }
 
 Qos latched_qos() {
-  Qos q = make();
-  dds_qset_reliability(q.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
-  dds_qset_history(q.get(), DDS_HISTORY_KEEP_ALL, DDS_LENGTH_UNLIMITED);
-  dds_qset_durability(q.get(), DDS_DURABILITY_TRANSIENT_LOCAL);
+  Qos q = reliable(DDS_DURABILITY_TRANSIENT_LOCAL, DDS_MSECS(100));
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, 1);
+  return q;
+}
+
+Qos stereo_qos() { return reliable(DDS_DURABILITY_VOLATILE, DDS_SECS(10)); }
+
+Qos stereo_reader_qos() {
+  Qos q = stereo_qos();
+  dds_qset_history(q.get(), DDS_HISTORY_KEEP_LAST, kStereoReaderFrames);
   return q;
 }
 

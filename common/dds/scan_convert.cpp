@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "dds/bounded_string.h"
+#include "dds/cdr.h"
 
 namespace comap::dds {
 
@@ -147,6 +148,10 @@ scan::ScanRecord from_wire(const comap_msg_Scan& msg) {
     record.mesh_recipe = recipe;
   }
   return record;
+}
+
+scan::ScanRecord scan_from_cdr(const std::vector<std::uint8_t>& bytes) {
+  return from_wire(*decode_cdr_as<comap_msg_Scan>(bytes, &comap_msg_Scan_desc));
 }
 
 }  // namespace comap::dds

@@ -13,8 +13,9 @@ namespace comap::dds {
 comap_msg_Pose to_wire(const Eigen::Isometry3d& T);
 Eigen::Isometry3d from_wire(const comap_msg_Pose& pose);
 
-// Ranges go on the wire as uint16 millimetres (DESIGN.md); anything not representable
-// (missing, non-finite, negative, beyond 65.535 m) becomes 0 = no return.
+// Ranges go on the wire as uint16 millimetres (docs/architecture.md, "Frames, units, time");
+// anything not representable (missing, non-finite, negative, beyond 65.535 m) becomes 0 = no
+// return.
 std::uint16_t range_to_mm(float metres);
 
 class WireScan {
@@ -36,5 +37,9 @@ class WireScan {
 // Converts what arrived; sizes are copied as they are (validation is the master's job), but
 // no sequence is ever read past its own length.
 scan::ScanRecord from_wire(const comap_msg_Scan& msg);
+
+// A scan from its CDR bytes (what the master stores); throws CdrError for bytes that are not
+// a valid Scan.
+scan::ScanRecord scan_from_cdr(const std::vector<std::uint8_t>& bytes);
 
 }  // namespace comap::dds

@@ -15,10 +15,7 @@ ShutdownSignal::ShutdownSignal() {
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
   std::thread([this, set] {
     int sig = 0;
-    if (sigwait(&set, &sig) == 0) {
-      signal_ = sig;
-      fire();
-    }
+    if (sigwait(&set, &sig) == 0) fire();
   }).detach();
 }
 

@@ -37,13 +37,11 @@ class ShutdownSignal {
   [[nodiscard]] Subscription on_request(std::function<void()> callback);
   // Ask for shutdown from inside the process (same effect as a signal).
   void request();
-  int signal_number() const { return signal_.load(); }
 
  private:
   void fire();
   void forget(std::size_t id);
   std::atomic<bool> requested_{false};
-  std::atomic<int> signal_{0};
   std::mutex mutex_;
   std::size_t next_id_ = 0;
   std::map<std::size_t, std::function<void()>> callbacks_;

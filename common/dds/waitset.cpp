@@ -25,8 +25,5 @@ int WaitSet::wait(double timeout_seconds) {
 }
 
 void WaitSet::wake() { check(dds_set_guardcondition(guard_.get(), true), "triggering guard"); }
-void WaitSet::clear_wake() {
-  check(dds_set_guardcondition(guard_.get(), false), "resetting guard");
-}
 
 }  // namespace comap::dds

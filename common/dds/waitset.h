@@ -19,7 +19,6 @@ class WaitSet {
   int wait(double timeout_seconds);
   // Wakes wait() from any thread.
   void wake();
-  void clear_wake();
 
  private:
   Entity waitset_;

@@ -275,8 +275,6 @@ json run_micro() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Google Benchmark takes its own --benchmark_* flags first.
-  benchmark::Initialize(&argc, argv);
   dds::tune_allocator_for_large_samples();
   CLI::App app{"comap-bench: transport, ingest, latency and core benchmarks as JSON"};
   Setup s;
@@ -302,6 +300,15 @@ int main(int argc, char** argv) {
   double sub_seconds = 5;
   dds::add_domain_options(*sub, sub_domain);
   sub->add_option("--seconds", sub_seconds);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--help") != 0 && std::strcmp(argv[i], "-h") != 0) continue;
+    std::cout << app.help()
+              << "Google Benchmark's own flags (--benchmark_filter=REGEX, ...) go to the core "
+                 "benchmarks.\n";
+    return 0;
+  }
+  // Google Benchmark takes its own --benchmark_* flags out of argv first.
+  benchmark::Initialize(&argc, argv);
   CLI11_PARSE(app, argc, argv);
   if (sub->parsed()) return transport_sub(sub_domain, sub_seconds);
 

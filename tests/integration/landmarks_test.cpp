@@ -1,4 +1,5 @@
-// The master's landmark map from its simulated stereo camera, end to end: the master
+// The master's landmark map from its stereo camera, end to end: the simulated camera
+// (comap-sim stereo-camera) publishes on comap/stereo as a camera driver would; the master
 // extracts landmarks on its stereo thread, publishes them on comap/landmarks and answers
 // comap-query landmarks; the map is compared with the world's doors and extinguishers.
 #include <gtest/gtest.h>
@@ -37,14 +38,14 @@ TEST(Landmarks, MasterMapsDoorsAndExtinguishersFromItsStereoCamera) {
   fs::create_directories(dir);
   ReservedDomain domain;
   constexpr int kFrames = 24;
-  std::vector<std::string> argv = {bin("comap-master"),
-                                   "--store",
-                                   (dir / "m.db").string(),
-                                   "--stereo-sim",
-                                   source_path("sim/scenarios/office.yaml"),
-                                   "--stereo-frames",
-                                   std::to_string(kFrames)};
-  for (const auto& f : domain.flags()) argv.push_back(f);
+  std::vector<std::string> argv = {bin("comap-master"), "--store", (dir / "m.db").string(),
+                                   "--stereo-topic"};
+  std::vector<std::string> camera_argv = {
+      bin("comap-sim"), "stereo-camera",
+      "--scenario",     source_path("sim/scenarios/office.yaml"),
+      "--frames",       std::to_string(kFrames),
+      "--rate",         "10"};
+  for (const auto& f : domain.flags()) argv.push_back(f), camera_argv.push_back(f);
 
   // A subscriber on comap/landmarks, as a slave localizing on the feature map would be.
   dds::Participant participant(
@@ -54,10 +55,11 @@ TEST(Landmarks, MasterMapsDoorsAndExtinguishersFromItsStereoCamera) {
   waitset.attach_data(landmarks.get());
 
   ChildProcess master(argv, (dir / "master.log").string());
-  int frames = 0;
+  ChildProcess camera(camera_argv, (dir / "camera.log").string());
+  int frames = 0, dropped = 0;
   const auto deadline = std::chrono::steady_clock::now() + seconds(120);
   std::set<std::uint32_t> published;
-  while (frames < kFrames && std::chrono::steady_clock::now() < deadline) {
+  while (frames + dropped < kFrames && std::chrono::steady_clock::now() < deadline) {
     waitset.wait(0.5);
     landmarks.take_each([&](const comap_msg_Landmark& lm, const dds_sample_info_t&) {
       published.insert(lm.landmark_id);
@@ -65,14 +67,20 @@ TEST(Landmarks, MasterMapsDoorsAndExtinguishersFromItsStereoCamera) {
     const json stats = query(domain, {"stats"}, (dir / "q.log").string());
     if (stats.contains("landmarks") && stats["landmarks"].is_object())
       frames = stats["landmarks"]["frames"].get<int>();
+    if (stats.contains("stereo") && stats["stereo"].is_object())
+      dropped = stats["stereo"]["dropped"].get<int>();
   }
-  ASSERT_EQ(frames, kFrames) << master.output();
+  // At 10 Hz the mapping keeps up; a frame may drop only when this machine stalls it.
+  ASSERT_EQ(frames + dropped, kFrames) << master.output();
+  EXPECT_LE(dropped, 2);
+  // The camera exits once the master's reader acknowledged every frame.
+  EXPECT_EQ(camera.wait_for(seconds(30)), std::optional<int>(0)) << camera.output();
 
   const json all = query(domain, {"landmarks"}, (dir / "q.log").string());
   ASSERT_TRUE(all.is_array());
   std::ofstream(dir / "landmarks.json") << all.dump();
   const auto [rc, out] =
-      run({bin("comap-sim"), "eval-landmarks", "--landmarks", (dir / "landmarks.json").string(),
+      run({bin("comap-sim"), "eval-landmark-map", "--landmarks", (dir / "landmarks.json").string(),
            "--scenario", source_path("sim/scenarios/office.yaml")},
           (dir / "eval.log").string());
   ASSERT_EQ(rc, 0) << out;

@@ -29,8 +29,21 @@ inline std::string source_path(const std::string& rel) {
 
 class ChildProcess {
  public:
+  // How the process starts. A background job of a non-interactive shell script starts with
+  // SIGINT and SIGQUIT ignored; `as_background_job` reproduces that.
+  struct Start {
+    bool as_background_job = false;
+  };
   ChildProcess(std::vector<std::string> argv, const std::string& output_path)
+      : ChildProcess(std::move(argv), output_path, Start{}) {}
+  ChildProcess(std::vector<std::string> argv, const std::string& output_path, Start start)
       : output_path_(output_path) {
+    struct sigaction ignore = {}, old_int = {}, old_quit = {};
+    ignore.sa_handler = SIG_IGN;
+    if (start.as_background_job) {
+      sigaction(SIGINT, &ignore, &old_int);  // inherited by the child, restored below
+      sigaction(SIGQUIT, &ignore, &old_quit);
+    }
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
     posix_spawn_file_actions_addopen(&actions, 1, output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
@@ -41,6 +54,10 @@ class ChildProcess {
     args.push_back(nullptr);
     const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
+    if (start.as_background_job) {
+      sigaction(SIGINT, &old_int, nullptr);
+      sigaction(SIGQUIT, &old_quit, nullptr);
+    }
     if (rc != 0) throw std::runtime_error("cannot start " + argv[0]);
   }
   ChildProcess(const ChildProcess&) = delete;
@@ -54,6 +71,16 @@ class ChildProcess {
 
   bool running() { return !status_ && !poll(); }
   void signal(int sig) { ::kill(pid_, sig); }
+  pid_t pid() const { return pid_; }
+  // Waits until the output holds `text` (true) or the process ended or the time is up.
+  bool wait_for_output(const std::string& text, std::chrono::milliseconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (output().find(text) == std::string::npos) {
+      if (!running() || std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
+  }
   // The exit status (or 128 + signal), or nullopt if it did not end in time.
   std::optional<int> wait_for(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;

@@ -1,0 +1,179 @@
+#include "ingest_loop.h"
+
+#include <malloc.h>
+#include <spdlog/spdlog.h>
+
+#include <thread>
+
+#include "dds/bounded_string.h"
+#include "dds/cdr.h"
+#include "dds/scan_convert.h"
+#include "text/printable.h"
+
+namespace comap::master {
+
+namespace {
+
+using Steady = std::chrono::steady_clock;
+
+// A flood of bad scans must not flood the log: this many rejections are logged one by one per
+// report period, the rest only counted in the report line.
+constexpr std::uint64_t kRejectionsLoggedPerPeriod = 20;
+constexpr auto kReportPeriod = std::chrono::seconds(5);
+constexpr int kStoreAttempts = 5;
+
+SlaveState state_of(comap_msg_SlaveState s) {
+  switch (s) {
+    case comap_msg_SLAVE_IDLE:
+      return SlaveState::idle;
+    case comap_msg_SLAVE_DRIVING:
+      return SlaveState::driving;
+    case comap_msg_SLAVE_SCANNING:
+      return SlaveState::scanning;
+    case comap_msg_SLAVE_REPLAYING:
+      return SlaveState::replaying;
+    case comap_msg_SLAVE_DONE:
+      return SlaveState::done;
+    case comap_msg_SLAVE_FAULT:
+      return SlaveState::fault;
+  }
+  return SlaveState::unknown;
+}
+
+std::int64_t wall_ns() { return to_nanoseconds(comap::now()); }
+
+}  // namespace
+
+IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state, std::size_t batch)
+    : state_(state),
+      batch_(batch),
+      scans_(participant, dds::scan_reader_qos()),
+      acks_(participant, dds::ack_qos()),
+      status_(participant, dds::status_qos()) {}
+
+std::size_t IngestLoop::turn() {
+  const std::size_t taken = ingest_batch();
+  take_status();
+  return taken;
+}
+
+std::size_t IngestLoop::ingest_batch() {
+  std::vector<IncomingScan> batch;
+  std::vector<std::int64_t> published_ns;
+  scans_.take_each(
+      [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
+        IncomingScan in;
+        in.record = dds::from_wire(msg);
+        in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
+        batch.push_back(std::move(in));
+        published_ns.push_back(info.source_timestamp);
+      },
+      batch_);
+  if (batch.empty()) return 0;
+  state_.counters.scans_taken += batch.size();
+  taken_since_trim_ += batch.size();
+  std::vector<IngestOutcome> outcomes;
+  for (int attempt = 1;; ++attempt) {
+    try {
+      std::unique_lock<std::shared_mutex> lock(state_.map_mutex);
+      outcomes = state_.ingest.ingest(batch);  // a copy: a failed attempt can be retried
+      break;
+    } catch (const StoreError& e) {
+      // Nothing was stored or acknowledged; slaves keep the scans until acknowledged.
+      spdlog::error("storing {} scans failed (attempt {} of {}): {}", batch.size(), attempt,
+                    kStoreAttempts, e.what());
+      if (attempt == kStoreAttempts) throw;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+    }
+  }
+  const std::int64_t fused_ns = wall_ns();
+  {
+    std::lock_guard<std::mutex> lock(state_.latency_mutex);
+    for (std::size_t i = 0; i < outcomes.size(); ++i)
+      if (outcomes[i].status == scan::AckStatus::stored)
+        state_.latency.add((fused_ns - published_ns[i]) * 1e-9);
+  }
+  for (const IngestOutcome& o : outcomes) acknowledge(o);
+  return batch.size();
+}
+
+void IngestLoop::acknowledge(const IngestOutcome& o) {
+  comap_msg_ScanAck ack{};
+  dds::copy_bounded(ack.robot_id, o.robot_id);
+  ack.seq = o.seq;
+  switch (o.status) {
+    case scan::AckStatus::stored:
+      ack.status = comap_msg_ACK_STORED;
+      break;
+    case scan::AckStatus::duplicate:
+      ack.status = comap_msg_ACK_DUPLICATE;
+      break;
+    case scan::AckStatus::rejected:
+      ack.status = comap_msg_ACK_REJECTED;
+      dds::copy_bounded(ack.reason, o.reason + ": " + o.detail);
+      ++state_.counters.rejected;
+      log_rejection(o);
+      break;
+  }
+  // Keep-last per robot: never waits for a reader that does not acknowledge. A timeout (a
+  // full reader in this process) is counted; the slave republishes and is acked again.
+  if (!acks_.try_write(ack)) ++state_.counters.acks_timed_out;
+}
+
+void IngestLoop::log_rejection(const IngestOutcome& o) {
+  if (rejections_logged_ >= kRejectionsLoggedPerPeriod) {
+    ++rejections_unlogged_;
+    return;
+  }
+  ++rejections_logged_;
+  // Everything shown comes from the sender: escaped, so it cannot forge a log line.
+  spdlog::warn("rejected scan {}#{}: {} ({})", text::escape_for_display(o.robot_id), o.seq,
+               o.reason, text::escape_for_display(o.detail));
+}
+
+void IngestLoop::take_status() {
+  const auto now = Steady::now();
+  std::lock_guard<std::mutex> lock(state_.slaves_mutex);
+  status_.take_each([&](const comap_msg_SlaveStatus& s, const dds_sample_info_t&) {
+    ++state_.counters.heartbeats;
+    SlaveHeartbeat h;
+    h.robot_id = s.robot_id;
+    h.state = state_of(s.state);
+    h.scans_sent = s.scans_sent;
+    h.scans_pending = s.scans_pending;
+    h.battery = s.battery;
+    for (int i = 0; i < 3; ++i) h.position[i] = s.T_world_robot.translation[i];
+    h.stamp_ns = s.stamp;
+    state_.slaves.update(h, now);
+  });
+}
+
+void IngestLoop::housekeeping() {
+  const auto now = Steady::now();
+  if (now - last_report_ < kReportPeriod) return;
+  last_report_ = now;
+  {
+    std::lock_guard<std::mutex> lock(state_.slaves_mutex);
+    state_.slaves.prune(now);
+  }
+  std::uint64_t fused = 0;
+  std::size_t voxels = 0;
+  {
+    std::shared_lock<std::shared_mutex> lock(state_.map_mutex);
+    fused = state_.ingest.scans_fused();
+    voxels = state_.map.size();
+  }
+  spdlog::info(
+      "map: {} scans, {} voxels, {} rejected{}", fused, voxels, state_.counters.rejected.load(),
+      rejections_unlogged_ ? fmt::format(" ({} not logged one by one)", rejections_unlogged_)
+                           : std::string());
+  rejections_logged_ = rejections_unlogged_ = 0;
+  // After a burst of large samples the heap keeps its peak (the allocator is tuned to reuse
+  // scan buffers, dds/large_samples.h); once the burst is over, hand the free pages back.
+  if (taken_since_trim_ > static_cast<std::uint64_t>(dds::kScanReaderSamples)) {
+    malloc_trim(0);
+    taken_since_trim_ = 0;
+  }
+}
+
+}  // namespace comap::master

@@ -1,0 +1,42 @@
+#pragma once
+// The master's ingest turn (docs/architecture.md, "One scan's walk"): take a batch of scans
+// from comap/scan, validate, store and fuse them (ScanIngest, one transaction per batch),
+// acknowledge each on comap/scan_ack, and take the slaves' heartbeats from comap/status.
+// Runs on the node's main thread; queries are answered on another (query_service.h), so a
+// flood of scans never starves them.
+#include <chrono>
+
+#include "dds/endpoints.h"
+#include "master_state.h"
+
+namespace comap::master {
+
+class IngestLoop {
+ public:
+  IngestLoop(const dds::Participant& participant, MasterState& state, std::size_t batch);
+  // Readers to wake the node's waitset.
+  dds_entity_t scan_reader() const { return scans_.get(); }
+  dds_entity_t status_reader() const { return status_.get(); }
+
+  // One turn: at most one batch of scans, then the heartbeats; returns the scans taken.
+  std::size_t turn();
+  // Every few seconds: a progress line, and memory a flood left behind handed back.
+  void housekeeping();
+
+ private:
+  std::size_t ingest_batch();
+  void acknowledge(const IngestOutcome& outcome);
+  void take_status();
+  void log_rejection(const IngestOutcome& outcome);
+
+  MasterState& state_;
+  std::size_t batch_;
+  dds::Reader<comap_msg_Scan> scans_;
+  dds::Writer<comap_msg_ScanAck> acks_;
+  dds::Reader<comap_msg_SlaveStatus> status_;
+  std::chrono::steady_clock::time_point last_report_ = std::chrono::steady_clock::now();
+  std::uint64_t rejections_logged_ = 0, rejections_unlogged_ = 0;
+  std::uint64_t taken_since_trim_ = 0;
+};
+
+}  // namespace comap::master

@@ -1,0 +1,173 @@
+#include "master_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include "dds/bounded_string.h"
+#include "dds/endpoints.h"
+#include "dds/scan_convert.h"
+#include "ingest_loop.h"
+#include "map_report.h"
+#include "master_state.h"
+#include "query_service.h"
+
+namespace comap::master {
+
+namespace {
+
+comap_msg_Landmark to_wire(const landmarks::LandmarkPatch& p) {
+  comap_msg_Landmark msg{};
+  msg.landmark_id = p.id;
+  dds::copy_bounded(msg.landmark_class, p.landmark_class);
+  msg.stamp = p.last_seen_ns;
+  for (int i = 0; i < 3; ++i) {
+    msg.centre[i] = p.position[i];
+    msg.normal[i] = p.normal[i];
+    msg.colour_rgb[i] = p.colour_rgb[i];
+  }
+  for (int c = 0; c < 4; ++c)
+    for (int i = 0; i < 3; ++i) msg.corners[3 * c + i] = p.corners[c][i];
+  msg.size[0] = p.size.x();
+  msg.size[1] = p.size.y();
+  msg.visibility = static_cast<float>(p.visibility);
+  msg.observations = p.observations;
+  return msg;
+}
+
+landmarks::StereoInput to_input(camera::StereoFrame frame) {
+  landmarks::StereoInput in;
+  in.left = std::move(frame.left);
+  in.right = std::move(frame.right);
+  in.camera = frame.camera;
+  in.T_world_left = frame.T_world_left;
+  in.stamp_ns = frame.stamp_ns;
+  return in;
+}
+
+nlohmann::json latency_json(const LatencySummary& s) {
+  if (s.count == 0) return nullptr;
+  return {{"count", s.count},
+          {"p50_ms", s.p50_s * 1e3},
+          {"p99_ms", s.p99_s * 1e3},
+          {"max_ms", s.max_s * 1e3}};
+}
+
+nlohmann::json slaves_json(const SlaveRegistry& registry) {
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [id, entry] : registry.slaves()) {
+    const SlaveHeartbeat& h = entry.last;
+    out[id] = {{"state", to_string(h.state)},      {"scans_sent", h.scans_sent},
+               {"scans_pending", h.scans_pending}, {"battery", h.battery},
+               {"position", h.position},           {"stamp_ns", h.stamp_ns}};
+  }
+  return out;
+}
+
+}  // namespace
+
+struct MasterNode::Parts {
+  Parts(const dds::Participant& participant, const MasterNodeOptions& o,
+        std::function<nlohmann::json()> stats)
+      : state(o.store_path, o.limits, o.voxel_size),
+        ingest(participant, state, o.batch),
+        queries(participant, state, std::move(stats), o.max_pending_exports),
+        landmark_writer(participant, dds::latched_qos()) {}
+  MasterState state;
+  IngestLoop ingest;
+  QueryService queries;
+  dds::Writer<comap_msg_Landmark> landmark_writer;
+};
+
+MasterNode::MasterNode(const MasterNodeOptions& options)
+    : participant_(options.domain),
+      parts_(std::make_unique<Parts>(participant_, options, [this] { return stats(); })),
+      waitset_(participant_) {
+  MasterState& s = parts_->state;
+  reloaded_ = s.ingest.reload(dds::scan_from_cdr);
+  waitset_.attach_data(parts_->ingest.scan_reader());
+  waitset_.attach_data(parts_->ingest.status_reader());
+}
+
+MasterNode::~MasterNode() {
+  stop();
+  if (stereo_thread_.joinable()) stereo_thread_.join();
+}
+
+void MasterNode::start_stereo(std::unique_ptr<LandmarkMapper> mapper,
+                              std::unique_ptr<StereoSource> source) {
+  parts_->state.landmarks = std::move(mapper);
+  stereo_ = std::move(source);
+  stereo_thread_ = std::thread([this] { map_landmarks(); });
+}
+
+void MasterNode::map_landmarks() {
+  MasterState& s = parts_->state;
+  try {
+    std::uint64_t frames = 0;
+    while (!stopping_) {
+      auto frame = stereo_->next();
+      if (!frame) break;
+      for (const auto& patch : s.landmarks->process(to_input(std::move(*frame))))
+        if (!parts_->landmark_writer.try_write(to_wire(patch)))
+          ++s.counters.landmark_writes_timed_out;
+      ++frames;
+    }
+    spdlog::info("stereo: {} frames, {}", frames, s.landmarks->stats().dump());
+  } catch (const std::exception& e) {
+    spdlog::error("stereo landmark mapping stopped: {}", e.what());
+  }
+}
+
+void MasterNode::run() {
+  parts_->queries.start();
+  while (!stopping_) {
+    waitset_.wait(0.5);
+    while (!stopping_ && parts_->ingest.turn() > 0) {
+    }
+    parts_->ingest.housekeeping();
+  }
+  parts_->queries.stop();
+  if (stereo_) stereo_->stop();
+  if (stereo_thread_.joinable()) stereo_thread_.join();
+}
+
+void MasterNode::stop() {
+  stopping_ = true;
+  waitset_.wake();
+  if (stereo_) stereo_->stop();
+}
+
+nlohmann::json MasterNode::stats() const {
+  const MasterState& s = parts_->state;
+  nlohmann::json stats;
+  {
+    std::shared_lock<std::shared_mutex> lock(s.map_mutex);
+    // The rejection counters are the store's (they survive restarts); read on the ingest
+    // connection under the map lock, which serializes it with the ingest.
+    stats = map_stats(s.map, s.ingest.scans_per_robot(), s.store.rejections());
+    stats["scan_features_per_class"] = s.ingest.features_per_class();
+  }
+  {
+    std::lock_guard<std::mutex> lock(s.latency_mutex);
+    stats["latency_publish_to_fused"] = latency_json(s.latency.summary());
+  }
+  {
+    std::lock_guard<std::mutex> lock(s.slaves_mutex);
+    stats["slaves"] = slaves_json(s.slaves);
+    stats["heartbeats_refused"] = s.slaves.refused();
+  }
+  stats["store"] = s.store_path;
+  stats["landmarks"] = s.landmarks ? s.landmarks->stats() : nlohmann::json(nullptr);
+  if (stereo_) stats["stereo"] = stereo_->stats();
+  const MasterCounters& c = s.counters;
+  stats["node"] = {{"scans_taken", c.scans_taken.load()},
+                   {"acks_timed_out", c.acks_timed_out.load()},
+                   {"requests", c.requests.load()},
+                   {"requests_failed", c.requests_failed.load()},
+                   {"replies_timed_out", c.replies_timed_out.load()},
+                   {"exports_refused", c.exports_refused.load()},
+                   {"landmark_writes_timed_out", c.landmark_writes_timed_out.load()},
+                   {"heartbeats", c.heartbeats.load()}};
+  return stats;
+}
+
+}  // namespace comap::master

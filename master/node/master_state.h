@@ -1,0 +1,62 @@
+#pragma once
+// What the master's threads share (master_node.h): the fused map with the ingest step that
+// feeds it, the slaves' heartbeats, the latency window, the landmark map and the counters
+// that stats reports. Each part carries its own lock; none is held across a DDS call.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <shared_mutex>
+#include <string>
+
+#include "landmark_mapper.h"
+#include "latency_window.h"
+#include "map/voxel_map.h"
+#include "scan_ingest.h"
+#include "scan_store.h"
+#include "scan_validator.h"
+#include "slave_registry.h"
+
+namespace comap::master {
+
+struct MasterCounters {
+  std::atomic<std::uint64_t> scans_taken{0};
+  std::atomic<std::uint64_t> rejected{0};
+  std::atomic<std::uint64_t> acks_timed_out{0};
+  std::atomic<std::uint64_t> requests{0};
+  std::atomic<std::uint64_t> requests_failed{0};
+  std::atomic<std::uint64_t> replies_timed_out{0};
+  std::atomic<std::uint64_t> exports_refused{0};  // the export queue was full
+  std::atomic<std::uint64_t> landmark_writes_timed_out{0};
+  std::atomic<std::uint64_t> heartbeats{0};
+};
+
+struct MasterState {
+  MasterState(const std::string& store_path, ValidationLimits limits, double voxel_size)
+      : store(store_path),
+        map(voxel_size),
+        ingest(store, limits, map),
+        slaves(SlaveRegistryOptions{limits.allowed_robots}),
+        store_path(store_path) {}
+
+  // The ingest thread's connection (stats also reads its rejection counters, under map_mutex);
+  // other threads open their own.
+  mutable ScanStore store;
+  map::VoxelMap map;
+  ScanIngest ingest;
+  mutable std::shared_mutex map_mutex;  // map and ingest's counters: ingest writes, queries read
+
+  SlaveRegistry slaves;
+  mutable std::mutex slaves_mutex;
+
+  LatencyWindow latency;
+  mutable std::mutex latency_mutex;
+
+  // Set before the stereo thread starts and never replaced; thread-safe itself.
+  std::unique_ptr<LandmarkMapper> landmarks;
+
+  MasterCounters counters;
+  const std::string store_path;
+};
+
+}  // namespace comap::master

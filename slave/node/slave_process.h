@@ -1,0 +1,33 @@
+#pragma once
+// What every slave process does around its node, shared by comap-slave (a log replay or, on
+// a robot, its scanner) and comap-sim slave (the simulated scanner): the same flags, the
+// same shutdown on SIGINT/SIGTERM, the same report and exit status.
+#include <CLI/CLI.hpp>
+
+#include "dds/cli_options.h"
+#include "dds/shutdown.h"
+#include "slave_node.h"
+
+namespace comap::slave {
+
+inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::string& report_path) {
+  dds::add_domain_options(app, options.domain);
+  app.add_option("--id", options.robot_id, "robot id")->required();
+  app.add_option("--rate", options.rate_hz, "scans per second (default: unpaced)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--exit-when-done", options.exit_when_done,
+               "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
+  app.add_option("--mesh-edge-factor", options.triangulation.edge_factor,
+                 "triangulation: allowed stretch of the point spacing (see row_triangulation.h)")
+      ->check(CLI::Range(1.0, 50.0));
+  app.add_option("--report", report_path, "write a JSON summary of the acknowledgements here");
+}
+
+// Runs a node over `source` until done or signalled; writes the report when report_path is not
+// empty. Returns the process's exit status: 0, or 3 when the master rejected a scan.
+int run_slave_process(const SlaveNodeOptions& options, ScanSource& source,
+                      const std::string& report_path, dds::ShutdownSignal& shutdown);
+
+}  // namespace comap::slave
