@@ -120,20 +120,11 @@ class Scene {
   bool trace(int col, int row, const Eigen::Vector3d& d, TraceHit& out) const {
     const Eigen::Vector3d inv_d = d.cwiseInverse();
     double best_t = kInf;
-    // Floor or ceiling first, exactly as World::raycast.
-    if (d.z() != 0.0) {
-      const bool down = d.z() < 0.0;
-      const double h = down ? spec_.floor.height : spec_.ceiling.height;
-      const double t = (h - origin_.z()) * inv_d.z();
-      if (t > 1e-9 && t <= max_range_) {
-        const double x = origin_.x() + t * d.x(), y = origin_.y() + t * d.y();
-        if (x >= spec_.footprint_min.x() && x <= spec_.footprint_max.x() &&
-            y >= spec_.footprint_min.y() && y <= spec_.footprint_max.y()) {
-          best_t = t;
-          out.normal = Eigen::Vector3d(0, 0, down ? 1.0 : -1.0);
-          out.plane_kind = down ? SurfaceKind::floor : SurfaceKind::ceiling;
-        }
-      }
+    // Floor or ceiling first, as World::raycast.
+    if (const auto plane = world_.floor_or_ceiling_hit(origin_, d, inv_d, max_range_)) {
+      best_t = plane->distance;
+      out.normal = plane->normal;
+      out.plane_kind = plane->kind;
     }
     int best_prim = -1;
     const std::size_t tile = static_cast<std::size_t>(row / kTile) * tiles_x_ + col / kTile;
