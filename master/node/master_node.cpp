@@ -121,9 +121,10 @@ void MasterNode::run() {
   parts_->queries.start();
   while (!stopping_) {
     waitset_.wait(0.5);
-    while (!stopping_ && parts_->ingest.turn() > 0) {
-    }
-    parts_->ingest.housekeeping();
+    // Drain what arrived; housekeeping keeps its period even while a flood never lets up.
+    do {
+      parts_->ingest.housekeeping();
+    } while (!stopping_ && parts_->ingest.turn() > 0);
   }
   parts_->queries.stop();
   if (stereo_) stereo_->stop();
