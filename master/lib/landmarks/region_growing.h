@@ -1,18 +1,24 @@
 #pragma once
-// Multi-level region growing in HSV, bounded by edges.
+// Multi-level region growing in HSV, bounded by edges. `grow_regions` runs four steps:
 //
-// Level 1 grows regions from seeds pixel by pixel: a 4-neighbour joins when it is no edge
-// pixel, its colour (HSV as a cone: chroma vector and value) is close to the pixel it is
-// reached from and not far from the region's running mean; edges, colour steps and slow
-// drifts stop the growth, so level 1 over-segments rather than leaks.
-// Level 2 compares the gradient image with the segmentation: two adjacent regions whose
-// shared boundary carries only a weak gradient (a reflection, a light fall-off, a highlight
-// stripe) and whose mean colours agree in hue and saturation are merged; a real object
-// boundary keeps its strong gradient and survives. Edge pixels are then given to the
-// neighbouring region of the closest colour so that boxes reach the true outline.
+// 1. Cone features (colour_cone.h): every pixel at region scale becomes its HSV cone
+//    colour (chroma vector and weighted V) times the frame's exposure gain, and an edge
+//    flag from the pre-processing's edge mask.
+// 2. Level 1 (region_growing_level1.h) grows regions from seeds pixel by pixel: a
+//    4-neighbour joins when it is no edge pixel, its colour is close to the pixel it is
+//    reached from and not far from the region's running mean; edges, colour steps and slow
+//    drifts stop the growth, so level 1 over-segments rather than leaks. The tolerances
+//    never go below the (amplified) image noise.
+// 3. Level 2 (false_boundary_merging.h) compares the gradient image with the segmentation:
+//    two adjacent regions whose shared boundary carries only a weak gradient (a reflection,
+//    a light fall-off, a highlight stripe) and whose mean colours (region_colour.h) agree in
+//    hue and saturation are merged; a real object boundary keeps its strong gradient and
+//    survives.
+// 4. Edge assignment (edge_assignment.h): edge pixels are given to the neighbouring region
+//    of the closest colour so that boxes reach the true outline.
 //
 // Works at the pre-processing's region scale; boxes, areas and centroids are reported at
-// full size.
+// full size, for the regions of at least min_area pixels.
 #include <opencv2/core.hpp>
 #include <vector>
 

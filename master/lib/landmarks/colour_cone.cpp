@@ -1,0 +1,40 @@
+#include "landmarks/colour_cone.h"
+
+#include <cmath>
+
+namespace comap::master::landmarks {
+
+HueTable::HueTable() {
+  for (int i = 0; i < 256; ++i) {
+    cos[i] = static_cast<float>(std::cos(i * 2.0 * kPi / 180.0));
+    sin[i] = static_cast<float>(std::sin(i * 2.0 * kPi / 180.0));
+  }
+}
+
+ConeFeatures cone_features(const cv::Mat& hsv, const cv::Mat& edges, float gain,
+                           float value_weight) {
+  ConeFeatures f;
+  f.width = hsv.cols;
+  f.height = hsv.rows;
+  const int w = f.width, n = f.size();
+  f.a.resize(n);
+  f.b.resize(n);
+  f.v.resize(n);
+  f.edge.resize(n);
+  const HueTable table;
+  for (int y = 0; y < f.height; ++y) {
+    const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(y);
+    const std::uint8_t* erow = edges.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const int i = y * w + x;
+      const float c = gain * row[x][1] * row[x][2] / 255.0f;
+      f.a[i] = c * table.cos[row[x][0]];
+      f.b[i] = c * table.sin[row[x][0]];
+      f.v[i] = gain * value_weight * row[x][2];
+      f.edge[i] = erow[x] != 0;
+    }
+  }
+  return f;
+}
+
+}  // namespace comap::master::landmarks
