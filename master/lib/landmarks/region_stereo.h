@@ -1,23 +1,25 @@
 #pragma once
-// Stereo correspondence of one region of the rectified left image: the region's grey patch
-// is matched along the epipolar line (the same rows) of the right image for a coarse
-// disparity and a visibility score; then the region's left and right boundary edges are
-// matched row by row (a small window across the edge, sub-pixel by Gauss-Newton on the
-// intensities) and a disparity plane d(u, v) = a u + b v + c is fitted to them robustly.
-// For rectified cameras a planar surface has exactly such a plane of disparities, so every
-// pixel of the region, its corners included, gets a depth.
+// Stereo correspondence of one region of the rectified left image, in four steps:
+//
+// 1. Coarse disparity (coarse_disparity.h): the region's grey patch matched along the
+//    epipolar line (the same rows) of the right image gives a coarse disparity and a
+//    visibility score; a slanted face's two halves are matched on their own.
+// 2. Outline matching (outline_matching.h): the region's left and right boundary edges
+//    matched row by row (a small window across the edge, each side around its own strip's
+//    disparity, sub-pixel by Gauss-Newton on the intensities, window_matching.h).
+// 3. Plane fit (disparity_plane.h): a disparity plane d(u, v) = a u + b v + c fitted to the
+//    edge points robustly. For rectified cameras a planar surface has exactly such a plane
+//    of disparities, so every pixel of the region, its corners included, gets a depth.
+// 4. Surroundings plane (surroundings_plane.h): the wall around a face flush with it,
+//    textured patches fitted together with the outline, kept when both agree.
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <vector>
 
 #include "camera/stereo_camera.h"
+#include "landmarks/disparity_plane.h"
 
 namespace comap::master::landmarks {
-
-struct DisparityPlane {
-  double a = 0.0, b = 0.0, c = 0.0;
-  double at(double u, double v) const { return a * u + b * v + c; }
-};
 
 struct RegionStereoOptions {
   double min_disparity = 2.0;    // pixels (about 31 m at 525 px x 0.12 m)
