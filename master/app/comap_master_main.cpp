@@ -30,6 +30,7 @@
 #include "fleet_config.h"
 #include "landmark_evaluation.h"
 #include "landmark_mapper.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "map_report.h"
 #include "mesh_fusion.h"
 #include "scan_ingest.h"

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "landmark_evaluation.h"
-#include "landmarks/classifier.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "world.h"
 
 namespace comap::sim {

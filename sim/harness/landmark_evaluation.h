@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "landmarks/classifier.h"
 #include "landmarks/landmark_extractor.h"
+#include "landmarks/landmark_learning.h"
 #include "stereo_renderer.h"
 #include "world.h"
 

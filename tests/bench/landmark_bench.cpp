@@ -7,6 +7,7 @@
 
 #include "landmark_evaluation.h"
 #include "landmarks/landmark_extractor.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "random.h"
 
 namespace comap::master::landmarks {

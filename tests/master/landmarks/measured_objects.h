@@ -1,7 +1,8 @@
 #pragma once
 // A tape-measure knowledge for the drawn test scenes: the doors and extinguishers the tests
 // draw, learned through parse_measured_objects / learn_from_examples.
-#include "landmarks/classifier.h"
+#include "landmarks/landmark_knowledge_io.h"
+#include "landmarks/landmark_learning.h"
 
 namespace comap::master::landmarks::testing {
 

@@ -5,6 +5,8 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "landmarks/landmark_knowledge_io.h"
+
 namespace comap::sim {
 namespace {
 
