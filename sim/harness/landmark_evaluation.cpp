@@ -8,6 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "landmarks/landmark_corners.h"
+#include "landmarks/mask_quad.h"
 #include "random.h"
 
 namespace comap::sim {

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "landmark_evaluation.h"
+#include "landmarks/landmark_corners.h"
 #include "landmarks/landmark_extractor.h"
 #include "landmarks/landmark_knowledge_io.h"
 #include "random.h"

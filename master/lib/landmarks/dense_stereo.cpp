@@ -1,8 +1,10 @@
 #include "landmarks/dense_stereo.h"
 
+#include <algorithm>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace comap::master::landmarks {
 
@@ -41,6 +43,22 @@ cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right, const Dense
   d.setTo(-1.0f, d16 < (min_d * 16));
   if (s > 1) cv::resize(d, d, left.size(), 0, 0, cv::INTER_NEAREST);
   return d;
+}
+
+double median_disparity(const cv::Mat& disp, const cv::Rect& r_in) {
+  const cv::Rect r = r_in & cv::Rect(0, 0, disp.cols, disp.rows);
+  if (r.area() <= 0) return -1;
+  std::vector<float> v;
+  v.reserve(static_cast<std::size_t>(r.area()));
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const float* row = disp.ptr<float>(y);
+    for (int x = r.x; x < r.x + r.width; ++x)
+      if (row[x] > 0) v.push_back(row[x]);
+  }
+  if (v.size() < static_cast<std::size_t>(std::max(10, r.area() / 4))) return -1;
+  auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
 }
 
 double share_within(const cv::Mat& disparity, const cv::Mat& gt, double tolerance,

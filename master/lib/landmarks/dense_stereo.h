@@ -26,6 +26,10 @@ struct DenseStereoOptions {
 cv::Mat compute_disparity(const cv::Mat& left, const cv::Mat& right,
                           const DenseStereoOptions& options = {});
 
+// Median of the valid (positive) disparities in a rectangle (clipped to the image), or -1
+// when fewer than max(10, a quarter of its pixels) are valid.
+double median_disparity(const cv::Mat& disparity, const cv::Rect& rect);
+
 // Share of pixels with ground truth (gt > 0) whose disparity lies within `tolerance` of
 // it; pixels without a valid estimate count as wrong. `density` receives the share of
 // ground-truth pixels with a valid estimate.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "landmark_evaluation.h"
+#include "landmarks/landmark_corners.h"
 #include "landmarks/landmark_map.h"
 #include "measured_objects.h"
 #include "random.h"

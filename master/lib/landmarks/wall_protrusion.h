@@ -1,0 +1,21 @@
+#pragma once
+// A door is set in a wall: the wall on both sides of it lies at its depth. A box that
+// stands out of the wall behind it (a cabinet, a locker) is not a door. The wall is the
+// dense disparity's median in a strip beside each vertical side (past a gap of an eighth of
+// the width, a fifth of the width wide, at least 6 px each, along the middle three fifths
+// of the height); above the face the wall's weak texture and the ceiling make SGBM
+// unreliable, so only the sides count.
+#include <opencv2/core.hpp>
+
+#include "camera/stereo_camera.h"
+#include "landmarks/disparity_plane.h"
+
+namespace comap::master::landmarks {
+
+// True when the wall is seen on both sides of `box` and both lie more than `max_protrusion`
+// metres behind the face's plane there.
+bool protrudes_from_wall(const cv::Mat& disparity, const cv::Rect& box,
+                         const DisparityPlane& face_plane, const camera::StereoCamera& camera,
+                         double max_protrusion);
+
+}  // namespace comap::master::landmarks
