@@ -30,6 +30,55 @@ Shape parse_shape(config::Fields& f, const char* key) {
   f.fail(n, std::string("key '") + key + "' must be 'rectangle' or 'cylinder'");
 }
 
+ColourPrototype parse_colour(const YAML::Node& c, const std::string& source) {
+  config::Fields g(c, source, "colour");
+  ColourPrototype p;
+  const Eigen::Vector3d hsv = g.vec3("hsv");
+  p.hsv = cv::Vec3f(static_cast<float>(hsv.x()), static_cast<float>(hsv.y()),
+                    static_cast<float>(hsv.z()));
+  p.achromatic = g.boolean("achromatic");
+  p.hue_tolerance = static_cast<float>(g.positive("hue_tolerance"));
+  const Eigen::Vector2d s = g.vec2("saturation"), v = g.vec2("value");
+  p.s_min = static_cast<float>(s.x());
+  p.s_max = static_cast<float>(s.y());
+  p.v_min = static_cast<float>(v.x());
+  p.v_max = static_cast<float>(v.y());
+  p.count = g.integer("count", 0);
+  g.finish();
+  return p;
+}
+
+// One class of the knowledge file; `known` holds the classes read before it.
+ClassModel parse_class(const YAML::Node& item, const std::string& source,
+                       const LandmarkKnowledge& known) {
+  config::Fields f(item, source, "class");
+  ClassModel m;
+  m.name = f.text("name");
+  if (known.find(m.name)) f.fail(item["name"], "class '" + m.name + "' appears twice");
+  m.shape = parse_shape(f, "shape");
+  m.examples = f.integer("examples", 0);
+  m.size_mean = f.vec2("size_mean");
+  m.size_min = f.vec2("size_min");
+  m.size_max = f.vec2("size_max");
+  if (!(m.size_min.minCoeff() > 0) || (m.size_max - m.size_min).minCoeff() < 0)
+    f.fail(item["size_max"], "sizes must be > 0 with size_min <= size_max");
+  const Eigen::Vector2d b = f.vec2("bottom_height");
+  m.bottom_min = b.x();
+  m.bottom_max = b.y();
+  m.min_fill = f.number("min_fill");
+  if (!f.node("handle").IsNull()) {
+    const Eigen::Vector2d hv = f.vec2("handle");
+    m.handle = true;
+    m.handle_height = hv.x();
+    m.handle_inset = hv.y();
+  }
+  const YAML::Node colours = f.node("colours");
+  f.finish();
+  for (const YAML::Node& c : config::sequence(colours, source, "colours"))
+    m.colours.push_back(parse_colour(c, source));
+  return m;
+}
+
 }  // namespace
 
 std::vector<LabelledExample> parse_measured_objects(const std::string& yaml_text,
@@ -122,52 +171,8 @@ LandmarkKnowledge parse_knowledge(const std::string& yaml_text, const std::strin
     top.fail(root["min_visibility"], "min_visibility must be in 0..1");
   const YAML::Node classes = top.node("classes");
   top.finish();
-  for (const YAML::Node& item : config::sequence(classes, source, "classes")) {
-    config::Fields f(item, source, "class");
-    ClassModel m;
-    m.name = f.text("name");
-    if (k.find(m.name)) f.fail(item["name"], "class '" + m.name + "' appears twice");
-    m.shape = parse_shape(f, "shape");
-    m.examples = f.integer("examples", 0);
-    m.size_mean = f.vec2("size_mean");
-    m.size_min = f.vec2("size_min");
-    m.size_max = f.vec2("size_max");
-    if (!(m.size_min.minCoeff() > 0) || (m.size_max - m.size_min).minCoeff() < 0)
-      f.fail(item["size_max"], "sizes must be > 0 with size_min <= size_max");
-    const Eigen::Vector2d b = f.vec2("bottom_height");
-    m.bottom_min = b.x();
-    m.bottom_max = b.y();
-    m.min_fill = f.number("min_fill");
-    {
-      const YAML::Node h = f.node("handle");
-      if (!h.IsNull()) {
-        const Eigen::Vector2d hv = f.vec2("handle");
-        m.handle = true;
-        m.handle_height = hv.x();
-        m.handle_inset = hv.y();
-      }
-    }
-    const YAML::Node colours = f.node("colours");
-    f.finish();
-    for (const YAML::Node& c : config::sequence(colours, source, "colours")) {
-      config::Fields g(c, source, "colour");
-      ColourPrototype p;
-      const Eigen::Vector3d hsv = g.vec3("hsv");
-      p.hsv = cv::Vec3f(static_cast<float>(hsv.x()), static_cast<float>(hsv.y()),
-                        static_cast<float>(hsv.z()));
-      p.achromatic = g.boolean("achromatic");
-      p.hue_tolerance = static_cast<float>(g.positive("hue_tolerance"));
-      const Eigen::Vector2d s = g.vec2("saturation"), v = g.vec2("value");
-      p.s_min = static_cast<float>(s.x());
-      p.s_max = static_cast<float>(s.y());
-      p.v_min = static_cast<float>(v.x());
-      p.v_max = static_cast<float>(v.y());
-      p.count = g.integer("count", 0);
-      g.finish();
-      m.colours.push_back(p);
-    }
-    k.classes.push_back(m);
-  }
+  for (const YAML::Node& item : config::sequence(classes, source, "classes"))
+    k.classes.push_back(parse_class(item, source, k));
   return k;
 }
 
