@@ -12,11 +12,9 @@
 //    of disparities, so every pixel of the region, its corners included, gets a depth.
 // 4. Surroundings plane (surroundings_plane.h): the wall around a face flush with it,
 //    textured patches fitted together with the outline, kept when both agree.
-#include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <vector>
 
-#include "camera/stereo_camera.h"
 #include "landmarks/disparity_plane.h"
 
 namespace comap::master::landmarks {
