@@ -21,6 +21,11 @@ ConeFeatures cone_features(const cv::Mat& hsv, const cv::Mat& edges, float gain,
   f.b.resize(n);
   f.v.resize(n);
   f.edge.resize(n);
+  // Raw pointers: the byte stores to `edge` could otherwise alias the vectors' own.
+  float* fa = f.a.data();
+  float* fb = f.b.data();
+  float* fv = f.v.data();
+  std::uint8_t* edge = f.edge.data();
   const HueTable table;
   for (int y = 0; y < f.height; ++y) {
     const cv::Vec3b* row = hsv.ptr<cv::Vec3b>(y);
@@ -28,10 +33,10 @@ ConeFeatures cone_features(const cv::Mat& hsv, const cv::Mat& edges, float gain,
     for (int x = 0; x < w; ++x) {
       const int i = y * w + x;
       const float c = gain * row[x][1] * row[x][2] / 255.0f;
-      f.a[i] = c * table.cos[row[x][0]];
-      f.b[i] = c * table.sin[row[x][0]];
-      f.v[i] = gain * value_weight * row[x][2];
-      f.edge[i] = erow[x] != 0;
+      fa[i] = c * table.cos[row[x][0]];
+      fb[i] = c * table.sin[row[x][0]];
+      fv[i] = gain * value_weight * row[x][2];
+      edge[i] = erow[x] != 0;
     }
   }
   return f;

@@ -41,7 +41,9 @@ UnionFind grow_level1(const ConeFeatures& f, const Level1Tolerances& tolerances)
       const float ma = static_cast<float>(sa / count), mb = static_cast<float>(sb / count),
                   mv = static_cast<float>(sv / count);
       for (int q : nbr) {
-        if (q < 0 || edge[q] || seen[q] || !(f.distance2(p, q) < tol2)) continue;
+        if (q < 0 || edge[q] || seen[q]) continue;
+        const float na = fa[p] - fa[q], nb = fb[p] - fb[q], nv = fv[p] - fv[q];
+        if (!(na * na + nb * nb + nv * nv < tol2)) continue;  // ConeFeatures::distance2
         const float da = fa[q] - ma, db = fb[q] - mb, dv = fv[q] - mv;
         if (da * da + db * db + dv * dv >= mtol2) continue;
         seen[q] = 1;
