@@ -11,7 +11,7 @@
 #include "dds/large_samples.h"
 #include "dds/shutdown.h"
 #include "fleet_config.h"
-#include "landmarks/classifier.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "map/voxel_map.h"
 #include "master_node.h"
 #include "process/data_files.h"

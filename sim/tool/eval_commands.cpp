@@ -10,7 +10,7 @@
 #include "eval_landmarks_command.h"
 #include "landmark_evaluation.h"
 #include "landmark_map_eval.h"
-#include "landmarks/classifier.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "map_eval.h"
 #include "process/data_files.h"
 #include "scenario.h"

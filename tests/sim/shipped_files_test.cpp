@@ -15,7 +15,7 @@
 #include "feature_model.h"
 #include "fleet_config.h"
 #include "geometry/pose.h"
-#include "landmarks/classifier.h"
+#include "landmarks/landmark_knowledge_io.h"
 #include "map_eval.h"
 #include "rosi_simulator.h"
 #include "scenario.h"

@@ -5,6 +5,7 @@
 
 #include <opencv2/core/utility.hpp>
 
+#include "landmarks/landmark_knowledge_io.h"
 #include "world_reader.h"
 
 namespace comap::sim {
