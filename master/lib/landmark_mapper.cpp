@@ -8,9 +8,9 @@ LandmarkMapper::LandmarkMapper(landmarks::LandmarkExtractor extractor,
                                landmarks::LandmarkMapOptions options)
     : extractor_(std::move(extractor)), knowledge_(options) {}
 
-std::vector<landmarks::LandmarkPatch> LandmarkMapper::process(const landmarks::StereoInput& frame) {
+std::vector<map::LandmarkPatch> LandmarkMapper::process(const camera::StereoFrame& frame) {
   const landmarks::LandmarkExtraction result = extractor_.extract(frame);
-  std::vector<landmarks::LandmarkPatch> changed;
+  std::vector<map::LandmarkPatch> changed;
   std::lock_guard<std::mutex> lock(mutex_);
   ++frames_;
   total_ms_ += result.timings.total;
@@ -23,9 +23,9 @@ std::vector<landmarks::LandmarkPatch> LandmarkMapper::process(const landmarks::S
   return changed;
 }
 
-std::vector<landmarks::LandmarkPatch> LandmarkMapper::query(
-    const std::string& landmark_class, const std::optional<Eigen::Vector3d>& near,
-    double radius) const {
+std::vector<map::LandmarkPatch> LandmarkMapper::query(const std::string& landmark_class,
+                                                      const std::optional<Eigen::Vector3d>& near,
+                                                      double radius) const {
   std::lock_guard<std::mutex> lock(mutex_);
   return knowledge_.query(landmark_class, near, radius);
 }

@@ -18,11 +18,11 @@ class LandmarkMapper {
                           landmarks::LandmarkMapOptions options = {});
 
   // Extracts the frame's landmarks and merges them; returns the patches it changed.
-  std::vector<landmarks::LandmarkPatch> process(const landmarks::StereoInput& frame);
+  std::vector<map::LandmarkPatch> process(const camera::StereoFrame& frame);
 
-  std::vector<landmarks::LandmarkPatch> query(const std::string& landmark_class,
-                                              const std::optional<Eigen::Vector3d>& near,
-                                              double radius) const;
+  std::vector<map::LandmarkPatch> query(const std::string& landmark_class,
+                                        const std::optional<Eigen::Vector3d>& near,
+                                        double radius) const;
   // Frames, detections, patches per class and the extraction time per frame.
   nlohmann::json stats() const;
 

@@ -4,6 +4,7 @@
 
 #include "dds/bounded_string.h"
 #include "dds/endpoints.h"
+#include "dds/landmark_convert.h"
 #include "dds/scan_convert.h"
 #include "ingest_loop.h"
 #include "map_report.h"
@@ -13,35 +14,6 @@
 namespace comap::master {
 
 namespace {
-
-comap_msg_Landmark to_wire(const landmarks::LandmarkPatch& p) {
-  comap_msg_Landmark msg{};
-  msg.landmark_id = p.id;
-  dds::copy_bounded(msg.landmark_class, p.landmark_class);
-  msg.stamp = p.last_seen_ns;
-  for (int i = 0; i < 3; ++i) {
-    msg.centre[i] = p.position[i];
-    msg.normal[i] = p.normal[i];
-    msg.colour_rgb[i] = p.colour_rgb[i];
-  }
-  for (int c = 0; c < 4; ++c)
-    for (int i = 0; i < 3; ++i) msg.corners[3 * c + i] = p.corners[c][i];
-  msg.size[0] = p.size.x();
-  msg.size[1] = p.size.y();
-  msg.visibility = static_cast<float>(p.visibility);
-  msg.observations = p.observations;
-  return msg;
-}
-
-landmarks::StereoInput to_input(camera::StereoFrame frame) {
-  landmarks::StereoInput in;
-  in.left = std::move(frame.left);
-  in.right = std::move(frame.right);
-  in.camera = frame.camera;
-  in.T_world_left = frame.T_world_left;
-  in.stamp_ns = frame.stamp_ns;
-  return in;
-}
 
 nlohmann::json latency_json(const LatencySummary& s) {
   if (s.count == 0) return nullptr;
@@ -106,8 +78,8 @@ void MasterNode::map_landmarks() {
     while (!stopping_) {
       auto frame = stereo_->next();
       if (!frame) break;
-      for (const auto& patch : s.landmarks->process(to_input(std::move(*frame))))
-        if (!parts_->landmark_writer.try_write(to_wire(patch)))
+      for (const auto& patch : s.landmarks->process(*frame))
+        if (!parts_->landmark_writer.try_write(dds::to_wire(patch)))
           ++s.counters.landmark_writes_timed_out;
       ++frames;
     }

@@ -141,7 +141,7 @@ dds::MapAnswer QueryService::answer_now(const comap_msg_MapRequest& request) {
         const auto& p = filter.at("near");
         near = Eigen::Vector3d(p.at(0).get<double>(), p.at(1).get<double>(), p.at(2).get<double>());
       }
-      std::vector<landmarks::LandmarkPatch> found;
+      std::vector<map::LandmarkPatch> found;
       if (state_.landmarks)
         found = state_.landmarks->query(filter.value("class", std::string()), near,
                                         filter.value("radius", 0.0));

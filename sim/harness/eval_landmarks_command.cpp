@@ -23,7 +23,7 @@ cv::Rect box_of(const nlohmann::json& j) {
 
 // Left image with boxes (truth missed: red with its reason; detected: green; rejected
 // candidates: yellow) beside the segmentation in false colours.
-void write_error_frame(const std::filesystem::path& dir, const StereoFrame& frame,
+void write_error_frame(const std::filesystem::path& dir, const RenderedStereo& frame,
                        const master::landmarks::LandmarkExtraction& result,
                        const nlohmann::json& errors) {
   cv::Mat left = frame.left.clone();
@@ -77,7 +77,7 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
     if (!dump_dir.empty()) {
       std::filesystem::create_directories(dump_dir);
       options.on_error_frame =
-          [&](const StereoFrame& f, const master::landmarks::LandmarkExtraction& r,
+          [&](const RenderedStereo& f, const master::landmarks::LandmarkExtraction& r,
               const nlohmann::json& errors) { write_error_frame(dump_dir, f, r, errors); };
     }
     nlohmann::json report;

@@ -11,6 +11,7 @@
 #include "landmarks/landmark_corners.h"
 #include "landmarks/mask_quad.h"
 #include "random.h"
+#include "simulated_stereo_camera.h"
 
 namespace comap::sim {
 
@@ -51,10 +52,10 @@ bool countable(const LandmarkTruth& t, double min_visibility) {
   return t.visible_left >= min_visibility && t.visible_right >= min_visibility;
 }
 
-std::vector<StereoFrame> render_frames(const World& world, int n, std::uint64_t seed,
-                                       const StereoRig& rig,
-                                       std::vector<double>* render_ms = nullptr) {
-  std::vector<StereoFrame> frames;
+std::vector<RenderedStereo> render_frames(const World& world, int n, std::uint64_t seed,
+                                          const StereoRig& rig,
+                                          std::vector<double>* render_ms = nullptr) {
+  std::vector<RenderedStereo> frames;
   const auto poses = landmark_survey_poses(world, n, seed);
   for (std::size_t i = 0; i < poses.size(); ++i) {
     RenderOptions ro;
@@ -72,16 +73,7 @@ std::vector<StereoFrame> render_frames(const World& world, int n, std::uint64_t 
 
 }  // namespace
 
-StereoInput to_input(const StereoFrame& f, const StereoRig& rig) {
-  StereoInput in;
-  in.left = f.left;
-  in.right = f.right;
-  in.camera = camera::StereoCamera(rig.camera, rig.baseline);
-  in.T_world_left = f.T_world_left;
-  return in;
-}
-
-std::vector<LabelledExample> examples_from_frame(const StereoFrame& frame,
+std::vector<LabelledExample> examples_from_frame(const RenderedStereo& frame,
                                                  const LandmarkExtractorOptions& options,
                                                  double min_visibility) {
   std::vector<LabelledExample> out;
@@ -149,9 +141,9 @@ nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o
   int day_frames = 0, night_frames = 0;
 
   for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-    const StereoFrame& f = frames[fi];
+    const RenderedStereo& f = frames[fi];
     (f.lighting == Lighting::day ? day_frames : night_frames)++;
-    const LandmarkExtraction res = extractor.extract(to_input(f, rig));
+    const LandmarkExtraction res = extractor.extract(stereo_frame_of(f, rig));
     const std::size_t misses_before = misses.size(), fps_before = false_positives.size();
     stage_ms["preprocess"].push_back(res.timings.preprocess);
     stage_ms["dense_stereo"].push_back(res.timings.dense_stereo);

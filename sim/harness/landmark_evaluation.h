@@ -18,13 +18,10 @@ namespace comap::sim {
 
 namespace landmarks = master::landmarks;
 
-// The extractor's input for one simulated frame.
-landmarks::StereoInput to_input(const StereoFrame& frame, const StereoRig& rig);
-
 // Labelled examples from one frame: every landmark seen whole in both images (visibility
 // >= min_visibility) whose region the segmentation finds.
 std::vector<landmarks::LabelledExample> examples_from_frame(
-    const StereoFrame& frame, const landmarks::LandmarkExtractorOptions& options,
+    const RenderedStereo& frame, const landmarks::LandmarkExtractorOptions& options,
     double min_visibility = 0.9);
 
 struct SimLearningOptions {
@@ -47,7 +44,7 @@ struct EvaluationOptions {
   SimLearningOptions learning;  // used when no knowledge is given
   // Called for every frame with a missed truth or a false positive, with those errors (the
   // report's miss and false-positive entries of that frame). For debugging; may be empty.
-  std::function<void(const StereoFrame&, const landmarks::LandmarkExtraction&,
+  std::function<void(const RenderedStereo&, const landmarks::LandmarkExtraction&,
                      const nlohmann::json&)>
       on_error_frame;
 };

@@ -2,7 +2,7 @@
 
 namespace comap::sim {
 
-camera::StereoFrame stereo_frame_of(const StereoFrame& rendered, const StereoRig& rig,
+camera::StereoFrame stereo_frame_of(const RenderedStereo& rendered, const StereoRig& rig,
                                     std::uint32_t seq, std::int64_t stamp_ns) {
   camera::StereoFrame frame;
   frame.left = rendered.left;

@@ -21,7 +21,7 @@ class SimulatedStereoCamera {
   std::size_t frames() const { return poses_.size(); }
 
   struct Shot {
-    StereoFrame rendered;       // images, pose and the truth of what the left camera sees
+    RenderedStereo rendered;    // images, pose and the truth of what the left camera sees
     camera::StereoFrame frame;  // what the camera driver sends (no truth)
   };
   // The next frame, stamped `stamp_ns`; nullopt after the last.
@@ -35,9 +35,10 @@ class SimulatedStereoCamera {
   std::size_t index_ = 0;
 };
 
-// The driver's frame of a rendered pair (camera model from the rig).
-camera::StereoFrame stereo_frame_of(const StereoFrame& rendered, const StereoRig& rig,
-                                    std::uint32_t seq, std::int64_t stamp_ns);
+// The driver's frame of a rendered pair (camera model from the rig): what the master's
+// extractor takes.
+camera::StereoFrame stereo_frame_of(const RenderedStereo& rendered, const StereoRig& rig,
+                                    std::uint32_t seq = 0, std::int64_t stamp_ns = 0);
 
 // The truth of a frame as JSON (class, element, centre, normal, corners, size, visibility,
 // distance per landmark): what stereo logs carry for evaluations, never for the master.

@@ -250,10 +250,10 @@ std::vector<LandmarkTruth> landmark_truth(const World& world, const StereoRig& r
   return truth_from_samples(world, rig, T_world_left);
 }
 
-StereoFrame render_stereo(const World& world, const StereoRig& rig,
-                          const Eigen::Isometry3d& T_world_robot, const RenderOptions& options,
-                          std::uint64_t seed) {
-  StereoFrame frame;
+RenderedStereo render_stereo(const World& world, const StereoRig& rig,
+                             const Eigen::Isometry3d& T_world_robot, const RenderOptions& options,
+                             std::uint64_t seed) {
+  RenderedStereo frame;
   frame.T_world_left = T_world_robot * rig.T_robot_left;
   frame.lighting = options.lighting;
   const Eigen::Isometry3d T_world_right = frame.T_world_left * rig.T_left_right();

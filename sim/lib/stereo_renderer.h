@@ -55,7 +55,7 @@ struct StereoRig {
   Eigen::Isometry3d T_left_right() const;  // translation (baseline, 0, 0)
 };
 
-struct StereoFrame {
+struct RenderedStereo {
   cv::Mat left, right;  // CV_8UC3 BGR
   Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();
   Lighting lighting = Lighting::day;
@@ -64,9 +64,9 @@ struct StereoFrame {
 };
 
 // Left and right images from derived seeds (sensor noise independent per camera).
-StereoFrame render_stereo(const World& world, const StereoRig& rig,
-                          const Eigen::Isometry3d& T_world_robot, const RenderOptions& options,
-                          std::uint64_t seed);
+RenderedStereo render_stereo(const World& world, const StereoRig& rig,
+                             const Eigen::Isometry3d& T_world_robot, const RenderOptions& options,
+                             std::uint64_t seed);
 
 // Ground truth of every landmark at least partly visible in the left camera, without
 // rendering (boxes come from projecting the visible surface samples instead of from pixels).

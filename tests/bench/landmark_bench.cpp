@@ -10,6 +10,7 @@
 #include "landmarks/landmark_extractor.h"
 #include "landmarks/landmark_knowledge_io.h"
 #include "random.h"
+#include "simulated_stereo_camera.h"
 #include "world_reader.h"
 
 namespace comap::master::landmarks {
@@ -17,7 +18,7 @@ namespace {
 
 struct Fixture {
   sim::StereoRig rig;
-  StereoInput input;
+  camera::StereoFrame input;
   LandmarkKnowledge knowledge;
   Preprocessed pre;
   Segmentation seg;
@@ -29,7 +30,7 @@ struct Fixture {
     const sim::World world = sim::load_world(COMAP_SOURCE_ROOT "/sim/worlds/office.yaml");
     knowledge = load_knowledge(COMAP_SOURCE_ROOT "/master/models/landmarks.yaml");
     const auto poses = sim::landmark_survey_poses(world, 1, 42);
-    input = sim::to_input(sim::render_stereo(world, rig, poses.at(0), {}, 42), rig);
+    input = sim::stereo_frame_of(sim::render_stereo(world, rig, poses.at(0), {}, 42), rig);
     pre = preprocess(input.left);
     seg = grow_regions(pre);
     cv::cvtColor(input.right, right_grey, cv::COLOR_BGR2GRAY);

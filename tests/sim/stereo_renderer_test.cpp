@@ -112,7 +112,7 @@ TEST_F(RoomStereo, DisparityIsFocalTimesBaselineOverDepth) {
   // The door leaf faces the rig square on at depth z; the rig is rolled 4 deg so that the
   // leaf's vertical edge crosses the pixel grid at every phase (a slanted-edge measurement).
   const Eigen::Isometry3d T_world_robot = robot_at(6.0, 3.0, 0.0, 4.0);
-  const StereoFrame frame = render_stereo(world, rig, T_world_robot, RenderOptions{}, 9);
+  const RenderedStereo frame = render_stereo(world, rig, T_world_robot, RenderOptions{}, 9);
   dump(frame.left, "disparity_left");
   dump(frame.right, "disparity_right");
   const double z = (10.0 - Door::kLeafProud) - frame.T_world_left.translation().x();
@@ -174,7 +174,7 @@ TEST_F(RoomStereo, TruthCornersLieOnTheDoorEdges) {
         robot_at(eye.x() - 0.1 * std::cos(a), eye.y() - 0.1 * std::sin(a), yaw);
     RenderOptions options;
     options.noise_sigma = 0.0;
-    const StereoFrame frame = render_stereo(world, rig, T, options, 1);
+    const RenderedStereo frame = render_stereo(world, rig, T, options, 1);
     dump(with_truth(frame.left, frame.truth, true), "corners_" + std::to_string(int(yaw)));
     const LandmarkTruth* door = find(frame.truth, "door", 0);
     ASSERT_NE(door, nullptr);
@@ -243,7 +243,7 @@ TEST_F(RoomStereo, TruthCornersLieOnTheDoorEdges) {
 TEST_F(RoomStereo, ExtinguisherSilhouette) {
   // Extinguisher: axis (5, 1), r 0.1, z 0.2..0.7; look at it from 3 m to its north.
   const Eigen::Isometry3d T = robot_at(5.0, 4.1, -90.0);
-  const StereoFrame frame = render_stereo(world, rig, T, RenderOptions{}, 3);
+  const RenderedStereo frame = render_stereo(world, rig, T, RenderOptions{}, 3);
   const LandmarkTruth* ext = find(frame.truth, "fire_extinguisher", 0);
   ASSERT_NE(ext, nullptr);
   EXPECT_TRUE(ext->centre_world.isApprox(Eigen::Vector3d(5.0, 1.0, 0.45)));
@@ -273,8 +273,8 @@ TEST(StereoOcclusion, VisibleFractionDropsBehindFurniture) {
   const StereoRig rig;
   const Eigen::Isometry3d T = robot_at(5.0, 3.0, 0.0);
   RenderOptions options;
-  const StereoFrame a = render_stereo(open, rig, T, options, 4);
-  const StereoFrame b = render_stereo(blocked, rig, T, options, 4);
+  const RenderedStereo a = render_stereo(open, rig, T, options, 4);
+  const RenderedStereo b = render_stereo(blocked, rig, T, options, 4);
   dump(with_truth(b.left, b.truth, true), "occluded_left");
   const LandmarkTruth* free_door = find(a.truth, "door", 0);
   const LandmarkTruth* hidden_door = find(b.truth, "door", 0);
@@ -304,9 +304,9 @@ TEST(StereoOcclusion, VisibleFractionDropsBehindFurniture) {
 
 TEST_F(RoomStereo, DeterministicPerSeed) {
   const Eigen::Isometry3d T = robot_at(3.0, 2.0, 20.0);
-  const StereoFrame a = render_stereo(world, rig, T, RenderOptions{}, 11);
-  const StereoFrame b = render_stereo(world, rig, T, RenderOptions{}, 11);
-  const StereoFrame c = render_stereo(world, rig, T, RenderOptions{}, 12);
+  const RenderedStereo a = render_stereo(world, rig, T, RenderOptions{}, 11);
+  const RenderedStereo b = render_stereo(world, rig, T, RenderOptions{}, 11);
+  const RenderedStereo c = render_stereo(world, rig, T, RenderOptions{}, 12);
   EXPECT_EQ(cv::norm(a.left, b.left, cv::NORM_INF), 0.0);
   EXPECT_EQ(cv::norm(a.right, b.right, cv::NORM_INF), 0.0);
   EXPECT_GT(cv::norm(a.left, c.left, cv::NORM_INF), 0.0);
@@ -425,7 +425,7 @@ TEST_F(OfficeStereo, SurveyFramesMeetTheDistractors) {
       for (const Lighting lighting : {Lighting::day, Lighting::night}) {
         RenderOptions options;
         options.lighting = lighting;
-        const StereoFrame frame = render_stereo(world, rig, poses[f], options, f);
+        const RenderedStereo frame = render_stereo(world, rig, poses[f], options, f);
         dump(with_truth(frame.left, frame.truth, true),
              "distractor_" + kind + "_" + to_string(lighting));
       }
@@ -450,7 +450,7 @@ TEST_F(OfficeStereo, PairRenderTimeAndDebugFrames) {
     RenderOptions options;
     options.lighting = i % 2 ? Lighting::night : Lighting::day;
     const auto start = std::chrono::steady_clock::now();
-    const StereoFrame frame = render_stereo(world, rig, poses[i], options, i);
+    const RenderedStereo frame = render_stereo(world, rig, poses[i], options, i);
     total_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ++pairs;

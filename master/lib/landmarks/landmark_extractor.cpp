@@ -73,7 +73,7 @@ DetectedLandmark seen_landmark(const Region& r, const Segmentation& seg, const C
 
 // The per-region steps of one frame.
 struct RegionSteps {
-  const StereoInput& in;
+  const camera::StereoFrame& in;
   const FrameView& frame;
   const Segmentation& seg;
   const RegionStereoOptions& stereo;
@@ -144,7 +144,7 @@ struct RegionSteps {
 LandmarkExtractor::LandmarkExtractor(LandmarkKnowledge knowledge, LandmarkExtractorOptions options)
     : knowledge_(std::move(knowledge)), options_(std::move(options)) {}
 
-LandmarkExtraction LandmarkExtractor::extract(const StereoInput& in) const {
+LandmarkExtraction LandmarkExtractor::extract(const camera::StereoFrame& in) const {
   LandmarkExtraction out;
   const auto t_start = Clock::now();
 

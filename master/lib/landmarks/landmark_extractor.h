@@ -25,18 +25,12 @@
 #include <vector>
 
 #include "camera/stereo_camera.h"
+#include "camera/stereo_frame.h"
 #include "landmarks/detected_landmark.h"
 #include "landmarks/landmark_extractor_options.h"
 #include "landmarks/landmark_knowledge.h"
 
 namespace comap::master::landmarks {
-
-struct StereoInput {
-  cv::Mat left, right;  // CV_8UC3 BGR, rectified
-  camera::StereoCamera camera;
-  Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();
-  std::int64_t stamp_ns = 0;
-};
 
 // A region that reached stereo but was not accepted (for evaluation and debugging).
 struct RejectedCandidate {
@@ -64,7 +58,7 @@ struct LandmarkExtraction {
 class LandmarkExtractor {
  public:
   explicit LandmarkExtractor(LandmarkKnowledge knowledge, LandmarkExtractorOptions options = {});
-  LandmarkExtraction extract(const StereoInput& input) const;
+  LandmarkExtraction extract(const camera::StereoFrame& input) const;
 
   const LandmarkKnowledge& knowledge() const { return knowledge_; }
   const LandmarkExtractorOptions& options() const { return options_; }

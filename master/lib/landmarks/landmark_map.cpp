@@ -10,9 +10,9 @@ LandmarkMap::Update LandmarkMap::add(const LandmarkObservation& o) {
   if (o.landmark_class.empty()) throw std::invalid_argument("landmark observation without class");
   if (!o.centre.allFinite() || !o.size.allFinite() || !(o.weight > 0))
     throw std::invalid_argument("landmark observation with non-finite values or weight <= 0");
-  LandmarkPatch* best = nullptr;
+  map::LandmarkPatch* best = nullptr;
   double best_d = 0.0;
-  for (LandmarkPatch& p : patches_) {
+  for (map::LandmarkPatch& p : patches_) {
     if (p.landmark_class != o.landmark_class) continue;
     const double gate =
         std::max(options_.min_gate,
@@ -24,7 +24,7 @@ LandmarkMap::Update LandmarkMap::add(const LandmarkObservation& o) {
     }
   }
   if (!best) {
-    LandmarkPatch p;
+    map::LandmarkPatch p;
     p.id = next_id_++;
     p.landmark_class = o.landmark_class;
     p.position = o.centre;
@@ -39,7 +39,7 @@ LandmarkMap::Update LandmarkMap::add(const LandmarkObservation& o) {
     patches_.push_back(p);
     return {p.id, true};
   }
-  LandmarkPatch& p = *best;
+  map::LandmarkPatch& p = *best;
   const double a = o.weight / (p.weight + o.weight);  // share of the new observation
   p.position += a * (o.centre - p.position);
   for (int i = 0; i < 4; ++i) p.corners[i] += a * (o.corners[i] - p.corners[i]);
@@ -58,25 +58,26 @@ LandmarkMap::Update LandmarkMap::add(const LandmarkObservation& o) {
   return {p.id, false};
 }
 
-const LandmarkPatch* LandmarkMap::find(std::uint32_t id) const {
+const map::LandmarkPatch* LandmarkMap::find(std::uint32_t id) const {
   for (const auto& p : patches_)
     if (p.id == id) return &p;
   return nullptr;
 }
 
-std::vector<LandmarkPatch> LandmarkMap::query(const std::string& landmark_class,
-                                              const std::optional<Eigen::Vector3d>& near,
-                                              double radius) const {
-  std::vector<LandmarkPatch> out;
+std::vector<map::LandmarkPatch> LandmarkMap::query(const std::string& landmark_class,
+                                                   const std::optional<Eigen::Vector3d>& near,
+                                                   double radius) const {
+  std::vector<map::LandmarkPatch> out;
   for (const auto& p : patches_) {
     if (!landmark_class.empty() && p.landmark_class != landmark_class) continue;
     if (near && (p.position - *near).norm() > radius) continue;
     out.push_back(p);
   }
   if (near)
-    std::stable_sort(out.begin(), out.end(), [&](const LandmarkPatch& a, const LandmarkPatch& b) {
-      return (a.position - *near).squaredNorm() < (b.position - *near).squaredNorm();
-    });
+    std::stable_sort(
+        out.begin(), out.end(), [&](const map::LandmarkPatch& a, const map::LandmarkPatch& b) {
+          return (a.position - *near).squaredNorm() < (b.position - *near).squaredNorm();
+        });
   return out;
 }
 
@@ -84,7 +85,7 @@ namespace {
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
-nlohmann::json to_json(const LandmarkPatch& p) {
+nlohmann::json to_json(const map::LandmarkPatch& p) {
   nlohmann::json corners = nlohmann::json::array();
   for (const auto& c : p.corners) corners.push_back(vec(c));
   return {{"id", p.id},
@@ -100,7 +101,7 @@ nlohmann::json to_json(const LandmarkPatch& p) {
           {"last_seen_ns", p.last_seen_ns}};
 }
 
-nlohmann::json to_json(const std::vector<LandmarkPatch>& patches) {
+nlohmann::json to_json(const std::vector<map::LandmarkPatch>& patches) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& p : patches) a.push_back(to_json(p));
   return a;

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "map/landmark.h"
+
 namespace comap::master::landmarks {
 
 struct LandmarkObservation {
@@ -23,20 +25,6 @@ struct LandmarkObservation {
   double visibility = 1.0;  // share of the landmark seen in both images, 0..1
   double weight = 1.0;      // > 0; e.g. 1 / distance^2 for stereo
   std::int64_t stamp_ns = 0;
-};
-
-struct LandmarkPatch {
-  std::uint32_t id = 0;
-  std::string landmark_class;
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre, world
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitX();
-  std::array<Eigen::Vector3d, 4> corners{};
-  Eigen::Vector2d size = Eigen::Vector2d::Zero();
-  std::array<std::uint8_t, 3> colour_rgb{};
-  double visibility = 0.0;  // the best seen
-  std::uint32_t observations = 0;
-  double weight = 0.0;  // accumulated observation weight
-  std::int64_t first_seen_ns = 0, last_seen_ns = 0;
 };
 
 struct LandmarkMapOptions {
@@ -54,21 +42,21 @@ class LandmarkMap {
   };
   Update add(const LandmarkObservation& observation);
 
-  const std::vector<LandmarkPatch>& patches() const { return patches_; }
-  const LandmarkPatch* find(std::uint32_t id) const;
+  const std::vector<map::LandmarkPatch>& patches() const { return patches_; }
+  const map::LandmarkPatch* find(std::uint32_t id) const;
   // Patches of `landmark_class` (empty: any) whose centre lies within `radius` of `near`
   // (when given), nearest first when `near` is given, else by id.
-  std::vector<LandmarkPatch> query(const std::string& landmark_class = {},
-                                   const std::optional<Eigen::Vector3d>& near = std::nullopt,
-                                   double radius = 0.0) const;
+  std::vector<map::LandmarkPatch> query(const std::string& landmark_class = {},
+                                        const std::optional<Eigen::Vector3d>& near = std::nullopt,
+                                        double radius = 0.0) const;
 
  private:
   LandmarkMapOptions options_;
-  std::vector<LandmarkPatch> patches_;
+  std::vector<map::LandmarkPatch> patches_;
   std::uint32_t next_id_ = 1;
 };
 
-nlohmann::json to_json(const LandmarkPatch& patch);
-nlohmann::json to_json(const std::vector<LandmarkPatch>& patches);
+nlohmann::json to_json(const map::LandmarkPatch& patch);
+nlohmann::json to_json(const std::vector<map::LandmarkPatch>& patches);
 
 }  // namespace comap::master::landmarks

@@ -7,6 +7,7 @@
 #include "landmarks/landmark_map.h"
 #include "measured_objects.h"
 #include "random.h"
+#include "simulated_stereo_camera.h"
 #include "synthetic_scene.h"
 #include "world_reader.h"
 
@@ -54,8 +55,8 @@ DrawnScene office_scene() {
   return s;
 }
 
-StereoInput input_of(const DrawnScene& s, std::uint64_t seed) {
-  StereoInput in;
+camera::StereoFrame input_of(const DrawnScene& s, std::uint64_t seed) {
+  camera::StereoFrame in;
   in.left = testing::draw_scene(s, 0, seed);
   in.right = testing::draw_scene(s, kDisparity, seed + 1000);
   in.T_world_left = camera_pose();
@@ -182,7 +183,7 @@ TEST(LandmarkExtractor, RepeatedViewsMergeIntoOneKnowledgeBasePatch) {
 TEST(LandmarkExtractor, CornerDetectorsAgreeOnTheDrawnDoor) {
   const LandmarkExtractor ex(testing::measured_knowledge());
   const DrawnScene scene = office_scene();
-  const StereoInput in = input_of(scene, 21);
+  const camera::StereoFrame in = input_of(scene, 21);
   const LandmarkExtraction r = ex.extract(in);
   const DetectedLandmark* door = find(r, "door");
   ASSERT_NE(door, nullptr);
@@ -227,9 +228,9 @@ TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
   const auto poses = sim::landmark_survey_poses(world, 200, seed);
   sim::RenderOptions night;
   night.lighting = sim::Lighting::night;
-  const sim::StereoFrame f =
+  const sim::RenderedStereo f =
       sim::render_stereo(world, rig, poses[11], night, sim::derive_seed(seed, 11));
-  const StereoInput in = sim::to_input(f, rig);
+  const camera::StereoFrame in = sim::stereo_frame_of(f, rig);
 
   const auto exit_door = [&](const LandmarkExtraction& r) -> const DetectedLandmark* {
     for (const auto& l : r.landmarks)

@@ -35,7 +35,7 @@ TEST(LandmarkMap, RepeatedObservationsOfOneDoorMergeIntoOnePatch) {
     EXPECT_EQ(u.id, 1u);
   }
   ASSERT_EQ(kb.patches().size(), 1u);
-  const LandmarkPatch& p = kb.patches()[0];
+  const map::LandmarkPatch& p = kb.patches()[0];
   EXPECT_EQ(p.observations, 5u);
   EXPECT_LT((p.position - truth).norm(), 0.02);
   EXPECT_NEAR(p.visibility, 0.88, 1e-9);
