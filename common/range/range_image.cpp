@@ -31,14 +31,6 @@ RangeImage RosiModel::empty_image() const {
   return image;
 }
 
-FanTrigonometry::FanTrigonometry(const RangeImage& image)
-    : cos_theta(image.beam_angles.size()), sin_theta(image.beam_angles.size()) {
-  for (std::size_t c = 0; c < image.beam_angles.size(); ++c) {
-    cos_theta[c] = std::cos(image.beam_angles[c]);
-    sin_theta[c] = std::sin(image.beam_angles[c]);
-  }
-}
-
 std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
                                        std::vector<std::uint8_t>* intensities_out) {
   std::vector<Eigen::Vector3f> points;
@@ -48,18 +40,13 @@ std::vector<Eigen::Vector3f> to_points(const RangeImage& image,
     intensities_out->clear();
     if (with_intensity) intensities_out->reserve(image.size());
   }
-  const FanTrigonometry fan(image);
-  const std::vector<float>& cos_theta = fan.cos_theta;
-  const std::vector<float>& sin_theta = fan.sin_theta;
+  const BeamGrid grid(image);
   for (int r = 0; r < image.rows; ++r) {
-    const float cp = std::cos(image.row_angles[r]);
-    const float sp = std::sin(image.row_angles[r]);
     const float* row = image.ranges.data() + static_cast<std::size_t>(r) * image.cols;
     for (int c = 0; c < image.cols; ++c) {
       const float d = row[c];
       if (!(d > 0.0f) || !std::isfinite(d)) continue;
-      const float lateral = d * sin_theta[c];
-      points.emplace_back(d * cos_theta[c], lateral * cp, lateral * sp);
+      points.push_back(grid.point(r, c, d));
       if (with_intensity)
         intensities_out->push_back(image.intensities[static_cast<std::size_t>(r) * image.cols + c]);
     }

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "range/beam_grid.h"
+
 namespace comap::range {
 
 struct RangeImage {
@@ -33,7 +35,7 @@ inline Eigen::Vector3f beam_point(float r, float theta, float phi) {
   return {r * std::cos(theta), r * s * std::cos(phi), r * s * std::sin(phi)};
 }
 
-// Parameters of a RoSi sensor (defaults: SICK LMS 200 turned at 30 deg/s, DESIGN.md).
+// Parameters of a RoSi sensor (defaults: SICK LMS 200 turned at 30 deg/s, docs/architecture.md).
 struct RosiModel {
   int beams = 400;
   double fan_degrees = 100.0;  // 400 beams at 0.25 deg
@@ -47,12 +49,9 @@ struct RosiModel {
   RangeImage empty_image() const;
 };
 
-// sin/cos of every column's fan angle, computed once per image: with the row's sin/cos,
-// a point then costs a few multiplies instead of four trigonometric calls.
-struct FanTrigonometry {
-  std::vector<float> cos_theta, sin_theta;
-  explicit FanTrigonometry(const RangeImage& image);
-};
+// The per-column trigonometry now lives in the beam grid (range/beam_grid.h); the old name
+// stays for common/cloud.
+using FanTrigonometry = BeamGrid;
 
 // Every valid return as a point in the sensor frame, in row-major order. When
 // intensities_out is given it receives the intensity of each returned point (empty when the

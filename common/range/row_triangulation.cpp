@@ -102,44 +102,43 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
   row_angles = image.row_angles;
   rows = image.rows;
   cols = image.cols;
+  const BeamGrid grid(image);
   const std::vector<float>& theta = image.beam_angles;
 
   // Grid columns: the beams plus, where two beams straddle the axis, a virtual one.
   auto beam_step = [&](int c) {
     float step = INFINITY;
-    if (c > 0) step = std::min(step, std::fabs(theta[c] - theta[c - 1]));
-    if (c + 1 < cols) step = std::min(step, std::fabs(theta[c + 1] - theta[c]));
+    if (c > 0) step = std::min(step, grid.beam_step[c - 1]);
+    if (c + 1 < cols) step = std::min(step, grid.beam_step[c]);
     return std::isfinite(step) ? step : 0.0f;
   };
-  auto on_axis = [&](int c) { return std::fabs(std::sin(theta[c])) <= 0.25f * beam_step(c); };
+  auto on_axis = [&](int c) { return std::fabs(grid.sin_theta[c]) <= 0.25f * beam_step(c); };
   std::vector<float> grid_theta;
   axis.clear();
   virtual_at = -1;
-  float min_step = INFINITY;
+  cos_t.clear();
+  sin_t.clear();
   for (int c = 0; c < cols; ++c) {
     grid_theta.push_back(theta[c]);
     axis.push_back(on_axis(c));
-    if (c + 1 < cols) {
-      min_step = std::min(min_step, std::fabs(theta[c + 1] - theta[c]));
-      if (virtual_at < 0 && !on_axis(c) && !on_axis(c + 1) &&
-          std::sin(theta[c]) * std::sin(theta[c + 1]) < 0.0f) {
-        virtual_at = static_cast<int>(grid_theta.size());
-        grid_theta.push_back(
-            static_cast<float>(M_PI * std::round((theta[c] + theta[c + 1]) / (2 * M_PI))));
-        axis.push_back(true);
-      }
+    cos_t.push_back(grid.cos_theta[c]);
+    sin_t.push_back(axis.back() ? 0.0f : grid.sin_theta[c]);
+    if (c + 1 < cols && virtual_at < 0 && !on_axis(c) && !on_axis(c + 1) &&
+        grid.sin_theta[c] * grid.sin_theta[c + 1] < 0.0f) {
+      virtual_at = static_cast<int>(grid_theta.size());
+      grid_theta.push_back(
+          static_cast<float>(M_PI * std::round((theta[c] + theta[c + 1]) / (2 * M_PI))));
+      axis.push_back(true);
+      cos_t.push_back(std::cos(grid_theta.back()));
+      sin_t.push_back(0.0f);
     }
   }
   K = static_cast<int>(grid_theta.size());
   E = K - 1;
-  cos_t.resize(K);
-  sin_t.resize(K);
   abs_sin.resize(K);
   not_axis.resize(K);
   axis_columns.clear();
   for (int k = 0; k < K; ++k) {
-    cos_t[k] = std::cos(grid_theta[k]);
-    sin_t[k] = axis[k] ? 0.0f : std::sin(grid_theta[k]);
     abs_sin[k] = std::fabs(sin_t[k]);
     not_axis[k] = axis[k] ? 0.0f : 1.0f;
     if (axis[k]) axis_columns.push_back(k);
@@ -159,27 +158,12 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
     sign[k] = std::sin(0.5f * (grid_theta[k] + grid_theta[k + 1])) * d > 0.0f ? -1.0f : 1.0f;
   }
 
-  cos_p.resize(rows);
-  sin_p.resize(rows);
-  dphi.assign(std::max(rows - 1, 0), 0.0f);
-  for (int r = 0; r < rows; ++r) {
-    cos_p[r] = std::cos(row_angles[r]);
-    sin_p[r] = std::sin(row_angles[r]);
-    if (r + 1 < rows) dphi[r] = row_angles[r + 1] - row_angles[r];
-  }
-  // The half-turn seam: the row after the last would be the first one mirrored.
-  seam = false;
-  if (options.close_half_turn && rows >= 3) {
-    const float mean_step = (row_angles[rows - 1] - row_angles[0]) / (rows - 1);
-    const float gap =
-        row_angles[0] + std::copysign(static_cast<float>(M_PI), mean_step) - row_angles[rows - 1];
-    bool symmetric = std::isfinite(min_step) && mean_step != 0.0f &&
-                     std::fabs(gap - mean_step) <= 0.5f * std::fabs(mean_step);
-    for (int k = 0; symmetric && k < K; ++k)
-      symmetric = std::fabs(grid_theta[k] + grid_theta[K - 1 - k]) <= 0.25f * min_step;
-    seam = symmetric;
-    seam_dphi = gap;
-  }
+  cos_p = grid.cos_phi;
+  sin_p = grid.sin_phi;
+  dphi = grid.row_step;
+  // The half-turn seam: the row after the last is the first one mirrored.
+  seam = options.close_half_turn && grid.seam;
+  seam_dphi = grid.seam_step;
 
   for (Row* g : {&slot[0], &slot[1], &first, &mirror}) g->resize(K);
   for (auto* a : {&q1x, &q1y, &q1z, &q2x, &q2y, &q2z}) a->assign(K + 1, 0.0f);
@@ -192,7 +176,8 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
 // Positions, vertices and the edges along one row.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Row& g) {
-  const float margin = options.noise_factor * options.range_noise;
+  const EdgeContinuity continuity = edge_continuity(options);
+  const float margin = continuity.noise;
   const std::size_t first_pixel = static_cast<std::size_t>(row) * cols;
   const float* src = image.ranges.data() + first_pixel;
 
@@ -208,8 +193,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
     const bool va = ra > 0.0f && ra <= kMaxFloat, vb = rb > 0.0f && rb <= kMaxFloat;
     float virtual_r = 0.0f;
     if (va && vb) {
-      const float limit =
-          options.edge_factor * std::max(ra, rb) * (dtheta[a - 1] + dtheta[a]) + margin;
+      const float limit = continuity.max_edge_length(std::max(ra, rb), dtheta[a - 1] + dtheta[a]);
       if (std::fabs(ra - rb) <= limit) virtual_r = 0.5f * (ra + rb);
     } else if (va || vb) {
       virtual_r = va ? ra : rb;
@@ -294,7 +278,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
     std::memcpy(pixel + virtual_at, v + virtual_at + 1, sizeof(std::int32_t) * (cols - virtual_at));
   }
 
-  // Edges along the row (vectorized).
+  // Edges along the row (vectorized), edge_factor * dtheta per column pair precomputed.
   float* __restrict along = g.along.data();
   const float* __restrict kdt = k_dtheta.data();
   COMAP_VECTOR_LOOP
@@ -309,7 +293,9 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
 // The triangles between two rows: edge tests and face normals vectorized, then the indices.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
-  const float margin = options.noise_factor * options.range_noise;
+  // The continuity threshold (range/beam_grid.h) with edge_factor * alpha taken per column
+  // pair (k_dtheta) or per row pair (k_dphi) before the range: one multiply less per edge.
+  const float margin = edge_continuity(options).noise;
   const float abs_dphi = std::fabs(pair_dphi);
   const float k_dphi = options.edge_factor * abs_dphi;
   const float phi_sign = pair_dphi > 0.0f ? 1.0f : -1.0f;

@@ -33,8 +33,8 @@
 // between the two straddling beams, its range the mean of theirs when they agree within the
 // edge threshold, so the fan has an apex instead of 2 x rows overlapping triangles spanning
 // the axis. When the rows cover a half turn (the next row after the last one would be the
-// first row mirrored) and the fan is symmetric, the last row is joined to the mirrored first
-// row, closing the 1-row gap of the half turn.
+// first row mirrored) and the fan is symmetric (the seam of range/beam_grid.h), the last row
+// is joined to the mirrored first row, closing the 1-row gap of the half turn.
 //
 // Vertices are in the sensor frame of the image (range/range_image.h); colours are grey
 // from the intensities when the image has them, else empty.
@@ -43,6 +43,7 @@
 #include <vector>
 
 #include "mesh/mesh.h"
+#include "range/beam_grid.h"
 #include "range/range_image.h"
 
 namespace comap::range {
@@ -54,10 +55,16 @@ struct TriangulationOptions {
   bool close_half_turn = true;  // join the last row to the mirrored first one when they meet
 };
 
+// The surface-continuity threshold of the triangulation (range/beam_grid.h): the noise term
+// is noise_factor range noise sigmas.
+inline EdgeContinuity edge_continuity(const TriangulationOptions& options) {
+  return {options.edge_factor, options.noise_factor * options.range_noise};
+}
+
 // The longest edge allowed between two points at range `range` whose beams are
 // `beam_angle` radians apart.
 inline float max_edge_length(const TriangulationOptions& options, float range, float beam_angle) {
-  return options.edge_factor * range * beam_angle + options.noise_factor * options.range_noise;
+  return edge_continuity(options).max_edge_length(range, beam_angle);
 }
 
 // Triangulates images one after another, keeping its working memory (and the per-row and

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "mesh/mesh_io.h"
+#include "range/beam_grid.h"
 #include "range/row_triangulation.h"
 
 namespace comap::slave {
@@ -212,6 +213,16 @@ TEST_P(Real3dtk, LoadsAsAnOrganizedImageThatTheBeamModelReproduces) {
               scan.T_world_robot_registered()->translation().x(),
               scan.T_world_robot_registered()->translation().y(),
               scan.T_world_robot_registered()->translation().z());
+}
+
+// The scans cover 116 deg of rotation with an unsymmetric fan (0 .. 179.5 deg): no half-turn
+// seam joins their last row to the first (range/beam_grid.h).
+TEST_P(Real3dtk, HasNoHalfTurnSeam) {
+  const range::BeamGrid grid(load_3dtk_scan(path_).image);
+  EXPECT_FALSE(grid.seam);
+  EXPECT_NEAR(grid.sin_theta[0], 0.0f, 1e-3f);  // beam 0 lies on the rotation axis
+  range::BeamGrid::Neighbour nb[range::BeamGrid::kMaxNeighbours];
+  EXPECT_EQ(grid.neighbours(0, 100, nb), 3);
 }
 
 TEST_P(Real3dtk, TriangulatesWithoutBridgingAndExportsAMeshThatReadsBack) {
