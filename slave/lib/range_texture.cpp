@@ -12,20 +12,6 @@ using camera::PinholeCamera;
 
 namespace {
 
-// True when the image covers a half turn with a symmetric fan: the row after the last one
-// is the first row mirrored (column c -> cols - 1 - c), as in the row triangulation.
-bool closes_half_turn(const range::RangeImage& image) {
-  if (image.rows < 2 || image.cols < 2) return false;
-  const double step = image.row_angles[1] - image.row_angles[0];
-  if (!(std::abs(step) > 0.0)) return false;
-  const double next = image.row_angles[image.rows - 1] + step;
-  if (std::abs(next - (image.row_angles[0] + M_PI)) > 0.25 * std::abs(step)) return false;
-  for (int c = 0; c < image.cols; ++c)
-    if (std::abs(image.beam_angles[c] + image.beam_angles[image.cols - 1 - c]) > 1e-4f)
-      return false;
-  return true;
-}
-
 // floor and ceil to int without a libm call (|x| well inside the int range).
 inline int floor_int(float x) {
   const int i = static_cast<int>(x);
@@ -40,7 +26,10 @@ inline int ceil_int(float x) {
 
 RangeTexturer::RangeTexturer(const PinholeCamera& camera, const Eigen::Isometry3d& T_camera_sensor,
                              const TextureOptions& options)
-    : camera_(camera), T_camera_sensor_(T_camera_sensor), options_(options) {
+    : camera_(camera),
+      T_camera_sensor_(T_camera_sensor),
+      options_(options),
+      continuity_{static_cast<float>(options.edge_factor), static_cast<float>(options.edge_noise)} {
   if (camera_.width <= 0 || camera_.height <= 0 || !(camera_.fx > 0.0) || !(camera_.fy > 0.0))
     throw std::invalid_argument("RangeTexturer: camera size and focal lengths must be positive");
   options_.depth_cell = std::max(1, options_.depth_cell);
@@ -98,6 +87,38 @@ void RangeTexturer::rasterize(float u0, float v0, float iz0, float u1, float v1,
   }
 }
 
+namespace {
+
+// A return's colour: bilinear between the four pixel centres around (u, v), clamped at the
+// border; `out` receives RGB from a BGR (or grey) image.
+void sample_colour(const cv::Mat& camera_image, float u, float v, std::uint8_t* out) {
+  const int width = camera_image.cols, height = camera_image.rows;
+  const float uc = std::clamp(u, 0.0f, static_cast<float>(width - 1));
+  const float vc = std::clamp(v, 0.0f, static_cast<float>(height - 1));
+  const int x0 = std::min(static_cast<int>(uc), width - 1);
+  const int y0 = std::min(static_cast<int>(vc), height - 1);
+  const int x1 = std::min(x0 + 1, width - 1), y1 = std::min(y0 + 1, height - 1);
+  const float fu = uc - x0, fv = vc - y0;
+  const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
+  if (camera_image.type() == CV_8UC1) {
+    const float g =
+        w00 * camera_image.at<std::uint8_t>(y0, x0) + w10 * camera_image.at<std::uint8_t>(y0, x1) +
+        w01 * camera_image.at<std::uint8_t>(y1, x0) + w11 * camera_image.at<std::uint8_t>(y1, x1);
+    out[0] = out[1] = out[2] = static_cast<std::uint8_t>(std::clamp(g, 0.0f, 255.0f) + 0.5f);
+    return;
+  }
+  const cv::Vec3b& p00 = camera_image.at<cv::Vec3b>(y0, x0);
+  const cv::Vec3b& p10 = camera_image.at<cv::Vec3b>(y0, x1);
+  const cv::Vec3b& p01 = camera_image.at<cv::Vec3b>(y1, x0);
+  const cv::Vec3b& p11 = camera_image.at<cv::Vec3b>(y1, x1);
+  for (int ch = 0; ch < 3; ++ch) {  // BGR in, RGB out
+    const float x = w00 * p00[ch] + w10 * p10[ch] + w01 * p01[ch] + w11 * p11[ch];
+    out[2 - ch] = static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
+  }
+}
+
+}  // namespace
+
 TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& input_image) {
   if (!image.is_consistent())
     throw std::invalid_argument("RangeTexturer: range image sizes are inconsistent");
@@ -106,14 +127,24 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
   if (input_image.cols != camera_.width || input_image.rows != camera_.height)
     throw std::invalid_argument("RangeTexturer: camera image size differs from the camera's");
   // A return's colour is the mean over its footprint, not one noisy pixel.
-  const cv::Mat* source = &input_image;
+  const cv::Mat* camera_image = &input_image;
   if (options_.footprint > 1) {
     cv::blur(input_image, blurred_, cv::Size(options_.footprint, options_.footprint),
              cv::Point(-1, -1), cv::BORDER_REPLICATE);
-    source = &blurred_;
+    camera_image = &blurred_;
   }
-  const cv::Mat& camera_image = *source;
+  const range::BeamGrid grid(image);
+  TextureStats stats;
+  project_returns(image, grid, stats);
+  fill_depth_buffer(image, grid);
+  colour_returns(image, *camera_image, stats);
+  return stats;
+}
 
+// Points in the camera frame (the edge tests need them too) and their projections; clears
+// the colours and every per-image buffer.
+void RangeTexturer::project_returns(range::RangeImage& image, const range::BeamGrid& grid,
+                                    TextureStats& stats) {
   const int rows = image.rows, cols = image.cols;
   const std::size_t n = image.size();
   image.colours_rgb.assign(3 * n, 0);
@@ -126,37 +157,24 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
   gv_.assign(n, 0.0f);
   slope_.assign(n, 0.0f);
   inv_depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, 0.0f);
-
-  // Points in the camera frame (the edge tests need them too) and their projections.
   pc_.assign(n, Eigen::Vector3f::Zero());
   valid_.assign(n, 0);
   std::vector<Eigen::Vector3f>& pc = pc_;
   std::vector<std::uint32_t>& valid = valid_;  // not a char type: no aliasing reloads
-  std::vector<float>& cos_t = cos_t_;
-  std::vector<float>& sin_t = sin_t_;
-  cos_t.resize(cols);
-  sin_t.resize(cols);
-  for (int c = 0; c < cols; ++c) {
-    cos_t[c] = std::cos(image.beam_angles[c]);
-    sin_t[c] = std::sin(image.beam_angles[c]);
-  }
   const Eigen::Matrix3f R = T_camera_sensor_.linear().cast<float>();
   const Eigen::Vector3f t = T_camera_sensor_.translation().cast<float>();
   const float fx = static_cast<float>(camera_.fx), fy = static_cast<float>(camera_.fy);
   const float cx = static_cast<float>(camera_.cx), cy = static_cast<float>(camera_.cy);
   const float min_depth = static_cast<float>(options_.min_depth);
-  const float cell = static_cast<float>(options_.depth_cell), inv_cell = 1.0f / cell;
-  TextureStats stats;
+  const float inv_cell = 1.0f / static_cast<float>(options_.depth_cell);
   for (int r = 0; r < rows; ++r) {
-    const float cp = std::cos(image.row_angles[r]), sp = std::sin(image.row_angles[r]);
     for (int c = 0; c < cols; ++c) {
       const std::size_t i = static_cast<std::size_t>(r) * cols + c;
       const float d = image.ranges[i];
       if (!(d > 0.0f) || !std::isfinite(d)) continue;
       ++stats.returns;
       valid[i] = 1;
-      const float lateral = d * sin_t[c];
-      pc[i] = R * Eigen::Vector3f(d * cos_t[c], lateral * cp, lateral * sp) + t;
+      pc[i] = R * grid.point(r, c, d) + t;
       z_[i] = pc[i].z();
       if (z_[i] >= min_depth) {
         iz_[i] = 1.0f / z_[i];
@@ -167,77 +185,95 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
       }
     }
   }
+}
 
-  // The z-buffer: triangles of neighbouring returns on one surface, then the cell of every
-  // return joined to a neighbour.
-  const float k = static_cast<float>(options_.edge_factor);
-  const float noise = static_cast<float>(options_.edge_noise);
-  // Two returns on one surface; their depth slope in the image (camera depth per pixel)
-  // widens both returns' occlusion tolerance, as a cell's depth is taken at its centre.
-  auto joined = [&](std::size_t a, std::size_t b, float alpha) {
-    const float limit = k * std::max(image.ranges[a], image.ranges[b]) * alpha + noise;
-    if ((pc[a] - pc[b]).squaredNorm() > limit * limit) return false;
-    if (z_[a] >= min_depth && z_[b] >= min_depth) {
-      const float du = u_[a] - u_[b], dv = v_[a] - v_[b];
-      const float slope = std::abs(z_[a] - z_[b]) / std::max({1.0f, std::abs(du), std::abs(dv)});
-      slope_[a] = std::max(slope_[a], slope);
-      slope_[b] = std::max(slope_[b], slope);
-    }
-    valid[a] |= 2;  // on a surface with a neighbour
-    valid[b] |= 2;
-    return true;
-  };
-  auto draw = [&](std::size_t a, std::size_t b, std::size_t c) {
-    if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
-    rasterize(gu_[a], gv_[a], iz_[a], gu_[b], gv_[b], iz_[b], gu_[c], gv_[c], iz_[c]);
-  };
-  // The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
-  // (cb0, cb1) of row rb; dphi the angle between the rows.
-  auto quad = [&](int ra, int ca, int rb, int cb0, int cb1, float dphi) {
-    const std::size_t a = static_cast<std::size_t>(ra) * cols + ca, b = a + 1;
-    const std::size_t c = static_cast<std::size_t>(rb) * cols + cb0;
-    const std::size_t d = static_cast<std::size_t>(rb) * cols + cb1;
-    const float along = std::abs(image.beam_angles[ca + 1] - image.beam_angles[ca]);
-    const float across_a = std::abs(sin_t[ca]) * dphi, across_b = std::abs(sin_t[ca + 1]) * dphi;
-    const float diagonal = std::max({along, across_a, across_b});
-    const bool ab = valid[a] && valid[b] && joined(a, b, along);
-    const bool cd = valid[c] && valid[d] && joined(c, d, along);
-    const bool ac = valid[a] && valid[c] && joined(a, c, across_a);
-    const bool bd = valid[b] && valid[d] && joined(b, d, across_b);
-    const bool bc = valid[b] && valid[c] && joined(b, c, diagonal);
-    if (ab && ac && bc) draw(a, b, c);
-    if (bd && cd && bc) draw(b, d, c);
-  };
+// Two returns on one surface (range/beam_grid.h); their depth slope in the image (camera
+// depth per pixel) widens both returns' occlusion tolerance, as a cell's depth is taken at
+// its centre.
+bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a, std::size_t b,
+                           float alpha) {
+  if (!continuity_.joined(pc_[a], pc_[b], image.ranges[a], image.ranges[b], alpha)) return false;
+  const float min_depth = static_cast<float>(options_.min_depth);
+  if (z_[a] >= min_depth && z_[b] >= min_depth) {
+    const float du = u_[a] - u_[b], dv = v_[a] - v_[b];
+    const float slope = std::abs(z_[a] - z_[b]) / std::max({1.0f, std::abs(du), std::abs(dv)});
+    slope_[a] = std::max(slope_[a], slope);
+    slope_[b] = std::max(slope_[b], slope);
+  }
+  valid_[a] |= 2;  // on a surface with a neighbour
+  valid_[b] |= 2;
+  return true;
+}
+
+// The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
+// (cb0, cb1) of row rb; dphi the angle between the rows. Its triangles on one surface go
+// into the z-buffer.
+void RangeTexturer::draw_quad(const range::RangeImage& image, const range::BeamGrid& grid, int ra,
+                              int ca, int rb, int cb0, int cb1, float dphi) {
+  const int cols = image.cols;
+  const std::size_t a = static_cast<std::size_t>(ra) * cols + ca, b = a + 1;
+  const std::size_t c = static_cast<std::size_t>(rb) * cols + cb0;
+  const std::size_t d = static_cast<std::size_t>(rb) * cols + cb1;
+  const float along = grid.beam_step[ca];
+  const float across_a = std::abs(grid.sin_theta[ca]) * dphi;
+  const float across_b = std::abs(grid.sin_theta[ca + 1]) * dphi;
+  const float diagonal = std::max({along, across_a, across_b});
+  const std::vector<std::uint32_t>& valid = valid_;
+  const bool ab = valid[a] && valid[b] && joined(image, a, b, along);
+  const bool cd = valid[c] && valid[d] && joined(image, c, d, along);
+  const bool ac = valid[a] && valid[c] && joined(image, a, c, across_a);
+  const bool bd = valid[b] && valid[d] && joined(image, b, d, across_b);
+  const bool bc = valid[b] && valid[c] && joined(image, b, c, diagonal);
+  if (ab && ac && bc) draw(a, b, c);
+  if (bd && cd && bc) draw(b, d, c);
+}
+
+void RangeTexturer::draw(std::size_t a, std::size_t b, std::size_t c) {
+  const float min_depth = static_cast<float>(options_.min_depth);
+  if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
+  rasterize(gu_[a], gv_[a], iz_[a], gu_[b], gv_[b], iz_[b], gu_[c], gv_[c], iz_[c]);
+}
+
+long RangeTexturer::cell_of(std::size_t i) const {
+  const int x = floor_int(gu_[i]);
+  const int y = floor_int(gv_[i]);
+  if (x < 0 || y < 0 || x >= grid_w_ || y >= grid_h_) return -1;
+  return static_cast<long>(y) * grid_w_ + x;
+}
+
+// The z-buffer: triangles of neighbouring returns on one surface (the rows' order and the
+// half-turn seam), then the cell of every return joined to a neighbour.
+void RangeTexturer::fill_depth_buffer(const range::RangeImage& image, const range::BeamGrid& grid) {
+  const int rows = image.rows, cols = image.cols;
   for (int r = 0; r + 1 < rows; ++r) {
-    const float dphi = std::abs(image.row_angles[r + 1] - image.row_angles[r]);
-    for (int c = 0; c + 1 < cols; ++c) quad(r, c, r + 1, c, c + 1, dphi);
+    const float dphi = std::abs(grid.row_step[r]);
+    for (int c = 0; c + 1 < cols; ++c) draw_quad(image, grid, r, c, r + 1, c, c + 1, dphi);
   }
-  if (closes_half_turn(image)) {
-    const float dphi =
-        std::abs(static_cast<float>(image.row_angles[0] + M_PI - image.row_angles[rows - 1]));
-    for (int c = 0; c + 1 < cols; ++c) quad(rows - 1, c, 0, cols - 1 - c, cols - 2 - c, dphi);
+  if (grid.seam) {
+    const float dphi = std::abs(grid.seam_step);
+    for (int c = 0; c + 1 < cols; ++c)
+      draw_quad(image, grid, rows - 1, c, 0, grid.mirrored(c), grid.mirrored(c) - 1, dphi);
   }
-  auto cell_of = [&](std::size_t i) -> long {
-    const int x = floor_int(gu_[i]);
-    const int y = floor_int(gv_[i]);
-    if (x < 0 || y < 0 || x >= grid_w_ || y >= grid_h_) return -1;
-    return static_cast<long>(y) * grid_w_ + x;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
+  const float min_depth = static_cast<float>(options_.min_depth);
+  for (std::size_t i = 0; i < image.size(); ++i) {
     // A return without any neighbour on its surface (grazing, or a sliver) does not occlude:
     // its extent is unknown, and at grazing incidence it would hide its own surface.
-    if (!(valid[i] & 2) || z_[i] < min_depth) continue;
+    if (!(valid_[i] & 2) || z_[i] < min_depth) continue;
     const long at = cell_of(i);
     if (at >= 0) inv_depth_[at] = std::max(inv_depth_[at], iz_[i]);
   }
+}
 
-  // Colours of the returns the camera sees.
+// Colours of the returns the camera sees: inside the image and not behind a nearer surface.
+void RangeTexturer::colour_returns(range::RangeImage& image, const cv::Mat& camera_image,
+                                   TextureStats& stats) {
   const float u_max = camera_.width - 0.5f, v_max = camera_.height - 0.5f;
-  const bool grey = camera_image.type() == CV_8UC1;
+  const float min_depth = static_cast<float>(options_.min_depth);
+  const float cell = static_cast<float>(options_.depth_cell);
   const float tol = static_cast<float>(options_.depth_tolerance);
   const float tol_rel = static_cast<float>(options_.depth_tolerance_rel);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!valid[i]) continue;
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    if (!valid_[i]) continue;
     const float u = u_[i], v = v_[i];
     if (z_[i] < min_depth || !(u >= -0.5f && u <= u_max && v >= -0.5f && v <= v_max)) {
       ++stats.outside;
@@ -248,35 +284,10 @@ TextureStats RangeTexturer::texture(range::RangeImage& image, const cv::Mat& inp
       ++stats.occluded;
       continue;
     }
-    // Bilinear between the four pixel centres around (u, v), clamped at the border.
-    const float uc = std::clamp(u, 0.0f, static_cast<float>(camera_.width - 1));
-    const float vc = std::clamp(v, 0.0f, static_cast<float>(camera_.height - 1));
-    const int x0 = std::min(static_cast<int>(uc), camera_.width - 1);
-    const int y0 = std::min(static_cast<int>(vc), camera_.height - 1);
-    const int x1 = std::min(x0 + 1, camera_.width - 1), y1 = std::min(y0 + 1, camera_.height - 1);
-    const float fu = uc - x0, fv = vc - y0;
-    const float w00 = (1 - fu) * (1 - fv), w10 = fu * (1 - fv), w01 = (1 - fu) * fv, w11 = fu * fv;
-    std::uint8_t* out = &image.colours_rgb[3 * i];
-    if (grey) {
-      const float g = w00 * camera_image.at<std::uint8_t>(y0, x0) +
-                      w10 * camera_image.at<std::uint8_t>(y0, x1) +
-                      w01 * camera_image.at<std::uint8_t>(y1, x0) +
-                      w11 * camera_image.at<std::uint8_t>(y1, x1);
-      out[0] = out[1] = out[2] = static_cast<std::uint8_t>(std::clamp(g, 0.0f, 255.0f) + 0.5f);
-    } else {
-      const cv::Vec3b& p00 = camera_image.at<cv::Vec3b>(y0, x0);
-      const cv::Vec3b& p10 = camera_image.at<cv::Vec3b>(y0, x1);
-      const cv::Vec3b& p01 = camera_image.at<cv::Vec3b>(y1, x0);
-      const cv::Vec3b& p11 = camera_image.at<cv::Vec3b>(y1, x1);
-      for (int ch = 0; ch < 3; ++ch) {  // BGR in, RGB out
-        const float x = w00 * p00[ch] + w10 * p10[ch] + w01 * p01[ch] + w11 * p11[ch];
-        out[2 - ch] = static_cast<std::uint8_t>(std::clamp(x, 0.0f, 255.0f) + 0.5f);
-      }
-    }
+    sample_colour(camera_image, u, v, &image.colours_rgb[3 * i]);
     image.colour_seen[i] = 1;
     ++stats.seen;
   }
-  return stats;
 }
 
 TextureStats texture_range_image(range::RangeImage& image, const cv::Mat& camera_image,

@@ -12,7 +12,7 @@
 //   - the camera sees it: the camera sits beside the scanner, so a return may be hidden from
 //     the camera by a nearer surface. A coarse z-buffer (cells of `depth_cell` pixels) is
 //     rasterized from the scan itself: the triangles of neighbouring returns (the rows'
-//     order, and the half-turn seam, as in the row triangulation) that lie on one surface
+//     order, and the half-turn seam of range/beam_grid.h) that lie on one surface
 //     (edge no longer than edge_factor * r * alpha + edge_noise, alpha the beam step) are
 //     drawn with perspective-correct depth, and every return with a neighbour on its
 //     surface also marks its own cell (a lone return, e.g. at grazing incidence, does not). A
@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "camera/pinhole_camera.h"
+#include "range/beam_grid.h"
 #include "range/range_image.h"
 
 namespace comap::slave {
@@ -70,12 +71,21 @@ class RangeTexturer {
   const Eigen::Isometry3d& T_camera_sensor() const { return T_camera_sensor_; }
 
  private:
+  void project_returns(range::RangeImage& image, const range::BeamGrid& grid, TextureStats& stats);
+  void fill_depth_buffer(const range::RangeImage& image, const range::BeamGrid& grid);
+  void draw_quad(const range::RangeImage& image, const range::BeamGrid& grid, int ra, int ca,
+                 int rb, int cb0, int cb1, float dphi);
+  bool joined(const range::RangeImage& image, std::size_t a, std::size_t b, float alpha);
+  void draw(std::size_t a, std::size_t b, std::size_t c);
   void rasterize(float u0, float v0, float iz0, float u1, float v1, float iz1, float u2, float v2,
                  float iz2);
+  long cell_of(std::size_t i) const;  // z-buffer cell of return i, -1 outside
+  void colour_returns(range::RangeImage& image, const cv::Mat& camera_image, TextureStats& stats);
 
   ::comap::camera::PinholeCamera camera_;  // qualified: camera() names the accessor here
   Eigen::Isometry3d T_camera_sensor_;
   TextureOptions options_;
+  range::EdgeContinuity continuity_;  // of the z-buffer's triangles
   int grid_w_ = 0, grid_h_ = 0;
   std::vector<float> inv_depth_;      // per z-buffer cell: 1 / nearest depth (0 = empty)
   std::vector<float> u_, v_, z_;      // per pixel: projection and camera depth
@@ -83,7 +93,6 @@ class RangeTexturer {
   std::vector<float> slope_;          // per pixel: depth change per image pixel
   std::vector<Eigen::Vector3f> pc_;   // per pixel: point in the camera frame
   std::vector<std::uint32_t> valid_;  // per pixel: 1 a valid return, | 2 joined to a neighbour
-  std::vector<float> cos_t_, sin_t_;  // per column
   cv::Mat blurred_;                   // the camera image averaged over the footprint
 };
 
