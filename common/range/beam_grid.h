@@ -103,6 +103,15 @@ struct BeamGrid {
     if (seam && r == rows - 1) out[k++] = {mirrored(c), s * std::abs(seam_step)};
     return k;
   }
+  // The pixel beyond neighbour o of pixel i on their grid line: -1 past the border, and for
+  // neighbours across the seam (the grid lines do not go on there).
+  int beyond(int i, int o) const {
+    const int ri = i / cols, ci = i % cols, ro = o / cols, co = o % cols;
+    const int rb = 2 * ro - ri, cb = 2 * co - ci;
+    if (std::abs(ro - ri) + std::abs(co - ci) != 1 || rb < 0 || rb >= rows || cb < 0 || cb >= cols)
+      return -1;
+    return rb * cols + cb;
+  }
 };
 
 }  // namespace comap::range

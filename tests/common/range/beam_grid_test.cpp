@@ -73,6 +73,18 @@ TEST(BeamGrid, TheHalfTurnClosesOnTheMirroredFirstRow) {
   EXPECT_EQ(nb[2].index, 119 * 400 + 399);
 }
 
+TEST(BeamGrid, TheReturnBeyondANeighbourIsOnTheSameGridLine) {
+  const BeamGrid grid(RosiModel{}.empty_image());
+  const int i = 10 * 400 + 50;
+  EXPECT_EQ(grid.beyond(i, i + 1), i + 2);
+  EXPECT_EQ(grid.beyond(i, i - 1), i - 2);
+  EXPECT_EQ(grid.beyond(i, i + 400), i + 800);
+  EXPECT_EQ(grid.beyond(i, i - 400), i - 800);
+  EXPECT_EQ(grid.beyond(1, 0), -1);                 // past the first column
+  EXPECT_EQ(grid.beyond(400 + 5, 5), -1);           // past the first row
+  EXPECT_EQ(grid.beyond(50, 119 * 400 + 349), -1);  // across the seam
+}
+
 TEST(BeamGrid, NoSeamWithoutAHalfTurnOrASymmetricFan) {
   RosiModel model;
   model.rotation_degrees = 170.0;

@@ -1,0 +1,244 @@
+#include "range_region_growing.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "point_moments.h"
+
+namespace comap::slave {
+
+TexturedReturns::TexturedReturns(const range::RangeImage& image,
+                                 const range::EdgeContinuity& continuity)
+    : image(image),
+      grid(image),
+      continuity(continuity),
+      with_intensity(!image.intensities.empty()) {
+  if (image.colours_rgb.empty())
+    throw std::invalid_argument("TexturedReturns: the range image has no colours");
+  const std::size_t n = image.size();
+  points.assign(n, Eigen::Vector3f::Zero());
+  valid.assign(n, 0);
+  seen.assign(n, 0);
+  colour.resize(n);
+  for (int r = 0; r < image.rows; ++r)
+    for (int c = 0; c < image.cols; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
+      const float d = image.ranges[i];
+      if (!(d > 0.0f) || !std::isfinite(d)) continue;
+      valid[i] = 1;
+      points[i] = d * grid.direction(r, c);
+      if (!image.colour_seen[i]) continue;
+      seen[i] = 1;
+      const std::uint8_t* rgb = &image.colours_rgb[3 * i];
+      colour[i] = robust_colour(rgb[0], rgb[1], rgb[2]);
+    }
+}
+
+namespace {
+
+// What a growing region knows of itself: colour and intensity sums, and its plane.
+struct GrowingRegion {
+  int id = 0, begin = 0;
+  double sum_r = 0, sum_g = 0, sum_b = 0;  // robust colour of the coloured returns
+  int coloured = 0;
+  double sum_i = 0.0;      // intensities of all its returns
+  double sum_rgb[3] = {};  // camera RGB of the coloured returns
+  PointMoments moments;    // of all its returns
+  std::size_t next_fit = 30;
+  bool has_plane = false;
+  Eigen::Vector3d plane_n = Eigen::Vector3d::UnitX();
+  double plane_offset = 0.0;
+
+  RobustColour mean() const {
+    return {static_cast<float>(sum_r / coloured), static_cast<float>(sum_g / coloured),
+            static_cast<float>(sum_b / coloured)};
+  }
+  // The region's plane, refitted at 30 returns and then at every 1.5x.
+  void refit_plane(std::size_t size) {
+    if (size < next_fit) return;
+    const Eigen::Vector3d mean = moments.mean();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(moments.covariance());
+    plane_n = eig.eigenvectors().col(0);
+    plane_offset = plane_n.dot(mean);
+    has_plane = true;
+    next_fit = size + size / 2;
+  }
+};
+
+class RegionGrower {
+ public:
+  RegionGrower(const TexturedReturns& returns, const FeatureExtractionOptions& options,
+               RangeRegions& out)
+      : returns_(returns),
+        image_(returns.image),
+        options_(options),
+        out_(out),
+        local_(returns.image.size(), 0.0f) {}
+
+  // One region from `seed`: its growth, then its boundary ring.
+  void grow_from(int seed) {
+    GrowingRegion region;
+    region.id = static_cast<int>(out_.regions.size());
+    region.begin = static_cast<int>(out_.order.size());
+    start(seed, region);
+    grow(region);
+    claim_boundary_ring(region);
+    out_.regions.push_back(
+        {region.begin, static_cast<int>(out_.order.size()), region.coloured, false});
+  }
+
+ private:
+  float log_brightness(int i) const {
+    return std::log(std::max(returns_.colour[i].brightness, 1.0f));
+  }
+  float intensity(int i) const { return std::max(1.0f, static_cast<float>(image_.intensities[i])); }
+
+  void start(int seed, GrowingRegion& region) {
+    const RobustColour& colour = returns_.colour[seed];
+    out_.label[seed] = region.id;
+    out_.order.push_back(seed);
+    region.sum_r = colour.r;
+    region.sum_g = colour.g;
+    region.sum_b = colour.brightness;
+    region.coloured = 1;
+    region.sum_i = returns_.with_intensity ? intensity(seed) : 0.0;
+    const std::uint8_t* rgb = &image_.colours_rgb[3 * static_cast<std::size_t>(seed)];
+    for (int ch = 0; ch < 3; ++ch) region.sum_rgb[ch] = double(rgb[ch]);
+    out_.core[seed] = 1;
+    local_[seed] = log_brightness(seed);
+    region.moments.add(returns_.points[seed]);
+  }
+
+  // Return o, reached from i, has the region's colour (or, unseen, its intensity).
+  bool looks_alike(int i, int o, const GrowingRegion& region) {
+    if (returns_.seen[o]) {
+      const RobustColour mean = region.mean();
+      // Chromaticity against the region's mean; brightness against the local brightness
+      // along the growth path (light falls off across a surface, at night strongly; a
+      // smoothed reference does not let a blended edge be crossed in small steps), within
+      // a looser bound on the mean.
+      const float ref = out_.core[i] ? local_[i] : std::log(std::max(mean.brightness, 1.0f));
+      if (chroma_distance(returns_.colour[o], mean) > options_.chroma_tolerance ||
+          std::abs(log_brightness(o) - ref) > options_.brightness_step_tolerance ||
+          brightness_log_ratio(returns_.colour[o], mean) > options_.brightness_tolerance)
+        return false;
+      local_[o] = 0.75f * ref + 0.25f * log_brightness(o);
+      return true;
+    }
+    if (!returns_.with_intensity) return false;
+    // Beyond the camera's view: the registered intensity carries the region on.
+    const double mean = region.sum_i / static_cast<double>(out_.order.size() - region.begin);
+    return !(std::abs(std::log(intensity(o) / mean)) > options_.intensity_tolerance);
+  }
+
+  void add(int o, GrowingRegion& region) {
+    out_.label[o] = region.id;
+    out_.order.push_back(o);
+    region.moments.add(returns_.points[o]);
+    region.refit_plane(out_.order.size() - region.begin);
+    if (returns_.with_intensity) region.sum_i += intensity(o);
+    if (!returns_.seen[o]) return;
+    region.sum_r += returns_.colour[o].r;
+    region.sum_g += returns_.colour[o].g;
+    region.sum_b += returns_.colour[o].brightness;
+    for (int ch = 0; ch < 3; ++ch) region.sum_rgb[ch] += image_.colours_rgb[3 * o + ch];
+    ++region.coloured;
+    out_.core[o] = 1;
+  }
+
+  // Breadth first over the grid from the seed.
+  void grow(GrowingRegion& region) {
+    const int cols = image_.cols;
+    range::BeamGrid::Neighbour nb[range::BeamGrid::kMaxNeighbours];
+    for (std::size_t q = region.begin; q < out_.order.size(); ++q) {
+      const int i = out_.order[q];
+      const int count = returns_.grid.neighbours(i / cols, i % cols, nb);
+      for (int j = 0; j < count; ++j) {
+        const int o = nb[j].index;
+        if (!returns_.valid[o] || out_.label[o] != -1) continue;
+        if (!looks_alike(i, o, region)) continue;
+        if (!returns_.joined(i, o, nb[j].alpha)) continue;
+        const Eigen::Vector3d p = returns_.points[o].cast<double>();
+        if (region.has_plane &&
+            std::abs(region.plane_n.dot(p) - region.plane_offset) > options_.plane_tolerance)
+          continue;  // a crease (a door meeting the floor), not the region's surface
+        add(o, region);
+      }
+    }
+  }
+
+  // A blended return just outside joins when its colour is nearer the region's mean than the
+  // colour of the return beyond it, or when the region goes on beyond it.
+  void claim_boundary_ring(const GrowingRegion& region) {
+    const int cols = image_.cols;
+    const std::uint8_t* rgb = image_.colours_rgb.data();
+    const int core_end = static_cast<int>(out_.order.size());
+    const double mean_rgb[3] = {region.sum_rgb[0] / region.coloured,
+                                region.sum_rgb[1] / region.coloured,
+                                region.sum_rgb[2] / region.coloured};
+    range::BeamGrid::Neighbour nb[range::BeamGrid::kMaxNeighbours];
+    for (int q = region.begin; q < core_end; ++q) {
+      const int i = out_.order[q];
+      const int count = returns_.grid.neighbours(i / cols, i % cols, nb);
+      for (int j = 0; j < count; ++j) {
+        const int o = nb[j].index;
+        if (!returns_.seen[o] || out_.label[o] != -1) continue;
+        const int b = returns_.grid.beyond(i, o);  // the seam has no "beyond"
+        if (b < 0) continue;
+        if (!returns_.seen[b] || !returns_.joined(i, o, nb[j].alpha) ||
+            !returns_.joined(o, b, nb[j].alpha))
+          continue;
+        bool claim = out_.label[b] == region.id;  // a hole of one return
+        if (!claim) {
+          double to_region = 0.0, to_beyond = 0.0;
+          for (int ch = 0; ch < 3; ++ch) {
+            const double c = rgb[3 * o + ch];
+            to_region += (c - mean_rgb[ch]) * (c - mean_rgb[ch]);
+            const double x = c - rgb[3 * b + ch];
+            to_beyond += x * x;
+          }
+          claim = to_region < to_beyond;
+        }
+        if (!claim) continue;
+        out_.label[o] = region.id;
+        out_.order.push_back(o);
+      }
+    }
+  }
+
+  const TexturedReturns& returns_;
+  const range::RangeImage& image_;
+  const FeatureExtractionOptions& options_;
+  RangeRegions& out_;
+  std::vector<float> local_;  // core: smoothed log brightness along the growth
+};
+
+// Regions too small to measure give their returns back.
+void drop_small_regions(const FeatureExtractionOptions& options, RangeRegions& out) {
+  for (RangeRegion& region : out.regions) {
+    if (region.size() >= options.min_pixels && 2 * region.coloured >= options.min_pixels) continue;
+    region.dropped = true;
+    ++out.dropped;
+    for (int q = region.begin; q < region.end; ++q) out.label[out.order[q]] = -1;
+  }
+}
+
+}  // namespace
+
+RangeRegions grow_range_regions(const TexturedReturns& returns,
+                                const FeatureExtractionOptions& options) {
+  const std::size_t n = returns.image.size();
+  RangeRegions out;
+  out.label.assign(n, -1);
+  out.order.reserve(n);
+  out.core.assign(n, 0);
+  RegionGrower grower(returns, options, out);
+  for (std::size_t seed = 0; seed < n; ++seed)
+    if (returns.seen[seed] && out.label[seed] == -1) grower.grow_from(static_cast<int>(seed));
+  drop_small_regions(options, out);
+  return out;
+}
+
+}  // namespace comap::slave
