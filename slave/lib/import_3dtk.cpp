@@ -10,6 +10,7 @@
 #include <fstream>
 #include <istream>
 #include <map>
+#include <utility>
 
 namespace comap::slave {
 namespace {
@@ -85,23 +86,8 @@ int find_points_per_line(const std::vector<Eigen::Vector3d>& p, const std::vecto
   return static_cast<int>(best);
 }
 
-}  // namespace
-
-Eigen::Vector3d point_from_3dtk(const Eigen::Vector3d& p_cm) {
-  return axes_from_3dtk() * p_cm * 0.01;
-}
-
-Eigen::Isometry3d transform_from_3dtk(const Eigen::Matrix4d& T_cm) {
-  const Eigen::Matrix3d C = axes_from_3dtk();
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = C * orthonormalized(T_cm.topLeftCorner<3, 3>()) * C.transpose();
-  T.translation() = C * T_cm.topRightCorner<3, 1>() * 0.01;
-  return T;
-}
-
-Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
-                           const Import3dtkOptions& options) {
-  // ---- Parse: three numbers per line (extra columns such as reflectance are ignored).
+// Three numbers per line (extra columns such as reflectance are ignored), in centimetres.
+std::vector<Eigen::Vector3d> read_points(std::istream& in, const std::string& name) {
   std::vector<Eigen::Vector3d> p3;
   p3.reserve(100000);
   std::string line, bad;
@@ -119,29 +105,27 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
   }
   if (in.bad()) fail(name, line_number, "read error");
   if (p3.empty()) fail(name, 0, "no points");
+  return p3;
+}
 
+// The returns within the options' range; `n_valid` receives how many.
+std::vector<char> valid_returns(const std::vector<Eigen::Vector3d>& p3,
+                                const Import3dtkOptions& options, std::size_t* n_valid) {
   std::vector<char> valid(p3.size());
-  std::size_t n_valid = 0;
+  *n_valid = 0;
   for (std::size_t i = 0; i < p3.size(); ++i) {
     const double r = p3[i].norm() * 0.01;
     valid[i] = r >= options.min_range && r <= options.max_range && r > 0.0;
-    n_valid += valid[i];
+    *n_valid += valid[i];
   }
-  if (n_valid < 3) fail(name, 0, "fewer than 3 valid points");
+  return valid;
+}
 
-  // ---- Lines.
-  const int per_line =
-      options.points_per_line > 0 ? options.points_per_line : find_points_per_line(p3, valid);
-  if (per_line <= 0)
-    fail(name, 0, "cannot find the points per scan line from the data (set points_per_line)");
-  if (p3.size() % static_cast<std::size_t>(per_line) != 0)
-    fail(name, 0,
-         std::to_string(p3.size()) + " points are not a whole number of lines of " +
-             std::to_string(per_line));
-  const int rows = static_cast<int>(p3.size() / static_cast<std::size_t>(per_line));
-  const int cols = per_line;
-
-  // ---- Rotation axis: the direction every scan plane contains.
+// The rotation axis: the direction every scan plane contains (the least eigenvector of the
+// summed plane normals' scatter). `axis_cos` receives its cosine to the nearest 3DTK axis,
+// whose index is returned.
+int find_rotation_axis(const std::vector<Eigen::Vector3d>& p3, const std::vector<char>& valid,
+                       int rows, int cols, double* axis_cos) {
   Eigen::Matrix3d normals = Eigen::Matrix3d::Zero();
   for (int r = 0; r < rows; ++r) {
     Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
@@ -161,53 +145,60 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axis_solver(normals);
   const Eigen::Vector3d axis = axis_solver.eigenvectors().col(0);
   int axis_index;
-  const double axis_cos = axis.cwiseAbs().maxCoeff(&axis_index);
+  *axis_cos = axis.cwiseAbs().maxCoeff(&axis_index);
+  return axis_index;
+}
 
-  // ---- Sensor frame: x along the axis, right-handed, a signed permutation of 3DTK's axes.
-  Eigen::Matrix3d M;  // p_sensor = M * p3 / 100, det M = -1
+// The sensor frame: x along the axis, right-handed, a signed permutation of 3DTK's axes:
+// p_sensor = M * p3 / 100, det M = -1.
+Eigen::Matrix3d sensor_axes(int axis_index) {
+  Eigen::Matrix3d M;
   if (axis_index == 0)
     M << 1, 0, 0, 0, -1, 0, 0, 0, 1;
   else if (axis_index == 1)
     M << 0, 1, 0, 1, 0, 0, 0, 0, 1;
   else
     M << 0, 0, 1, 0, 1, 0, 1, 0, 0;
-  std::vector<Eigen::Vector3d> ps(p3.size());
-  for (std::size_t i = 0; i < p3.size(); ++i) ps[i] = M * p3[i] * 0.01;
+  return M;
+}
 
-  // ---- Rotation angle per row: the direction of the scan plane in the sensor's y-z plane,
-  // turned so that the fan angle grows with the column.
-  std::vector<double> phi(rows, NAN);
-  for (int r = 0; r < rows; ++r) {
-    double syy = 0, syz = 0, szz = 0;
-    int count = 0;
-    for (int c = 0; c < cols; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-      if (!valid[i]) continue;
-      const Eigen::Vector3d d = ps[i].normalized();
-      syy += d.y() * d.y();
-      syz += d.y() * d.z();
-      szz += d.z() * d.z();
-      ++count;
-    }
-    if (count < 3) continue;
-    double angle = 0.5 * std::atan2(2.0 * syz, syy - szz);
-    // Correlation of the signed fan angle with the column decides between angle and +pi.
-    double sc = 0, st = 0, sct = 0;
-    const double cu = std::cos(angle), su = std::sin(angle);
-    for (int c = 0; c < cols; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r) * cols + c;
-      if (!valid[i]) continue;
-      const double t = std::atan2(cu * ps[i].y() + su * ps[i].z(), ps[i].x());
-      sc += c;
-      st += t;
-      sct += c * t;
-    }
-    if (sct - sc * st / count < 0) angle += M_PI;
-    if (r > 0 && std::isfinite(phi[r - 1]))
-      angle += 2.0 * M_PI * std::round((phi[r - 1] - angle) / (2.0 * M_PI));
-    phi[r] = angle;
+// The rotation angle of one row: the direction of its scan plane in the sensor's y-z plane,
+// turned so that the fan angle grows with the column, and unwrapped to `previous` (NaN for
+// none). NaN for a row with fewer than three returns.
+double row_angle(const std::vector<Eigen::Vector3d>& ps, const std::vector<char>& valid, int r,
+                 int cols, double previous) {
+  double syy = 0, syz = 0, szz = 0;
+  int count = 0;
+  for (int c = 0; c < cols; ++c) {
+    const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+    if (!valid[i]) continue;
+    const Eigen::Vector3d d = ps[i].normalized();
+    syy += d.y() * d.y();
+    syz += d.y() * d.z();
+    szz += d.z() * d.z();
+    ++count;
   }
-  // Rows without returns: interpolate (or extend) from the nearest rows that have them.
+  if (count < 3) return NAN;
+  double angle = 0.5 * std::atan2(2.0 * syz, syy - szz);
+  // Correlation of the signed fan angle with the column decides between angle and +pi.
+  double sc = 0, st = 0, sct = 0;
+  const double cu = std::cos(angle), su = std::sin(angle);
+  for (int c = 0; c < cols; ++c) {
+    const std::size_t i = static_cast<std::size_t>(r) * cols + c;
+    if (!valid[i]) continue;
+    const double t = std::atan2(cu * ps[i].y() + su * ps[i].z(), ps[i].x());
+    sc += c;
+    st += t;
+    sct += c * t;
+  }
+  if (sct - sc * st / count < 0) angle += M_PI;
+  if (std::isfinite(previous)) angle += 2.0 * M_PI * std::round((previous - angle) / (2.0 * M_PI));
+  return angle;
+}
+
+// Rows without returns: interpolated (or extended) from the nearest rows that have them.
+void fill_missing_rows(std::vector<double>& phi, const std::string& name) {
+  const int rows = static_cast<int>(phi.size());
   std::vector<int> known;
   for (int r = 0; r < rows; ++r)
     if (std::isfinite(phi[r])) known.push_back(r);
@@ -227,8 +218,14 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
       phi[r] = phi[a] + (phi[b] - phi[a]) * (r - a) / double(b - a);
     }
   }
+}
 
-  // ---- Fan angle per column: the median over rows, then a straight line through them.
+// The fan angle per column: the median over rows, then a straight line through them;
+// returns (angle of column 0, step).
+std::pair<double, double> fan_line(const std::vector<Eigen::Vector3d>& ps,
+                                   const std::vector<char>& valid, const std::vector<double>& phi,
+                                   int cols) {
+  const int rows = static_cast<int>(phi.size());
   std::vector<double> median_theta(cols, NAN), column_values;
   column_values.reserve(rows);
   for (int c = 0; c < cols; ++c) {
@@ -258,24 +255,30 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
     theta_step = (n * sxy - sx * sy) / (n * sxx - sx * sx);
     theta0 = (sy - theta_step * sx) / n;
   }
+  return {theta0, theta_step};
+}
 
-  // ---- The image and the fit's residual.
-  Scan3dtk scan;
+// The range image of the fitted beam model, and how well it reproduces the points.
+void fill_image(const std::vector<Eigen::Vector3d>& ps, const std::vector<char>& valid,
+                const std::vector<double>& phi, double theta0, double theta_step, int cols,
+                Scan3dtk& scan) {
+  const int rows = static_cast<int>(phi.size());
   range::RangeImage& image = scan.image;
   image.rows = rows;
   image.cols = cols;
   image.beam_angles.resize(cols);
   image.row_angles.resize(rows);
-  image.ranges.assign(p3.size(), 0.0f);
+  image.ranges.assign(ps.size(), 0.0f);
   for (int c = 0; c < cols; ++c) image.beam_angles[c] = static_cast<float>(theta0 + theta_step * c);
   for (int r = 0; r < rows; ++r) image.row_angles[r] = static_cast<float>(phi[r]);
-
   FanFit& fit = scan.fit;
   double sum_sq = 0;
+  std::size_t n_valid = 0;
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
       const std::size_t i = static_cast<std::size_t>(r) * cols + c;
       if (!valid[i]) continue;
+      ++n_valid;
       const float range = static_cast<float>(ps[i].norm());
       image.ranges[i] = range;
       const Eigen::Vector3d model =
@@ -285,10 +288,8 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
       fit.max_residual_m = std::max(fit.max_residual_m, e);
     }
   fit.valid_points = n_valid;
-  fit.missing_points = p3.size() - n_valid;
+  fit.missing_points = ps.size() - n_valid;
   fit.rms_residual_m = std::sqrt(sum_sq / static_cast<double>(n_valid));
-  fit.rotation_axis = axis_index;
-  fit.axis_deviation_deg = std::acos(std::min(1.0, axis_cos)) / kDeg;
   fit.theta_first_deg = theta0 / kDeg;
   fit.theta_step_deg = theta_step / kDeg;
   fit.phi_first_deg = phi.front() / kDeg;
@@ -300,7 +301,56 @@ Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
     fit.phi_step_max_deg = std::max(fit.phi_step_max_deg, (phi[r + 1] - phi[r]) / kDeg);
   }
   if (rows < 2) fit.phi_step_min_deg = fit.phi_step_max_deg = 0.0;
+}
 
+}  // namespace
+
+Eigen::Vector3d point_from_3dtk(const Eigen::Vector3d& p_cm) {
+  return axes_from_3dtk() * p_cm * 0.01;
+}
+
+Eigen::Isometry3d transform_from_3dtk(const Eigen::Matrix4d& T_cm) {
+  const Eigen::Matrix3d C = axes_from_3dtk();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = C * orthonormalized(T_cm.topLeftCorner<3, 3>()) * C.transpose();
+  T.translation() = C * T_cm.topRightCorner<3, 1>() * 0.01;
+  return T;
+}
+
+Scan3dtk parse_3dtk_points(std::istream& in, const std::string& name,
+                           const Import3dtkOptions& options) {
+  const std::vector<Eigen::Vector3d> p3 = read_points(in, name);
+  std::size_t n_valid = 0;
+  const std::vector<char> valid = valid_returns(p3, options, &n_valid);
+  if (n_valid < 3) fail(name, 0, "fewer than 3 valid points");
+
+  // Lines.
+  const int per_line =
+      options.points_per_line > 0 ? options.points_per_line : find_points_per_line(p3, valid);
+  if (per_line <= 0)
+    fail(name, 0, "cannot find the points per scan line from the data (set points_per_line)");
+  if (p3.size() % static_cast<std::size_t>(per_line) != 0)
+    fail(name, 0,
+         std::to_string(p3.size()) + " points are not a whole number of lines of " +
+             std::to_string(per_line));
+  const int rows = static_cast<int>(p3.size() / static_cast<std::size_t>(per_line));
+  const int cols = per_line;
+
+  // The sensor frame about the rotation axis, the rotation angle per row, the fan per column.
+  double axis_cos = 0.0;
+  const int axis_index = find_rotation_axis(p3, valid, rows, cols, &axis_cos);
+  const Eigen::Matrix3d M = sensor_axes(axis_index);
+  std::vector<Eigen::Vector3d> ps(p3.size());
+  for (std::size_t i = 0; i < p3.size(); ++i) ps[i] = M * p3[i] * 0.01;
+  std::vector<double> phi(rows, NAN);
+  for (int r = 0; r < rows; ++r) phi[r] = row_angle(ps, valid, r, cols, r > 0 ? phi[r - 1] : NAN);
+  fill_missing_rows(phi, name);
+  const auto [theta0, theta_step] = fan_line(ps, valid, phi, cols);
+
+  Scan3dtk scan;
+  fill_image(ps, valid, phi, theta0, theta_step, cols, scan);
+  scan.fit.rotation_axis = axis_index;
+  scan.fit.axis_deviation_deg = std::acos(std::min(1.0, axis_cos)) / kDeg;
   // p_robot = C * p3 / 100 = C * M^-1 * p_sensor.
   scan.T_robot_sensor.linear() = axes_from_3dtk() * M.transpose();
   return scan;
