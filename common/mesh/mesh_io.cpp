@@ -249,6 +249,215 @@ std::uint8_t to_colour(double value, Type type) {
   return static_cast<std::uint8_t>(std::lround(v));
 }
 
+struct PlyHeader {
+  Encoding encoding = Encoding::kAscii;
+  std::vector<Element> elements;
+  std::size_t lines = 0;  // header lines, end_header included
+};
+
+// The header, line by line; every error names the header line.
+class HeaderReader {
+ public:
+  HeaderReader(std::istream& in, const std::string& name) : in_(in), name_(name) {}
+
+  PlyHeader read() {
+    if (!next_line()) fail(name_, "empty file, expected a PLY header");
+    if (line_ != "ply") error("not a PLY file (first line is not 'ply')");
+    bool have_format = false, ended = false;
+    while (!ended && next_line()) {
+      std::istringstream words(line_);
+      std::string keyword;
+      words >> keyword;
+      if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
+      if (keyword == "format") {
+        format(words);
+        have_format = true;
+      } else if (keyword == "element") {
+        element(words);
+      } else if (keyword == "property") {
+        property(words);
+      } else if (keyword == "end_header") {
+        ended = true;
+      } else {
+        error("unknown keyword '" + keyword + "'");
+      }
+    }
+    if (!ended) fail(name_, "header has no end_header line (file truncated?)");
+    if (!have_format) fail(name_, "header has no format line");
+    header_.lines = line_number_;
+    return std::move(header_);
+  }
+
+ private:
+  bool next_line() {
+    if (!std::getline(in_, line_)) return false;
+    ++line_number_;
+    if (!line_.empty() && line_.back() == '\r') line_.pop_back();
+    return true;
+  }
+  [[noreturn]] void error(const std::string& what) {
+    fail(name_, "header line " + std::to_string(line_number_) + ": " + what);
+  }
+
+  void format(std::istringstream& words) {
+    std::string format, version;
+    words >> format >> version;
+    if (format == "ascii")
+      header_.encoding = Encoding::kAscii;
+    else if (format == "binary_little_endian")
+      header_.encoding = Encoding::kLittle;
+    else if (format == "binary_big_endian")
+      header_.encoding = Encoding::kBig;
+    else
+      error("unknown format '" + format + "'");
+    if (version != "1.0") error("unsupported PLY version '" + version + "'");
+  }
+
+  void element(std::istringstream& words) {
+    Element element;
+    long long count = -1;
+    words >> element.name >> count;
+    if (element.name.empty() || !words || count < 0) error("malformed element line");
+    element.count = static_cast<std::size_t>(count);
+    header_.elements.push_back(std::move(element));
+  }
+
+  void property(std::istringstream& words) {
+    if (header_.elements.empty()) error("property before any element");
+    Property property;
+    std::string type;
+    words >> type;
+    if (type == "list") {
+      std::string count_type, item_type;
+      words >> count_type >> item_type >> property.name;
+      property.is_list = true;
+      if (!parse_type(count_type, &property.count_type) || is_float(property.count_type))
+        error("bad list count type '" + count_type + "'");
+      if (!parse_type(item_type, &property.type))
+        error("unknown property type '" + item_type + "'");
+    } else {
+      words >> property.name;
+      if (!parse_type(type, &property.type)) error("unknown property type '" + type + "'");
+    }
+    if (property.name.empty()) error("property without a name");
+    header_.elements.back().properties.push_back(property);
+  }
+
+  std::istream& in_;
+  const std::string& name_;
+  std::string line_;
+  std::size_t line_number_ = 0;
+  PlyHeader header_;
+};
+
+// Reads and drops the `n` items of one list property.
+void skip_items(Body& body, const Property& property, double n, const char* what, std::size_t i) {
+  for (long long k = 0; k < static_cast<long long>(n); ++k) body.read(property.type, what, i);
+}
+
+// The vertex element: position, normal and colour when all three of each are there.
+void read_vertices(Body& body, const Element& element, Mesh& mesh, const std::string& name) {
+  const char* what = element.name.c_str();
+  // Slot of each property: 0..2 position, 3..5 normal, 6..8 colour, -1 ignored.
+  static const char* kNames[] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue"};
+  std::vector<int> slot(element.properties.size(), -1);
+  bool seen[9] = {};
+  Type colour_type = Type::kUint8;
+  for (std::size_t p = 0; p < element.properties.size(); ++p) {
+    const Property& property = element.properties[p];
+    for (int s = 0; s < 9; ++s)
+      if (property.name == kNames[s] && !property.is_list) {
+        slot[p] = s;
+        seen[s] = true;
+        if (s >= 6) colour_type = property.type;
+      }
+  }
+  if (!seen[0] || !seen[1] || !seen[2])
+    fail(name, "vertex element lacks one of the properties x, y, z");
+  const bool normals = seen[3] && seen[4] && seen[5];
+  const bool colours = seen[6] && seen[7] && seen[8];
+  mesh.vertices.resize(element.count);
+  if (normals) mesh.normals.resize(element.count);
+  if (colours) mesh.colours.resize(element.count);
+  for (std::size_t i = 0; i < element.count; ++i) {
+    double values[9] = {};
+    for (std::size_t p = 0; p < element.properties.size(); ++p) {
+      const Property& property = element.properties[p];
+      if (property.is_list) {
+        const double n = body.read(property.count_type, what, i);
+        if (n < 0) fail(name, "negative list length in vertex " + std::to_string(i));
+        skip_items(body, property, n, what, i);
+        continue;
+      }
+      const double value = body.read(property.type, what, i);
+      if (slot[p] >= 0) values[slot[p]] = value;
+    }
+    mesh.vertices[i] = Eigen::Vector3d(values[0], values[1], values[2]).cast<float>();
+    if (normals) mesh.normals[i] = Eigen::Vector3d(values[3], values[4], values[5]).cast<float>();
+    if (colours)
+      mesh.colours[i] = {to_colour(values[6], colour_type), to_colour(values[7], colour_type),
+                         to_colour(values[8], colour_type)};
+  }
+}
+
+// The face element: the vertex_indices list of each face, polygons fanned into triangles.
+void read_faces(Body& body, const Element& element, bool have_vertices, Mesh& mesh,
+                const std::string& name) {
+  const char* what = element.name.c_str();
+  int index_property = -1;
+  for (std::size_t p = 0; p < element.properties.size(); ++p) {
+    const Property& property = element.properties[p];
+    if (property.is_list &&
+        (property.name == "vertex_indices" || property.name == "vertex_index")) {
+      if (is_float(property.type))
+        fail(name, "face property '" + property.name + "' has a floating-point type");
+      index_property = static_cast<int>(p);
+    }
+  }
+  if (index_property < 0) fail(name, "face element lacks a vertex_indices list");
+  mesh.triangles.reserve(element.count);
+  std::vector<std::uint32_t> corners;
+  for (std::size_t i = 0; i < element.count; ++i) {
+    for (std::size_t p = 0; p < element.properties.size(); ++p) {
+      const Property& property = element.properties[p];
+      if (!property.is_list) {
+        body.read(property.type, what, i);
+        continue;
+      }
+      const double n = body.read(property.count_type, what, i);
+      if (n < 0) fail(name, "negative list length in face " + std::to_string(i));
+      if (static_cast<int>(p) != index_property) {
+        skip_items(body, property, n, what, i);
+        continue;
+      }
+      corners.clear();
+      for (long long k = 0; k < static_cast<long long>(n); ++k) {
+        const double index = body.read(property.type, what, i);
+        if (index < 0 || index >= static_cast<double>(mesh.vertices.size()))
+          fail(name, "face " + std::to_string(i) + " references vertex " +
+                         std::to_string(static_cast<long long>(index)) + " but there are " +
+                         std::to_string(mesh.vertices.size()) + " vertices" +
+                         (have_vertices ? "" : " (faces before vertices)"));
+        corners.push_back(static_cast<std::uint32_t>(index));
+      }
+      // Polygons become a fan of triangles; fewer than three corners carry no surface.
+      for (std::size_t k = 2; k < corners.size(); ++k)
+        mesh.triangles.push_back({corners[0], corners[k - 1], corners[k]});
+    }
+  }
+}
+
+// An unknown element (edge, material, ...): read and drop its items.
+void skip_element(Body& body, const Element& element) {
+  const char* what = element.name.c_str();
+  for (std::size_t i = 0; i < element.count; ++i)
+    for (const Property& property : element.properties) {
+      if (property.is_list)
+        skip_items(body, property, body.read(property.count_type, what, i), what, i);
+      else
+        body.read(property.type, what, i);
+    }
+}
 }  // namespace
 
 void write_ply(std::ostream& out, const Mesh& mesh, PlyFormat format, const std::string& name) {
@@ -348,182 +557,21 @@ void write_obj(std::ostream& out, const Mesh& mesh, const std::string& name) {
 }
 
 Mesh read_ply(std::istream& in, const std::string& name) {
-  std::string line;
-  std::size_t line_number = 0;
-  auto next_line = [&]() -> bool {
-    if (!std::getline(in, line)) return false;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    return true;
-  };
-  auto header_error = [&](const std::string& what) {
-    fail(name, "header line " + std::to_string(line_number) + ": " + what);
-  };
-
-  if (!next_line()) fail(name, "empty file, expected a PLY header");
-  if (line != "ply") header_error("not a PLY file (first line is not 'ply')");
-  Encoding encoding = Encoding::kAscii;
-  bool have_format = false;
-  std::vector<Element> elements;
-  bool ended = false;
-  while (next_line()) {
-    std::istringstream words(line);
-    std::string keyword;
-    words >> keyword;
-    if (keyword.empty() || keyword == "comment" || keyword == "obj_info") continue;
-    if (keyword == "format") {
-      std::string format, version;
-      words >> format >> version;
-      if (format == "ascii")
-        encoding = Encoding::kAscii;
-      else if (format == "binary_little_endian")
-        encoding = Encoding::kLittle;
-      else if (format == "binary_big_endian")
-        encoding = Encoding::kBig;
-      else
-        header_error("unknown format '" + format + "'");
-      if (version != "1.0") header_error("unsupported PLY version '" + version + "'");
-      have_format = true;
-    } else if (keyword == "element") {
-      Element element;
-      long long count = -1;
-      words >> element.name >> count;
-      if (element.name.empty() || !words || count < 0) header_error("malformed element line");
-      element.count = static_cast<std::size_t>(count);
-      elements.push_back(std::move(element));
-    } else if (keyword == "property") {
-      if (elements.empty()) header_error("property before any element");
-      Property property;
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type >> property.name;
-        property.is_list = true;
-        if (!parse_type(count_type, &property.count_type) || is_float(property.count_type))
-          header_error("bad list count type '" + count_type + "'");
-        if (!parse_type(item_type, &property.type))
-          header_error("unknown property type '" + item_type + "'");
-      } else {
-        words >> property.name;
-        if (!parse_type(type, &property.type)) header_error("unknown property type '" + type + "'");
-      }
-      if (property.name.empty()) header_error("property without a name");
-      elements.back().properties.push_back(property);
-    } else if (keyword == "end_header") {
-      ended = true;
-      break;
-    } else {
-      header_error("unknown keyword '" + keyword + "'");
-    }
-  }
-  if (!ended) fail(name, "header has no end_header line (file truncated?)");
-  if (!have_format) fail(name, "header has no format line");
-
+  const PlyHeader header = HeaderReader(in, name).read();
   Body body(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()),
-            encoding, line_number + 1, name);
+            header.encoding, header.lines + 1, name);
   Mesh mesh;
   bool have_vertices = false;
-  for (const Element& element : elements) {
-    const char* what = element.name.c_str();
+  for (const Element& element : header.elements) {
     body.check_count(element);
     if (element.name == "vertex") {
       if (have_vertices) fail(name, "more than one vertex element");
       have_vertices = true;
-      // Slot of each property: 0..2 position, 3..5 normal, 6..8 colour, -1 ignored.
-      static const char* kNames[] = {"x", "y", "z", "nx", "ny", "nz", "red", "green", "blue"};
-      std::vector<int> slot(element.properties.size(), -1);
-      bool seen[9] = {};
-      Type colour_type = Type::kUint8;
-      for (std::size_t p = 0; p < element.properties.size(); ++p) {
-        const Property& property = element.properties[p];
-        for (int s = 0; s < 9; ++s)
-          if (property.name == kNames[s] && !property.is_list) {
-            slot[p] = s;
-            seen[s] = true;
-            if (s >= 6) colour_type = property.type;
-          }
-      }
-      if (!seen[0] || !seen[1] || !seen[2])
-        fail(name, "vertex element lacks one of the properties x, y, z");
-      const bool normals = seen[3] && seen[4] && seen[5];
-      const bool colours = seen[6] && seen[7] && seen[8];
-      mesh.vertices.resize(element.count);
-      if (normals) mesh.normals.resize(element.count);
-      if (colours) mesh.colours.resize(element.count);
-      for (std::size_t i = 0; i < element.count; ++i) {
-        double values[9] = {};
-        for (std::size_t p = 0; p < element.properties.size(); ++p) {
-          const Property& property = element.properties[p];
-          if (property.is_list) {
-            const double n = body.read(property.count_type, what, i);
-            if (n < 0) fail(name, "negative list length in vertex " + std::to_string(i));
-            for (long long k = 0; k < static_cast<long long>(n); ++k)
-              body.read(property.type, what, i);
-            continue;
-          }
-          const double value = body.read(property.type, what, i);
-          if (slot[p] >= 0) values[slot[p]] = value;
-        }
-        mesh.vertices[i] = Eigen::Vector3d(values[0], values[1], values[2]).cast<float>();
-        if (normals)
-          mesh.normals[i] = Eigen::Vector3d(values[3], values[4], values[5]).cast<float>();
-        if (colours)
-          mesh.colours[i] = {to_colour(values[6], colour_type), to_colour(values[7], colour_type),
-                             to_colour(values[8], colour_type)};
-      }
+      read_vertices(body, element, mesh, name);
     } else if (element.name == "face") {
-      int index_property = -1;
-      for (std::size_t p = 0; p < element.properties.size(); ++p) {
-        const Property& property = element.properties[p];
-        if (property.is_list &&
-            (property.name == "vertex_indices" || property.name == "vertex_index")) {
-          if (is_float(property.type))
-            fail(name, "face property '" + property.name + "' has a floating-point type");
-          index_property = static_cast<int>(p);
-        }
-      }
-      if (index_property < 0) fail(name, "face element lacks a vertex_indices list");
-      mesh.triangles.reserve(element.count);
-      std::vector<std::uint32_t> corners;
-      for (std::size_t i = 0; i < element.count; ++i) {
-        for (std::size_t p = 0; p < element.properties.size(); ++p) {
-          const Property& property = element.properties[p];
-          if (!property.is_list) {
-            body.read(property.type, what, i);
-            continue;
-          }
-          const double n = body.read(property.count_type, what, i);
-          if (n < 0) fail(name, "negative list length in face " + std::to_string(i));
-          corners.clear();
-          for (long long k = 0; k < static_cast<long long>(n); ++k) {
-            const double index = body.read(property.type, what, i);
-            if (static_cast<int>(p) != index_property) continue;
-            if (index < 0 || index >= static_cast<double>(mesh.vertices.size()))
-              fail(name, "face " + std::to_string(i) + " references vertex " +
-                             std::to_string(static_cast<long long>(index)) + " but there are " +
-                             std::to_string(mesh.vertices.size()) + " vertices" +
-                             (have_vertices ? "" : " (faces before vertices)"));
-            corners.push_back(static_cast<std::uint32_t>(index));
-          }
-          if (static_cast<int>(p) != index_property) continue;
-          // Polygons become a fan of triangles; fewer than three corners carry no surface.
-          for (std::size_t k = 2; k < corners.size(); ++k)
-            mesh.triangles.push_back({corners[0], corners[k - 1], corners[k]});
-        }
-      }
+      read_faces(body, element, have_vertices, mesh, name);
     } else {
-      // Unknown element (edge, material, ...): read and drop its items.
-      for (std::size_t i = 0; i < element.count; ++i)
-        for (const Property& property : element.properties) {
-          if (property.is_list) {
-            const double n = body.read(property.count_type, what, i);
-            for (long long k = 0; k < static_cast<long long>(n); ++k)
-              body.read(property.type, what, i);
-          } else {
-            body.read(property.type, what, i);
-          }
-        }
+      skip_element(body, element);
     }
   }
   if (!have_vertices) fail(name, "no vertex element");
