@@ -35,6 +35,17 @@ struct Row {
 
 inline float sq(float a) { return a * a; }
 
+// The mean of the values at the pixels that are there (>= 0; at least one), rounded.
+inline std::uint8_t mean_of(const std::uint8_t* values, const std::array<std::int32_t, 2>& pixels) {
+  int sum = 0, count = 0;
+  for (const std::int32_t p : pixels)
+    if (p >= 0) {
+      sum += values[p];
+      ++count;
+    }
+  return static_cast<std::uint8_t>(count > 1 ? (sum + 1) / 2 : sum);
+}
+
 // The loops over a row touch distinct arrays: let the compiler vectorize them without
 // run-time alias checks (GCC gives up on loops with more than 10 of those).
 #if defined(__clang__)
@@ -82,6 +93,8 @@ struct RowTriangulator::Impl {
     int count;
   };
   std::vector<Run> runs;
+  std::array<std::int32_t, 2> row_apex{-1, -1};  // straddling pixels of this row's virtual apex
+  std::vector<VirtualApex> apices;
 
   // ---- Output of the current call.
   mesh::Mesh* mesh = nullptr;
@@ -90,6 +103,8 @@ struct RowTriangulator::Impl {
   bool grey = false;
 
   void prepare(const range::RangeImage& image);
+  float virtual_range(const float* src, std::size_t first_pixel);
+  std::size_t weld_axis(const range::RangeImage& image, int row, Row& g, std::size_t n);
   void make_row(const range::RangeImage& image, int row, Row& g);
   void join(Row& top, Row& bottom, float pair_dphi);
   void finish(Row& g);
@@ -173,11 +188,67 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
   runs.resize(K);
 }
 
+// The virtual axis column's range in one row: the mean of the two straddling beams when
+// both returned and agree within the edge threshold, the one that returned when only one
+// did, else none. Notes the straddling pixels that returned for the apex's colour.
+float RowTriangulator::Impl::virtual_range(const float* src, std::size_t first_pixel) {
+  const int a = virtual_at;  // pixels a-1 and a straddle the axis
+  const float ra = src[a - 1], rb = src[a];
+  const bool va = ra > 0.0f && ra <= kMaxFloat, vb = rb > 0.0f && rb <= kMaxFloat;
+  row_apex = {va ? static_cast<std::int32_t>(first_pixel + a - 1) : -1,
+              vb ? static_cast<std::int32_t>(first_pixel + a) : -1};
+  if (va && vb) {
+    const float limit =
+        edge_continuity(options).max_edge_length(std::max(ra, rb), dtheta[a - 1] + dtheta[a]);
+    return std::fabs(ra - rb) <= limit ? 0.5f * (ra + rb) : 0.0f;
+  }
+  if (va || vb) return va ? ra : rb;
+  return 0.0f;
+}
+
+// Returns on the axis: successive rows that agree within the noise share one vertex, grey
+// from the intensity of the row that started it (for the virtual column, of the straddling
+// beams that returned). Vertices from `n` on; returns the next free one.
+std::size_t RowTriangulator::Impl::weld_axis(const range::RangeImage& image, int row, Row& g,
+                                             std::size_t n) {
+  const float margin = edge_continuity(options).noise;
+  const float* r = g.r.data();
+  std::int32_t* v = g.v.data();
+  Eigen::Vector3f* P = mesh->vertices.data();
+  Eigen::Vector3f* N = mesh->normals.data();
+  const std::uint8_t* intensities = image.intensities.data();
+  const std::size_t first_pixel = static_cast<std::size_t>(row) * cols;
+  for (int k : axis_columns) {
+    if (!(r[k] > 0.0f)) continue;
+    Run& run = runs[k];
+    if (run.last_row == row - 1 && std::fabs(r[k] - run.sum / run.count) <= margin) {
+      run.sum += r[k];
+      ++run.count;
+      P[run.vertex] = Eigen::Vector3f(run.sum / run.count * cos_t[k], 0.0f, 0.0f);
+    } else {
+      run = Run{static_cast<std::int32_t>(n), row, r[k], 1};
+      P[n] = Eigen::Vector3f(g.x[k], 0.0f, 0.0f);
+      N[n] = Eigen::Vector3f::Zero();
+      if (k == virtual_at) apices.push_back({static_cast<std::int32_t>(n), row_apex});
+      if (grey) {
+        const std::uint8_t i =
+            k == virtual_at ? mean_of(intensities, row_apex)
+                            : intensities[first_pixel + k - (virtual_at >= 0 && k > virtual_at)];
+        mesh->colours[n] = {i, i, i};
+      }
+      axis_vertices.push_back(static_cast<std::int32_t>(n));
+      ++n;
+    }
+    run.last_row = row;
+    v[k] = run.vertex;
+  }
+  return n;
+}
+
 // Positions, vertices and the edges along one row.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Row& g) {
-  const EdgeContinuity continuity = edge_continuity(options);
-  const float margin = continuity.noise;
+  const float margin = edge_continuity(options).noise;
   const std::size_t first_pixel = static_cast<std::size_t>(row) * cols;
   const float* src = image.ranges.data() + first_pixel;
 
@@ -189,16 +260,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
     const int a = virtual_at;  // pixels a-1 and a straddle the axis
     std::memcpy(r, src, sizeof(float) * a);
     std::memcpy(r + a + 1, src + a, sizeof(float) * (cols - a));
-    const float ra = src[a - 1], rb = src[a];
-    const bool va = ra > 0.0f && ra <= kMaxFloat, vb = rb > 0.0f && rb <= kMaxFloat;
-    float virtual_r = 0.0f;
-    if (va && vb) {
-      const float limit = continuity.max_edge_length(std::max(ra, rb), dtheta[a - 1] + dtheta[a]);
-      if (std::fabs(ra - rb) <= limit) virtual_r = 0.5f * (ra + rb);
-    } else if (va || vb) {
-      virtual_r = va ? ra : rb;
-    }
-    r[a] = virtual_r;
+    r[a] = virtual_range(src, first_pixel);
   }
 
   // Sensor-frame positions (vectorized); a missing return (0, negative, NaN, inf) is 0.
@@ -242,31 +304,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
       }
   }
 
-  // Returns on the axis: successive rows that agree within the noise share one vertex.
-  Eigen::Vector3f* N = mesh->normals.data();
-  for (int k : axis_columns) {
-    if (!(r[k] > 0.0f)) continue;
-    Run& run = runs[k];
-    if (run.last_row == row - 1 && std::fabs(r[k] - run.sum / run.count) <= margin) {
-      run.sum += r[k];
-      ++run.count;
-      P[run.vertex] = Eigen::Vector3f(run.sum / run.count * cos_t[k], 0.0f, 0.0f);
-    } else {
-      run = Run{static_cast<std::int32_t>(n), row, r[k], 1};
-      P[n] = Eigen::Vector3f(x[k], 0.0f, 0.0f);
-      N[n] = Eigen::Vector3f::Zero();
-      if (grey) {
-        const std::uint8_t i =
-            k == virtual_at ? static_cast<std::uint8_t>((intensity[k - 1] + intensity[k] + 1) / 2)
-                            : intensity[k - (virtual_at >= 0 && k > virtual_at)];
-        C[n] = {i, i, i};
-      }
-      axis_vertices.push_back(static_cast<std::int32_t>(n));
-      ++n;
-    }
-    run.last_row = row;
-    v[k] = run.vertex;
-  }
+  n = weld_axis(image, row, g, n);
   n_vertices = n;
 
   // The pixel -> vertex map, without the virtual column.
@@ -467,6 +505,7 @@ void RowTriangulator::Impl::run(const range::RangeImage& image, mesh::Mesh& out_
   n_vertices = 0;
   vertex_of_pixel.resize(static_cast<std::size_t>(rows) * cols);
   axis_vertices.clear();
+  apices.clear();
   for (Run& run : runs) run = Run{-1, -2, 0.0f, 0};
 
   for (int row = 0; row < rows; ++row) {
@@ -532,6 +571,7 @@ void RowTriangulator::triangulate(const range::RangeImage& image, mesh::Mesh& me
 const std::vector<std::int32_t>& RowTriangulator::vertex_of_pixel() const {
   return impl_->vertex_of_pixel;
 }
+const std::vector<VirtualApex>& RowTriangulator::virtual_apices() const { return impl_->apices; }
 const TriangulationOptions& RowTriangulator::options() const { return impl_->options; }
 
 mesh::Mesh triangulate_rows(const range::RangeImage& image, const TriangulationOptions& options) {

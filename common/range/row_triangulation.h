@@ -37,7 +37,10 @@
 // is joined to the mirrored first row, closing the 1-row gap of the half turn.
 //
 // Vertices are in the sensor frame of the image (range/range_image.h); colours are grey
-// from the intensities when the image has them, else empty.
+// from the intensities when the image has them, else empty. An axis vertex takes the grey of
+// the row that started it; a virtual one the mean grey of the straddling beams that returned
+// (a missing beam's intensity is no colour).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -67,6 +70,13 @@ inline float max_edge_length(const TriangulationOptions& options, float range, f
   return edge_continuity(options).max_edge_length(range, beam_angle);
 }
 
+// A vertex of the virtual axis column: the pixels of the two straddling beams in the row
+// that made it (row-major, as vertex_of_pixel), -1 for a beam that did not return.
+struct VirtualApex {
+  std::int32_t vertex;
+  std::array<std::int32_t, 2> pixels;
+};
+
 // Triangulates images one after another, keeping its working memory (and the per-row and
 // per-column trigonometry while the image angles stay the same) from scan to scan. Works
 // row pair by row pair in structure-of-arrays buffers of two rows, so the edge tests and the
@@ -85,6 +95,8 @@ class RowTriangulator {
   // The vertex of each pixel of the last image (rows*cols, row-major), -1 for a missing
   // return. Returns of the beam on the rotation axis may share a vertex.
   const std::vector<std::int32_t>& vertex_of_pixel() const;
+  // The vertices of the virtual axis column of the last image (they are no pixel's).
+  const std::vector<VirtualApex>& virtual_apices() const;
   const TriangulationOptions& options() const;
 
  private:

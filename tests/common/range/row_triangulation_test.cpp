@@ -318,5 +318,39 @@ TEST(RowTriangulation, IntensitiesBecomeGreyColours) {
   EXPECT_THROW(triangulate_rows(image), std::invalid_argument);
 }
 
+// The virtual axis column's apex takes the grey of the straddling beams that returned: a
+// missing beam (no range; its intensity 0 as the scanner reports it, or left over) is not
+// averaged in.
+TEST(RowTriangulation, ApexGreyAveragesOnlyTheReturnsThatExist) {
+  const RangeImage plane =
+      cast(RosiModel{}, [](const Vector3f& d) { return hit_plane(d, Vector3f::UnitX(), 3.0f); });
+  auto apex_greys = [](const mesh::Mesh& mesh) {
+    std::vector<int> greys;
+    for (std::size_t v = 0; v < mesh.vertices.size(); ++v)
+      if (std::hypot(mesh.vertices[v].y(), mesh.vertices[v].z()) < 1e-6f)
+        greys.push_back(mesh.colours[v][0]);
+    return greys;
+  };
+  for (const std::uint8_t left_over : {0, 50}) {
+    RangeImage image = plane;
+    image.intensities.assign(image.size(), 200);
+    for (int r = 0; r < image.rows; ++r) {
+      const std::size_t p = static_cast<std::size_t>(r) * image.cols + 199;  // beam 199 of 400
+      image.ranges[p] = 0.0f;
+      image.intensities[p] = left_over;
+    }
+    const std::vector<int> greys = apex_greys(triangulate_rows(image));
+    ASSERT_FALSE(greys.empty());
+    for (const int grey : greys)
+      EXPECT_EQ(grey, 200) << "intensity of the missing beam " << int(left_over);
+  }
+  // Both beams returned: their mean.
+  RangeImage both = plane;
+  both.intensities.assign(both.size(), 200);
+  for (int r = 0; r < both.rows; ++r)
+    both.intensities[static_cast<std::size_t>(r) * both.cols + 199] = 101;
+  for (const int grey : apex_greys(triangulate_rows(both))) EXPECT_EQ(grey, 151);
+}
+
 }  // namespace
 }  // namespace comap::range
