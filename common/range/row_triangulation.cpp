@@ -107,6 +107,8 @@ struct RowTriangulator::Impl {
   std::size_t weld_axis(const range::RangeImage& image, int row, Row& g, std::size_t n);
   void make_row(const range::RangeImage& image, int row, Row& g);
   void join(Row& top, Row& bottom, float pair_dphi);
+  void add_vertex_normals(Row& top, Row& bottom);
+  void emit_triangles(const Row& top, const Row& bottom, float phi_sign);
   void finish(Row& g);
   void run(const range::RangeImage& image, mesh::Mesh& out_mesh);
 };
@@ -328,7 +330,8 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
   g.clear_normals();
 }
 
-// The triangles between two rows: edge tests and face normals vectorized, then the indices.
+// The triangles between two rows: edge tests and face normals vectorized, then the vertex
+// normal sums and the indices.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
   // The continuity threshold (range/beam_grid.h) with edge_factor * alpha taken per column
@@ -396,32 +399,41 @@ void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
     a2y[k] = (gz * ex - gx * ez) * s2;
     a2z[k] = (gx * ey - gy * ex) * s2;
   }
-  // Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
-  // bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
-  {
-    const float* __restrict p1x = q1x.data();
-    const float* __restrict p1y = q1y.data();
-    const float* __restrict p1z = q1z.data();
-    const float* __restrict p2x = q2x.data();
-    const float* __restrict p2y = q2y.data();
-    const float* __restrict p2z = q2z.data();
-    float* __restrict tnx = top.nx.data();
-    float* __restrict tny = top.ny.data();
-    float* __restrict tnz = top.nz.data();
-    float* __restrict bnx = bottom.nx.data();
-    float* __restrict bny = bottom.ny.data();
-    float* __restrict bnz = bottom.nz.data();
-    COMAP_VECTOR_LOOP
-    for (int j = 0; j < K; ++j) {
-      tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
-      tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
-      tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
-      bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
-      bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
-      bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
-    }
+  add_vertex_normals(top, bottom);
+  emit_triangles(top, bottom, phi_sign);
+}
+
+// Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
+// bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
+COMAP_ROW_KERNEL
+void RowTriangulator::Impl::add_vertex_normals(Row& top, Row& bottom) {
+  const float* __restrict p1x = q1x.data();
+  const float* __restrict p1y = q1y.data();
+  const float* __restrict p1z = q1z.data();
+  const float* __restrict p2x = q2x.data();
+  const float* __restrict p2y = q2y.data();
+  const float* __restrict p2z = q2z.data();
+  float* __restrict tnx = top.nx.data();
+  float* __restrict tny = top.ny.data();
+  float* __restrict tnz = top.nz.data();
+  float* __restrict bnx = bottom.nx.data();
+  float* __restrict bny = bottom.ny.data();
+  float* __restrict bnz = bottom.nz.data();
+  COMAP_VECTOR_LOOP
+  for (int j = 0; j < K; ++j) {
+    tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
+    tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
+    tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
+    bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
+    bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
+    bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
   }
-  // Indices, written unconditionally and kept by the masks.
+}
+
+// The kept triangles' indices, written unconditionally and kept by the masks m1, m2, in the
+// order that faces the sensor.
+void RowTriangulator::Impl::emit_triangles(const Row& top, const Row& bottom, float phi_sign) {
+  const float* sg = sign.data();
   const std::int32_t* tv = top.v.data();
   const std::int32_t* bv = bottom.v.data();
   std::array<std::uint32_t, 3>* o = out;

@@ -187,11 +187,13 @@ void RangeTexturer::project_returns(range::RangeImage& image, const range::BeamG
   }
 }
 
+// The per-quad helpers are inline: called a few times per return, in this file only.
+
 // Two returns on one surface (range/beam_grid.h); their depth slope in the image (camera
 // depth per pixel) widens both returns' occlusion tolerance, as a cell's depth is taken at
 // its centre.
-bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a, std::size_t b,
-                           float alpha) {
+inline bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a, std::size_t b,
+                                  float alpha) {
   if (!continuity_.joined(pc_[a], pc_[b], image.ranges[a], image.ranges[b], alpha)) return false;
   const float min_depth = static_cast<float>(options_.min_depth);
   if (z_[a] >= min_depth && z_[b] >= min_depth) {
@@ -208,8 +210,8 @@ bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a, std::s
 // The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
 // (cb0, cb1) of row rb; dphi the angle between the rows. Its triangles on one surface go
 // into the z-buffer.
-void RangeTexturer::draw_quad(const range::RangeImage& image, const range::BeamGrid& grid, int ra,
-                              int ca, int rb, int cb0, int cb1, float dphi) {
+inline void RangeTexturer::draw_quad(const range::RangeImage& image, const range::BeamGrid& grid,
+                                     int ra, int ca, int rb, int cb0, int cb1, float dphi) {
   const int cols = image.cols;
   const std::size_t a = static_cast<std::size_t>(ra) * cols + ca, b = a + 1;
   const std::size_t c = static_cast<std::size_t>(rb) * cols + cb0;
@@ -228,13 +230,13 @@ void RangeTexturer::draw_quad(const range::RangeImage& image, const range::BeamG
   if (bd && cd && bc) draw(b, d, c);
 }
 
-void RangeTexturer::draw(std::size_t a, std::size_t b, std::size_t c) {
+inline void RangeTexturer::draw(std::size_t a, std::size_t b, std::size_t c) {
   const float min_depth = static_cast<float>(options_.min_depth);
   if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
   rasterize(gu_[a], gv_[a], iz_[a], gu_[b], gv_[b], iz_[b], gu_[c], gv_[c], iz_[c]);
 }
 
-long RangeTexturer::cell_of(std::size_t i) const {
+inline long RangeTexturer::cell_of(std::size_t i) const {
   const int x = floor_int(gu_[i]);
   const int y = floor_int(gv_[i]);
   if (x < 0 || y < 0 || x >= grid_w_ || y >= grid_h_) return -1;
