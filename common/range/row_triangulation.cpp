@@ -432,6 +432,7 @@ void RowTriangulator::Impl::add_vertex_normals(Row& top, Row& bottom) {
 
 // The kept triangles' indices, written unconditionally and kept by the masks m1, m2, in the
 // order that faces the sensor.
+COMAP_ROW_KERNEL
 void RowTriangulator::Impl::emit_triangles(const Row& top, const Row& bottom, float phi_sign) {
   const float* sg = sign.data();
   const std::int32_t* tv = top.v.data();

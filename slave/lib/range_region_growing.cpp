@@ -22,17 +22,24 @@ TexturedReturns::TexturedReturns(const range::RangeImage& image,
   valid.assign(n, 0);
   seen.assign(n, 0);
   colour.resize(n);
+  // Raw pointers: the byte stores into valid and seen would otherwise reload every vector.
+  std::uint8_t* is_valid = valid.data();
+  std::uint8_t* is_seen = seen.data();
+  Eigen::Vector3f* point = points.data();
+  RobustColour* robust = colour.data();
+  const float* ranges = image.ranges.data();
+  const std::uint8_t* camera_saw = image.colour_seen.data();
+  const std::uint8_t* rgb = image.colours_rgb.data();
   for (int r = 0; r < image.rows; ++r)
     for (int c = 0; c < image.cols; ++c) {
       const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
-      const float d = image.ranges[i];
+      const float d = ranges[i];
       if (!(d > 0.0f) || !std::isfinite(d)) continue;
-      valid[i] = 1;
-      points[i] = d * grid.direction(r, c);
-      if (!image.colour_seen[i]) continue;
-      seen[i] = 1;
-      const std::uint8_t* rgb = &image.colours_rgb[3 * i];
-      colour[i] = robust_colour(rgb[0], rgb[1], rgb[2]);
+      is_valid[i] = 1;
+      point[i] = d * grid.direction(r, c);
+      if (!camera_saw[i]) continue;
+      is_seen[i] = 1;
+      robust[i] = robust_colour(rgb[3 * i], rgb[3 * i + 1], rgb[3 * i + 2]);
     }
 }
 

@@ -140,7 +140,7 @@ void RegionMeasurer::collect_boundary(int id, const RegionMeasurement& s) {
       const double ao = pout.dot(s.u), bo = pout.dot(s.v);
       const double da = ao - ai, db = bo - bi;
       lengths_.push_back(std::hypot(da, db));
-      const signed char in_plane =
+      const int in_plane =
           valid[o] ? on_plane(o) && (beyond < 0 || !valid[beyond] || on_plane(beyond)) : -1;
       const bool along_u = std::abs(da) >= std::abs(db);
       const int side = along_u ? (da < 0.0 ? 0 : 1) : (db < 0.0 ? 2 : 3);

@@ -87,7 +87,7 @@ class RegionMeasurer {
   // own coordinate, and whether the outside return lies in the plane (1), off it (0) or is
   // missing (-1).
   std::vector<double> sides_[4], inner_[4];
-  std::vector<signed char> flat_[4];
+  std::vector<int> flat_[4];  // not a char type, whose stores would alias everything
   std::vector<double> lengths_, near_;
 };
 
