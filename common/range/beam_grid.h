@@ -55,17 +55,20 @@ struct EdgeContinuity {
   }
 };
 
-struct BeamGrid {
+// The grid's geometry as plain values and pointers into a BeamGrid's arrays (which must
+// outlive it). A hot loop takes a local copy: its fields stay in registers, where the grid's
+// own members would be reloaded after every store that the compiler cannot tell apart from
+// them.
+struct BeamGridView {
   int rows = 0, cols = 0;
-  std::vector<float> cos_theta, sin_theta;  // per column
-  std::vector<float> cos_phi, sin_phi;      // per row
-  std::vector<float> beam_step;             // cols - 1: |theta_{c+1} - theta_c|
-  std::vector<float> row_step;              // rows - 1: phi_{r+1} - phi_r (signed)
-  bool seam = false;                        // the row after the last is the first mirrored
-  float seam_step = 0.0f;                   // phi_0 +- pi - phi_last (signed), with the seam
-
-  BeamGrid() = default;
-  explicit BeamGrid(const RangeImage& image);  // rows, cols from its angles
+  bool seam = false;
+  float seam_step = 0.0f;
+  const float* cos_theta = nullptr;
+  const float* sin_theta = nullptr;
+  const float* cos_phi = nullptr;
+  const float* sin_phi = nullptr;
+  const float* beam_step = nullptr;
+  const float* row_step = nullptr;
 
   // The unit beam of pixel (r, c).
   Eigen::Vector3f direction(int r, int c) const {
@@ -112,6 +115,43 @@ struct BeamGrid {
       return -1;
     return rb * cols + cb;
   }
+};
+
+struct BeamGrid {
+  int rows = 0, cols = 0;
+  std::vector<float> cos_theta, sin_theta;  // per column
+  std::vector<float> cos_phi, sin_phi;      // per row
+  std::vector<float> beam_step;             // cols - 1: |theta_{c+1} - theta_c|
+  std::vector<float> row_step;              // rows - 1: phi_{r+1} - phi_r (signed)
+  bool seam = false;                        // the row after the last is the first mirrored
+  float seam_step = 0.0f;                   // phi_0 +- pi - phi_last (signed), with the seam
+
+  BeamGrid() = default;
+  explicit BeamGrid(const RangeImage& image);  // rows, cols from its angles
+
+  BeamGridView view() const {
+    return {rows,
+            cols,
+            seam,
+            seam_step,
+            cos_theta.data(),
+            sin_theta.data(),
+            cos_phi.data(),
+            sin_phi.data(),
+            beam_step.data(),
+            row_step.data()};
+  }
+
+  // As BeamGridView's.
+  using Neighbour = BeamGridView::Neighbour;
+  static constexpr int kMaxNeighbours = BeamGridView::kMaxNeighbours;
+  Eigen::Vector3f direction(int r, int c) const { return view().direction(r, c); }
+  Eigen::Vector3f point(int r, int c, float range) const { return view().point(r, c, range); }
+  float across(int r, int c) const { return view().across(r, c); }
+  float across_seam(int c) const { return view().across_seam(c); }
+  int mirrored(int c) const { return cols - 1 - c; }
+  int neighbours(int r, int c, Neighbour* out) const { return view().neighbours(r, c, out); }
+  int beyond(int i, int o) const { return view().beyond(i, o); }
 };
 
 }  // namespace comap::range

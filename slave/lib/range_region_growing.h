@@ -71,7 +71,8 @@ struct RangeRegions {
   std::vector<std::int32_t> label;  // rows*cols: region of each return, -1 for none
   std::vector<int> order;           // the returns region by region, each in growth order
   std::vector<RangeRegion> regions;
-  std::vector<std::uint8_t> core;  // coloured returns grown by colour (not ring blends)
+  std::vector<std::uint32_t> core;  // 1: a coloured return grown by colour (not a ring
+                                    // blend); not a char type, whose stores alias everything
   int dropped = 0;
 };
 

@@ -192,10 +192,9 @@ void RangeTexturer::project_returns(range::RangeImage& image, const range::BeamG
 // Two returns on one surface (range/beam_grid.h); their depth slope in the image (camera
 // depth per pixel) widens both returns' occlusion tolerance, as a cell's depth is taken at
 // its centre.
-inline bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a, std::size_t b,
-                                  float alpha) {
-  if (!continuity_.joined(pc_[a], pc_[b], image.ranges[a], image.ranges[b], alpha)) return false;
-  const float min_depth = static_cast<float>(options_.min_depth);
+inline bool RangeTexturer::joined(const QuadPass& pass, std::size_t a, std::size_t b, float alpha) {
+  if (!pass.continuity.joined(pc_[a], pc_[b], pass.ranges[a], pass.ranges[b], alpha)) return false;
+  const float min_depth = pass.min_depth;
   if (z_[a] >= min_depth && z_[b] >= min_depth) {
     const float du = u_[a] - u_[b], dv = v_[a] - v_[b];
     const float slope = std::abs(z_[a] - z_[b]) / std::max({1.0f, std::abs(du), std::abs(dv)});
@@ -210,9 +209,10 @@ inline bool RangeTexturer::joined(const range::RangeImage& image, std::size_t a,
 // The quad of rows (ra, rb) between columns (ca, ca + 1) of row ra, which meet columns
 // (cb0, cb1) of row rb; dphi the angle between the rows. Its triangles on one surface go
 // into the z-buffer.
-inline void RangeTexturer::draw_quad(const range::RangeImage& image, const range::BeamGrid& grid,
-                                     int ra, int ca, int rb, int cb0, int cb1, float dphi) {
-  const int cols = image.cols;
+inline void RangeTexturer::draw_quad(const QuadPass& pass, int ra, int ca, int rb, int cb0, int cb1,
+                                     float dphi) {
+  const range::BeamGridView& grid = pass.grid;
+  const int cols = grid.cols;
   const std::size_t a = static_cast<std::size_t>(ra) * cols + ca, b = a + 1;
   const std::size_t c = static_cast<std::size_t>(rb) * cols + cb0;
   const std::size_t d = static_cast<std::size_t>(rb) * cols + cb1;
@@ -221,17 +221,17 @@ inline void RangeTexturer::draw_quad(const range::RangeImage& image, const range
   const float across_b = std::abs(grid.sin_theta[ca + 1]) * dphi;
   const float diagonal = std::max({along, across_a, across_b});
   const std::vector<std::uint32_t>& valid = valid_;
-  const bool ab = valid[a] && valid[b] && joined(image, a, b, along);
-  const bool cd = valid[c] && valid[d] && joined(image, c, d, along);
-  const bool ac = valid[a] && valid[c] && joined(image, a, c, across_a);
-  const bool bd = valid[b] && valid[d] && joined(image, b, d, across_b);
-  const bool bc = valid[b] && valid[c] && joined(image, b, c, diagonal);
-  if (ab && ac && bc) draw(a, b, c);
-  if (bd && cd && bc) draw(b, d, c);
+  const bool ab = valid[a] && valid[b] && joined(pass, a, b, along);
+  const bool cd = valid[c] && valid[d] && joined(pass, c, d, along);
+  const bool ac = valid[a] && valid[c] && joined(pass, a, c, across_a);
+  const bool bd = valid[b] && valid[d] && joined(pass, b, d, across_b);
+  const bool bc = valid[b] && valid[c] && joined(pass, b, c, diagonal);
+  if (ab && ac && bc) draw(pass, a, b, c);
+  if (bd && cd && bc) draw(pass, b, d, c);
 }
 
-inline void RangeTexturer::draw(std::size_t a, std::size_t b, std::size_t c) {
-  const float min_depth = static_cast<float>(options_.min_depth);
+inline void RangeTexturer::draw(const QuadPass& pass, std::size_t a, std::size_t b, std::size_t c) {
+  const float min_depth = pass.min_depth;
   if (z_[a] < min_depth || z_[b] < min_depth || z_[c] < min_depth) return;
   rasterize(gu_[a], gv_[a], iz_[a], gu_[b], gv_[b], iz_[b], gu_[c], gv_[c], iz_[c]);
 }
@@ -245,16 +245,20 @@ inline long RangeTexturer::cell_of(std::size_t i) const {
 
 // The z-buffer: triangles of neighbouring returns on one surface (the rows' order and the
 // half-turn seam), then the cell of every return joined to a neighbour.
-void RangeTexturer::fill_depth_buffer(const range::RangeImage& image, const range::BeamGrid& grid) {
+void RangeTexturer::fill_depth_buffer(const range::RangeImage& image,
+                                      const range::BeamGrid& beam_grid) {
   const int rows = image.rows, cols = image.cols;
+  const QuadPass pass{beam_grid.view(), continuity_, image.ranges.data(),
+                      static_cast<float>(options_.min_depth)};
+  const range::BeamGridView& grid = pass.grid;
   for (int r = 0; r + 1 < rows; ++r) {
     const float dphi = std::abs(grid.row_step[r]);
-    for (int c = 0; c + 1 < cols; ++c) draw_quad(image, grid, r, c, r + 1, c, c + 1, dphi);
+    for (int c = 0; c + 1 < cols; ++c) draw_quad(pass, r, c, r + 1, c, c + 1, dphi);
   }
   if (grid.seam) {
     const float dphi = std::abs(grid.seam_step);
     for (int c = 0; c + 1 < cols; ++c)
-      draw_quad(image, grid, rows - 1, c, 0, grid.mirrored(c), grid.mirrored(c) - 1, dphi);
+      draw_quad(pass, rows - 1, c, 0, grid.mirrored(c), grid.mirrored(c) - 1, dphi);
   }
   const float min_depth = static_cast<float>(options_.min_depth);
   for (std::size_t i = 0; i < image.size(); ++i) {

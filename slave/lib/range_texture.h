@@ -73,10 +73,17 @@ class RangeTexturer {
  private:
   void project_returns(range::RangeImage& image, const range::BeamGrid& grid, TextureStats& stats);
   void fill_depth_buffer(const range::RangeImage& image, const range::BeamGrid& grid);
-  void draw_quad(const range::RangeImage& image, const range::BeamGrid& grid, int ra, int ca,
-                 int rb, int cb0, int cb1, float dphi);
-  bool joined(const range::RangeImage& image, std::size_t a, std::size_t b, float alpha);
-  void draw(std::size_t a, std::size_t b, std::size_t c);
+  // What the z-buffer's quads read, as a local copy (in registers, not reloaded after the
+  // stores into the per-pixel buffers).
+  struct QuadPass {
+    range::BeamGridView grid;
+    range::EdgeContinuity continuity;
+    const float* ranges;
+    float min_depth;
+  };
+  void draw_quad(const QuadPass& pass, int ra, int ca, int rb, int cb0, int cb1, float dphi);
+  bool joined(const QuadPass& pass, std::size_t a, std::size_t b, float alpha);
+  void draw(const QuadPass& pass, std::size_t a, std::size_t b, std::size_t c);
   void rasterize(float u0, float v0, float iz0, float u1, float v1, float iz1, float u2, float v2,
                  float iz2);
   long cell_of(std::size_t i) const;  // z-buffer cell of return i, -1 outside

@@ -101,43 +101,49 @@ void RegionMeasurer::collect_boundary(int id, const RegionMeasurement& s) {
   for (auto& v : inner_) v.clear();
   for (auto& v : flat_) v.clear();
   lengths_.clear();
-  const range::BeamGrid& grid = returns_.grid;
-  const std::vector<std::int32_t>& label = regions_.label;
-  const std::vector<std::uint8_t>& valid = returns_.valid;
+  // Local copies (registers) of what the loop reads: the pushes below would otherwise
+  // reload them.
+  const range::BeamGridView grid = returns_.grid.view();
+  const std::int32_t* label = regions_.label.data();
+  const std::uint8_t* valid = returns_.valid.data();
+  const std::uint8_t* seen = returns_.seen.data();
+  const Eigen::Vector3f* points = returns_.points.data();
+  const float* ranges = returns_.image.ranges.data();
+  const range::EdgeContinuity continuity = returns_.continuity;
+  const bool with_intensity = returns_.with_intensity;
+  const double flush_tolerance = options_.flush_tolerance;
+  const Eigen::Vector3d n = s.n, u = s.u, v = s.v, centroid = s.centroid;
   const int cols = grid.cols;
   const RangeRegion& region = regions_.regions[id];
-  const double plane_d = s.n.dot(s.centroid);  // < 0: the plane faces the sensor
+  const double plane_d = n.dot(centroid);  // < 0: the plane faces the sensor
   // Flush: the outside return and the one beyond it (an edge return blended with the
   // background may be on the feature itself) lie in the plane.
   auto on_plane = [&](int k) {
-    return std::abs(s.n.dot(returns_.points[k].cast<double>()) - plane_d) <=
-           options_.flush_tolerance;
+    return std::abs(n.dot(points[k].cast<double>()) - plane_d) <= flush_tolerance;
   };
-  range::BeamGrid::Neighbour nb[range::BeamGrid::kMaxNeighbours];
+  range::BeamGridView::Neighbour nb[range::BeamGridView::kMaxNeighbours];
   for (int q = region.begin; q < region.end; ++q) {
     const int i = regions_.order[q];
     const int m = grid.neighbours(i / cols, i % cols, nb);
     for (int j = 0; j < m; ++j) {
       const int o = nb[j].index;
       if (label[o] == id) continue;
-      if (valid[o] && !returns_.seen[o] && !returns_.with_intensity)
-        continue;  // the camera's
-                   // edge, not its
+      if (valid[o] && !seen[o] && !with_intensity) continue;  // the camera's edge, not its
       const int beyond = grid.beyond(i, o);
       // A hole of one return (the region goes on beyond it) is no edge.
       if (beyond >= 0 && label[beyond] == id) continue;
       const Eigen::Vector3d dir = grid.direction(o / cols, o % cols).cast<double>();
-      const double denom = s.n.dot(dir);
+      const double denom = n.dot(dir);
       if (denom > -0.05) continue;  // the beam grazes or misses the plane
       const double t = plane_d / denom;
       if (!(t > 0.0)) continue;
-      if (valid[o] && returns_.image.ranges[o] < t - (0.03 + 0.01 * t) &&
-          !returns_.joined(i, o, nb[j].alpha))
+      if (valid[o] && ranges[o] < t - (0.03 + 0.01 * t) &&
+          !continuity.joined(points[i], points[o], ranges[i], ranges[o], nb[j].alpha))
         continue;  // a nearer surface hides the edge
-      const Eigen::Vector3d pin = returns_.points[i].cast<double>() - s.centroid;
-      const Eigen::Vector3d pout = t * dir - s.centroid;
-      const double ai = pin.dot(s.u), bi = pin.dot(s.v);
-      const double ao = pout.dot(s.u), bo = pout.dot(s.v);
+      const Eigen::Vector3d pin = points[i].cast<double>() - centroid;
+      const Eigen::Vector3d pout = t * dir - centroid;
+      const double ai = pin.dot(u), bi = pin.dot(v);
+      const double ao = pout.dot(u), bo = pout.dot(v);
       const double da = ao - ai, db = bo - bi;
       lengths_.push_back(std::hypot(da, db));
       const int in_plane =
@@ -183,29 +189,33 @@ void RegionMeasurer::place_edges(const double extreme[4], RegionMeasurement& s) 
 }
 
 double RegionMeasurer::fill(int id, const RegionMeasurement& s) const {
-  const range::BeamGrid& grid = returns_.grid;
+  const range::BeamGridView grid = returns_.grid.view();
+  const std::int32_t* label = regions_.label.data();
+  const int* order = regions_.order.data();
   const RangeRegion& region = regions_.regions[id];
   const int rows = grid.rows, cols = grid.cols;
   int r0 = rows, r1 = -1, c0 = cols, c1 = -1;
   for (int q = region.begin; q < region.end; ++q) {
-    const int r = regions_.order[q] / cols, c = regions_.order[q] % cols;
+    const int r = order[q] / cols, c = order[q] % cols;
     r0 = std::min(r0, r);
     r1 = std::max(r1, r);
     c0 = std::min(c0, c);
     c1 = std::max(c1, c);
   }
-  const double plane_d = s.n.dot(s.centroid);
+  const Eigen::Vector3d n = s.n, u = s.u, v = s.v, centroid = s.centroid;
+  const double left = s.left, right = s.right, bottom = s.bottom, top = s.top;
+  const double plane_d = n.dot(centroid);
   int inside = 0, covered = 0;
   for (int r = r0; r <= r1; ++r)
     for (int c = c0; c <= c1; ++c) {
       const Eigen::Vector3d dir = grid.direction(r, c).cast<double>();
-      const double denom = s.n.dot(dir);
+      const double denom = n.dot(dir);
       if (denom > -0.05) continue;
-      const Eigen::Vector3d q = (plane_d / denom) * dir - s.centroid;
-      const double a = q.dot(s.u), b = q.dot(s.v);
-      if (a < s.left || a > s.right || b < s.bottom || b > s.top) continue;
+      const Eigen::Vector3d q = (plane_d / denom) * dir - centroid;
+      const double a = q.dot(u), b = q.dot(v);
+      if (a < left || a > right || b < bottom || b > top) continue;
       ++inside;
-      covered += regions_.label[r * cols + c] == id;
+      covered += label[r * cols + c] == id;
     }
   return inside > 0 ? static_cast<double>(covered) / inside : 0.0;
 }
