@@ -65,6 +65,14 @@ inline std::uint8_t mean_of(const std::uint8_t* values, const std::array<std::in
 #define COMAP_ROW_KERNEL
 #endif
 
+// A named step of a row kernel, inlined into it (and so into both of its clones): the
+// kernel's code stays as it was in one piece.
+#if defined(__GNUC__)
+#define COMAP_ROW_STEP __attribute__((always_inline)) inline
+#else
+#define COMAP_ROW_STEP inline
+#endif
+
 }  // namespace
 
 struct RowTriangulator::Impl {
@@ -330,6 +338,61 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
   g.clear_normals();
 }
 
+// Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
+// bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
+COMAP_ROW_STEP
+void RowTriangulator::Impl::add_vertex_normals(Row& top, Row& bottom) {
+  const float* __restrict p1x = q1x.data();
+  const float* __restrict p1y = q1y.data();
+  const float* __restrict p1z = q1z.data();
+  const float* __restrict p2x = q2x.data();
+  const float* __restrict p2y = q2y.data();
+  const float* __restrict p2z = q2z.data();
+  float* __restrict tnx = top.nx.data();
+  float* __restrict tny = top.ny.data();
+  float* __restrict tnz = top.nz.data();
+  float* __restrict bnx = bottom.nx.data();
+  float* __restrict bny = bottom.ny.data();
+  float* __restrict bnz = bottom.nz.data();
+  COMAP_VECTOR_LOOP
+  for (int j = 0; j < K; ++j) {
+    tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
+    tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
+    tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
+    bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
+    bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
+    bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
+  }
+}
+
+// The kept triangles' indices, written unconditionally and kept by the masks m1, m2, in the
+// order that faces the sensor.
+COMAP_ROW_STEP
+void RowTriangulator::Impl::emit_triangles(const Row& top, const Row& bottom, float phi_sign) {
+  const float* sg = sign.data();
+  const std::int32_t* tv = top.v.data();
+  const std::int32_t* bv = bottom.v.data();
+  std::array<std::uint32_t, 3>* o = out;
+  for (int k = 0; k < E; ++k) {
+    const std::uint32_t a = static_cast<std::uint32_t>(tv[k]),
+                        b = static_cast<std::uint32_t>(tv[k + 1]);
+    const std::uint32_t c = static_cast<std::uint32_t>(bv[k]),
+                        d = static_cast<std::uint32_t>(bv[k + 1]);
+    const bool flip = sg[k] * phi_sign < 0.0f;
+    std::uint32_t* t = o->data();
+    t[0] = a;
+    t[1] = flip ? c : b;
+    t[2] = flip ? b : c;
+    o += m1[k] > 0.0f;
+    t = o->data();
+    t[0] = b;
+    t[1] = flip ? c : d;
+    t[2] = flip ? d : c;
+    o += m2[k] > 0.0f;
+  }
+  out = o;
+}
+
 // The triangles between two rows: edge tests and face normals vectorized, then the vertex
 // normal sums and the indices.
 COMAP_ROW_KERNEL
@@ -401,61 +464,6 @@ void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
   }
   add_vertex_normals(top, bottom);
   emit_triangles(top, bottom, phi_sign);
-}
-
-// Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
-// bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
-COMAP_ROW_KERNEL
-void RowTriangulator::Impl::add_vertex_normals(Row& top, Row& bottom) {
-  const float* __restrict p1x = q1x.data();
-  const float* __restrict p1y = q1y.data();
-  const float* __restrict p1z = q1z.data();
-  const float* __restrict p2x = q2x.data();
-  const float* __restrict p2y = q2y.data();
-  const float* __restrict p2z = q2z.data();
-  float* __restrict tnx = top.nx.data();
-  float* __restrict tny = top.ny.data();
-  float* __restrict tnz = top.nz.data();
-  float* __restrict bnx = bottom.nx.data();
-  float* __restrict bny = bottom.ny.data();
-  float* __restrict bnz = bottom.nz.data();
-  COMAP_VECTOR_LOOP
-  for (int j = 0; j < K; ++j) {
-    tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
-    tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
-    tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
-    bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
-    bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
-    bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
-  }
-}
-
-// The kept triangles' indices, written unconditionally and kept by the masks m1, m2, in the
-// order that faces the sensor.
-COMAP_ROW_KERNEL
-void RowTriangulator::Impl::emit_triangles(const Row& top, const Row& bottom, float phi_sign) {
-  const float* sg = sign.data();
-  const std::int32_t* tv = top.v.data();
-  const std::int32_t* bv = bottom.v.data();
-  std::array<std::uint32_t, 3>* o = out;
-  for (int k = 0; k < E; ++k) {
-    const std::uint32_t a = static_cast<std::uint32_t>(tv[k]),
-                        b = static_cast<std::uint32_t>(tv[k + 1]);
-    const std::uint32_t c = static_cast<std::uint32_t>(bv[k]),
-                        d = static_cast<std::uint32_t>(bv[k + 1]);
-    const bool flip = sg[k] * phi_sign < 0.0f;
-    std::uint32_t* t = o->data();
-    t[0] = a;
-    t[1] = flip ? c : b;
-    t[2] = flip ? b : c;
-    o += m1[k] > 0.0f;
-    t = o->data();
-    t[0] = b;
-    t[1] = flip ? c : d;
-    t[2] = flip ? d : c;
-    o += m2[k] > 0.0f;
-  }
-  out = o;
 }
 
 // Unit normals of one row's vertices, facing the sensor (a vertex without triangles faces
