@@ -35,6 +35,17 @@ struct Row {
 
 inline float sq(float a) { return a * a; }
 
+// The mean of the values at the pixels that are there (>= 0; at least one), rounded.
+inline std::uint8_t mean_of(const std::uint8_t* values, const std::array<std::int32_t, 2>& pixels) {
+  int sum = 0, count = 0;
+  for (const std::int32_t p : pixels)
+    if (p >= 0) {
+      sum += values[p];
+      ++count;
+    }
+  return static_cast<std::uint8_t>(count > 1 ? (sum + 1) / 2 : sum);
+}
+
 // The loops over a row touch distinct arrays: let the compiler vectorize them without
 // run-time alias checks (GCC gives up on loops with more than 10 of those).
 #if defined(__clang__)
@@ -52,6 +63,14 @@ inline float sq(float a) { return a * a; }
 #define COMAP_ROW_KERNEL __attribute__((target_clones("avx2", "default")))
 #else
 #define COMAP_ROW_KERNEL
+#endif
+
+// A named step of a row kernel, inlined into it (and so into both of its clones): the
+// kernel's code stays as it was in one piece.
+#if defined(__GNUC__)
+#define COMAP_ROW_STEP __attribute__((always_inline)) inline
+#else
+#define COMAP_ROW_STEP inline
 #endif
 
 }  // namespace
@@ -82,6 +101,8 @@ struct RowTriangulator::Impl {
     int count;
   };
   std::vector<Run> runs;
+  std::array<std::int32_t, 2> row_apex{-1, -1};  // straddling pixels of this row's virtual apex
+  std::vector<VirtualApex> apices;
 
   // ---- Output of the current call.
   mesh::Mesh* mesh = nullptr;
@@ -90,8 +111,12 @@ struct RowTriangulator::Impl {
   bool grey = false;
 
   void prepare(const range::RangeImage& image);
+  float virtual_range(const float* src, std::size_t first_pixel);
+  std::size_t weld_axis(const range::RangeImage& image, int row, Row& g, std::size_t n);
   void make_row(const range::RangeImage& image, int row, Row& g);
   void join(Row& top, Row& bottom, float pair_dphi);
+  void add_vertex_normals(Row& top, Row& bottom);
+  void emit_triangles(const Row& top, const Row& bottom, float phi_sign);
   void finish(Row& g);
   void run(const range::RangeImage& image, mesh::Mesh& out_mesh);
 };
@@ -102,44 +127,43 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
   row_angles = image.row_angles;
   rows = image.rows;
   cols = image.cols;
+  const BeamGrid grid(image);
   const std::vector<float>& theta = image.beam_angles;
 
   // Grid columns: the beams plus, where two beams straddle the axis, a virtual one.
   auto beam_step = [&](int c) {
     float step = INFINITY;
-    if (c > 0) step = std::min(step, std::fabs(theta[c] - theta[c - 1]));
-    if (c + 1 < cols) step = std::min(step, std::fabs(theta[c + 1] - theta[c]));
+    if (c > 0) step = std::min(step, grid.beam_step[c - 1]);
+    if (c + 1 < cols) step = std::min(step, grid.beam_step[c]);
     return std::isfinite(step) ? step : 0.0f;
   };
-  auto on_axis = [&](int c) { return std::fabs(std::sin(theta[c])) <= 0.25f * beam_step(c); };
+  auto on_axis = [&](int c) { return std::fabs(grid.sin_theta[c]) <= 0.25f * beam_step(c); };
   std::vector<float> grid_theta;
   axis.clear();
   virtual_at = -1;
-  float min_step = INFINITY;
+  cos_t.clear();
+  sin_t.clear();
   for (int c = 0; c < cols; ++c) {
     grid_theta.push_back(theta[c]);
     axis.push_back(on_axis(c));
-    if (c + 1 < cols) {
-      min_step = std::min(min_step, std::fabs(theta[c + 1] - theta[c]));
-      if (virtual_at < 0 && !on_axis(c) && !on_axis(c + 1) &&
-          std::sin(theta[c]) * std::sin(theta[c + 1]) < 0.0f) {
-        virtual_at = static_cast<int>(grid_theta.size());
-        grid_theta.push_back(
-            static_cast<float>(M_PI * std::round((theta[c] + theta[c + 1]) / (2 * M_PI))));
-        axis.push_back(true);
-      }
+    cos_t.push_back(grid.cos_theta[c]);
+    sin_t.push_back(axis.back() ? 0.0f : grid.sin_theta[c]);
+    if (c + 1 < cols && virtual_at < 0 && !on_axis(c) && !on_axis(c + 1) &&
+        grid.sin_theta[c] * grid.sin_theta[c + 1] < 0.0f) {
+      virtual_at = static_cast<int>(grid_theta.size());
+      grid_theta.push_back(
+          static_cast<float>(M_PI * std::round((theta[c] + theta[c + 1]) / (2 * M_PI))));
+      axis.push_back(true);
+      cos_t.push_back(std::cos(grid_theta.back()));
+      sin_t.push_back(0.0f);
     }
   }
   K = static_cast<int>(grid_theta.size());
   E = K - 1;
-  cos_t.resize(K);
-  sin_t.resize(K);
   abs_sin.resize(K);
   not_axis.resize(K);
   axis_columns.clear();
   for (int k = 0; k < K; ++k) {
-    cos_t[k] = std::cos(grid_theta[k]);
-    sin_t[k] = axis[k] ? 0.0f : std::sin(grid_theta[k]);
     abs_sin[k] = std::fabs(sin_t[k]);
     not_axis[k] = axis[k] ? 0.0f : 1.0f;
     if (axis[k]) axis_columns.push_back(k);
@@ -159,27 +183,12 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
     sign[k] = std::sin(0.5f * (grid_theta[k] + grid_theta[k + 1])) * d > 0.0f ? -1.0f : 1.0f;
   }
 
-  cos_p.resize(rows);
-  sin_p.resize(rows);
-  dphi.assign(std::max(rows - 1, 0), 0.0f);
-  for (int r = 0; r < rows; ++r) {
-    cos_p[r] = std::cos(row_angles[r]);
-    sin_p[r] = std::sin(row_angles[r]);
-    if (r + 1 < rows) dphi[r] = row_angles[r + 1] - row_angles[r];
-  }
-  // The half-turn seam: the row after the last would be the first one mirrored.
-  seam = false;
-  if (options.close_half_turn && rows >= 3) {
-    const float mean_step = (row_angles[rows - 1] - row_angles[0]) / (rows - 1);
-    const float gap =
-        row_angles[0] + std::copysign(static_cast<float>(M_PI), mean_step) - row_angles[rows - 1];
-    bool symmetric = std::isfinite(min_step) && mean_step != 0.0f &&
-                     std::fabs(gap - mean_step) <= 0.5f * std::fabs(mean_step);
-    for (int k = 0; symmetric && k < K; ++k)
-      symmetric = std::fabs(grid_theta[k] + grid_theta[K - 1 - k]) <= 0.25f * min_step;
-    seam = symmetric;
-    seam_dphi = gap;
-  }
+  cos_p = grid.cos_phi;
+  sin_p = grid.sin_phi;
+  dphi = grid.row_step;
+  // The half-turn seam: the row after the last is the first one mirrored.
+  seam = options.close_half_turn && grid.seam;
+  seam_dphi = grid.seam_step;
 
   for (Row* g : {&slot[0], &slot[1], &first, &mirror}) g->resize(K);
   for (auto* a : {&q1x, &q1y, &q1z, &q2x, &q2y, &q2z}) a->assign(K + 1, 0.0f);
@@ -189,10 +198,67 @@ void RowTriangulator::Impl::prepare(const range::RangeImage& image) {
   runs.resize(K);
 }
 
+// The virtual axis column's range in one row: the mean of the two straddling beams when
+// both returned and agree within the edge threshold, the one that returned when only one
+// did, else none. Notes the straddling pixels that returned for the apex's colour.
+float RowTriangulator::Impl::virtual_range(const float* src, std::size_t first_pixel) {
+  const int a = virtual_at;  // pixels a-1 and a straddle the axis
+  const float ra = src[a - 1], rb = src[a];
+  const bool va = ra > 0.0f && ra <= kMaxFloat, vb = rb > 0.0f && rb <= kMaxFloat;
+  row_apex = {va ? static_cast<std::int32_t>(first_pixel + a - 1) : -1,
+              vb ? static_cast<std::int32_t>(first_pixel + a) : -1};
+  if (va && vb) {
+    const float limit =
+        edge_continuity(options).max_edge_length(std::max(ra, rb), dtheta[a - 1] + dtheta[a]);
+    return std::fabs(ra - rb) <= limit ? 0.5f * (ra + rb) : 0.0f;
+  }
+  if (va || vb) return va ? ra : rb;
+  return 0.0f;
+}
+
+// Returns on the axis: successive rows that agree within the noise share one vertex, grey
+// from the intensity of the row that started it (for the virtual column, of the straddling
+// beams that returned). Vertices from `n` on; returns the next free one.
+std::size_t RowTriangulator::Impl::weld_axis(const range::RangeImage& image, int row, Row& g,
+                                             std::size_t n) {
+  const float margin = edge_continuity(options).noise;
+  const float* r = g.r.data();
+  std::int32_t* v = g.v.data();
+  Eigen::Vector3f* P = mesh->vertices.data();
+  Eigen::Vector3f* N = mesh->normals.data();
+  const std::uint8_t* intensities = image.intensities.data();
+  const std::size_t first_pixel = static_cast<std::size_t>(row) * cols;
+  for (int k : axis_columns) {
+    if (!(r[k] > 0.0f)) continue;
+    Run& run = runs[k];
+    if (run.last_row == row - 1 && std::fabs(r[k] - run.sum / run.count) <= margin) {
+      run.sum += r[k];
+      ++run.count;
+      P[run.vertex] = Eigen::Vector3f(run.sum / run.count * cos_t[k], 0.0f, 0.0f);
+    } else {
+      run = Run{static_cast<std::int32_t>(n), row, r[k], 1};
+      P[n] = Eigen::Vector3f(g.x[k], 0.0f, 0.0f);
+      N[n] = Eigen::Vector3f::Zero();
+      if (k == virtual_at) apices.push_back({static_cast<std::int32_t>(n), row_apex});
+      if (grey) {
+        const std::uint8_t i =
+            k == virtual_at ? mean_of(intensities, row_apex)
+                            : intensities[first_pixel + k - (virtual_at >= 0 && k > virtual_at)];
+        mesh->colours[n] = {i, i, i};
+      }
+      axis_vertices.push_back(static_cast<std::int32_t>(n));
+      ++n;
+    }
+    run.last_row = row;
+    v[k] = run.vertex;
+  }
+  return n;
+}
+
 // Positions, vertices and the edges along one row.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Row& g) {
-  const float margin = options.noise_factor * options.range_noise;
+  const float margin = edge_continuity(options).noise;
   const std::size_t first_pixel = static_cast<std::size_t>(row) * cols;
   const float* src = image.ranges.data() + first_pixel;
 
@@ -204,17 +270,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
     const int a = virtual_at;  // pixels a-1 and a straddle the axis
     std::memcpy(r, src, sizeof(float) * a);
     std::memcpy(r + a + 1, src + a, sizeof(float) * (cols - a));
-    const float ra = src[a - 1], rb = src[a];
-    const bool va = ra > 0.0f && ra <= kMaxFloat, vb = rb > 0.0f && rb <= kMaxFloat;
-    float virtual_r = 0.0f;
-    if (va && vb) {
-      const float limit =
-          options.edge_factor * std::max(ra, rb) * (dtheta[a - 1] + dtheta[a]) + margin;
-      if (std::fabs(ra - rb) <= limit) virtual_r = 0.5f * (ra + rb);
-    } else if (va || vb) {
-      virtual_r = va ? ra : rb;
-    }
-    r[a] = virtual_r;
+    r[a] = virtual_range(src, first_pixel);
   }
 
   // Sensor-frame positions (vectorized); a missing return (0, negative, NaN, inf) is 0.
@@ -258,31 +314,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
       }
   }
 
-  // Returns on the axis: successive rows that agree within the noise share one vertex.
-  Eigen::Vector3f* N = mesh->normals.data();
-  for (int k : axis_columns) {
-    if (!(r[k] > 0.0f)) continue;
-    Run& run = runs[k];
-    if (run.last_row == row - 1 && std::fabs(r[k] - run.sum / run.count) <= margin) {
-      run.sum += r[k];
-      ++run.count;
-      P[run.vertex] = Eigen::Vector3f(run.sum / run.count * cos_t[k], 0.0f, 0.0f);
-    } else {
-      run = Run{static_cast<std::int32_t>(n), row, r[k], 1};
-      P[n] = Eigen::Vector3f(x[k], 0.0f, 0.0f);
-      N[n] = Eigen::Vector3f::Zero();
-      if (grey) {
-        const std::uint8_t i =
-            k == virtual_at ? static_cast<std::uint8_t>((intensity[k - 1] + intensity[k] + 1) / 2)
-                            : intensity[k - (virtual_at >= 0 && k > virtual_at)];
-        C[n] = {i, i, i};
-      }
-      axis_vertices.push_back(static_cast<std::int32_t>(n));
-      ++n;
-    }
-    run.last_row = row;
-    v[k] = run.vertex;
-  }
+  n = weld_axis(image, row, g, n);
   n_vertices = n;
 
   // The pixel -> vertex map, without the virtual column.
@@ -294,7 +326,7 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
     std::memcpy(pixel + virtual_at, v + virtual_at + 1, sizeof(std::int32_t) * (cols - virtual_at));
   }
 
-  // Edges along the row (vectorized).
+  // Edges along the row (vectorized), edge_factor * dtheta per column pair precomputed.
   float* __restrict along = g.along.data();
   const float* __restrict kdt = k_dtheta.data();
   COMAP_VECTOR_LOOP
@@ -306,10 +338,68 @@ void RowTriangulator::Impl::make_row(const range::RangeImage& image, int row, Ro
   g.clear_normals();
 }
 
-// The triangles between two rows: edge tests and face normals vectorized, then the indices.
+// Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
+// bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
+COMAP_ROW_STEP
+void RowTriangulator::Impl::add_vertex_normals(Row& top, Row& bottom) {
+  const float* __restrict p1x = q1x.data();
+  const float* __restrict p1y = q1y.data();
+  const float* __restrict p1z = q1z.data();
+  const float* __restrict p2x = q2x.data();
+  const float* __restrict p2y = q2y.data();
+  const float* __restrict p2z = q2z.data();
+  float* __restrict tnx = top.nx.data();
+  float* __restrict tny = top.ny.data();
+  float* __restrict tnz = top.nz.data();
+  float* __restrict bnx = bottom.nx.data();
+  float* __restrict bny = bottom.ny.data();
+  float* __restrict bnz = bottom.nz.data();
+  COMAP_VECTOR_LOOP
+  for (int j = 0; j < K; ++j) {
+    tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
+    tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
+    tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
+    bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
+    bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
+    bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
+  }
+}
+
+// The kept triangles' indices, written unconditionally and kept by the masks m1, m2, in the
+// order that faces the sensor.
+COMAP_ROW_STEP
+void RowTriangulator::Impl::emit_triangles(const Row& top, const Row& bottom, float phi_sign) {
+  const float* sg = sign.data();
+  const std::int32_t* tv = top.v.data();
+  const std::int32_t* bv = bottom.v.data();
+  std::array<std::uint32_t, 3>* o = out;
+  for (int k = 0; k < E; ++k) {
+    const std::uint32_t a = static_cast<std::uint32_t>(tv[k]),
+                        b = static_cast<std::uint32_t>(tv[k + 1]);
+    const std::uint32_t c = static_cast<std::uint32_t>(bv[k]),
+                        d = static_cast<std::uint32_t>(bv[k + 1]);
+    const bool flip = sg[k] * phi_sign < 0.0f;
+    std::uint32_t* t = o->data();
+    t[0] = a;
+    t[1] = flip ? c : b;
+    t[2] = flip ? b : c;
+    o += m1[k] > 0.0f;
+    t = o->data();
+    t[0] = b;
+    t[1] = flip ? c : d;
+    t[2] = flip ? d : c;
+    o += m2[k] > 0.0f;
+  }
+  out = o;
+}
+
+// The triangles between two rows: edge tests and face normals vectorized, then the vertex
+// normal sums and the indices.
 COMAP_ROW_KERNEL
 void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
-  const float margin = options.noise_factor * options.range_noise;
+  // The continuity threshold (range/beam_grid.h) with edge_factor * alpha taken per column
+  // pair (k_dtheta) or per row pair (k_dphi) before the range: one multiply less per edge.
+  const float margin = edge_continuity(options).noise;
   const float abs_dphi = std::fabs(pair_dphi);
   const float k_dphi = options.edge_factor * abs_dphi;
   const float phi_sign = pair_dphi > 0.0f ? 1.0f : -1.0f;
@@ -372,53 +462,8 @@ void RowTriangulator::Impl::join(Row& top, Row& bottom, float pair_dphi) {
     a2y[k] = (gz * ex - gx * ez) * s2;
     a2z[k] = (gx * ey - gy * ex) * s2;
   }
-  // Vertex normal sums: top j is a corner of triangles 1 of quads j-1, j and 2 of j-1;
-  // bottom j of triangles 1 of j and 2 of quads j-1, j (q[0] and q[K] stay zero).
-  {
-    const float* __restrict p1x = q1x.data();
-    const float* __restrict p1y = q1y.data();
-    const float* __restrict p1z = q1z.data();
-    const float* __restrict p2x = q2x.data();
-    const float* __restrict p2y = q2y.data();
-    const float* __restrict p2z = q2z.data();
-    float* __restrict tnx = top.nx.data();
-    float* __restrict tny = top.ny.data();
-    float* __restrict tnz = top.nz.data();
-    float* __restrict bnx = bottom.nx.data();
-    float* __restrict bny = bottom.ny.data();
-    float* __restrict bnz = bottom.nz.data();
-    COMAP_VECTOR_LOOP
-    for (int j = 0; j < K; ++j) {
-      tnx[j] += p1x[j + 1] + p1x[j] + p2x[j];
-      tny[j] += p1y[j + 1] + p1y[j] + p2y[j];
-      tnz[j] += p1z[j + 1] + p1z[j] + p2z[j];
-      bnx[j] += p1x[j + 1] + p2x[j + 1] + p2x[j];
-      bny[j] += p1y[j + 1] + p2y[j + 1] + p2y[j];
-      bnz[j] += p1z[j + 1] + p2z[j + 1] + p2z[j];
-    }
-  }
-  // Indices, written unconditionally and kept by the masks.
-  const std::int32_t* tv = top.v.data();
-  const std::int32_t* bv = bottom.v.data();
-  std::array<std::uint32_t, 3>* o = out;
-  for (int k = 0; k < E; ++k) {
-    const std::uint32_t a = static_cast<std::uint32_t>(tv[k]),
-                        b = static_cast<std::uint32_t>(tv[k + 1]);
-    const std::uint32_t c = static_cast<std::uint32_t>(bv[k]),
-                        d = static_cast<std::uint32_t>(bv[k + 1]);
-    const bool flip = sg[k] * phi_sign < 0.0f;
-    std::uint32_t* t = o->data();
-    t[0] = a;
-    t[1] = flip ? c : b;
-    t[2] = flip ? b : c;
-    o += m1[k] > 0.0f;
-    t = o->data();
-    t[0] = b;
-    t[1] = flip ? c : d;
-    t[2] = flip ? d : c;
-    o += m2[k] > 0.0f;
-  }
-  out = o;
+  add_vertex_normals(top, bottom);
+  emit_triangles(top, bottom, phi_sign);
 }
 
 // Unit normals of one row's vertices, facing the sensor (a vertex without triangles faces
@@ -481,6 +526,7 @@ void RowTriangulator::Impl::run(const range::RangeImage& image, mesh::Mesh& out_
   n_vertices = 0;
   vertex_of_pixel.resize(static_cast<std::size_t>(rows) * cols);
   axis_vertices.clear();
+  apices.clear();
   for (Run& run : runs) run = Run{-1, -2, 0.0f, 0};
 
   for (int row = 0; row < rows; ++row) {
@@ -546,6 +592,7 @@ void RowTriangulator::triangulate(const range::RangeImage& image, mesh::Mesh& me
 const std::vector<std::int32_t>& RowTriangulator::vertex_of_pixel() const {
   return impl_->vertex_of_pixel;
 }
+const std::vector<VirtualApex>& RowTriangulator::virtual_apices() const { return impl_->apices; }
 const TriangulationOptions& RowTriangulator::options() const { return impl_->options; }
 
 mesh::Mesh triangulate_rows(const range::RangeImage& image, const TriangulationOptions& options) {

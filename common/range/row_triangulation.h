@@ -33,16 +33,20 @@
 // between the two straddling beams, its range the mean of theirs when they agree within the
 // edge threshold, so the fan has an apex instead of 2 x rows overlapping triangles spanning
 // the axis. When the rows cover a half turn (the next row after the last one would be the
-// first row mirrored) and the fan is symmetric, the last row is joined to the mirrored first
-// row, closing the 1-row gap of the half turn.
+// first row mirrored) and the fan is symmetric (the seam of range/beam_grid.h), the last row
+// is joined to the mirrored first row, closing the 1-row gap of the half turn.
 //
 // Vertices are in the sensor frame of the image (range/range_image.h); colours are grey
-// from the intensities when the image has them, else empty.
+// from the intensities when the image has them, else empty. An axis vertex takes the grey of
+// the row that started it; a virtual one the mean grey of the straddling beams that returned
+// (a missing beam's intensity is no colour).
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "mesh/mesh.h"
+#include "range/beam_grid.h"
 #include "range/range_image.h"
 
 namespace comap::range {
@@ -54,11 +58,24 @@ struct TriangulationOptions {
   bool close_half_turn = true;  // join the last row to the mirrored first one when they meet
 };
 
+// The surface-continuity threshold of the triangulation (range/beam_grid.h): the noise term
+// is noise_factor range noise sigmas.
+inline EdgeContinuity edge_continuity(const TriangulationOptions& options) {
+  return {options.edge_factor, options.noise_factor * options.range_noise};
+}
+
 // The longest edge allowed between two points at range `range` whose beams are
 // `beam_angle` radians apart.
 inline float max_edge_length(const TriangulationOptions& options, float range, float beam_angle) {
-  return options.edge_factor * range * beam_angle + options.noise_factor * options.range_noise;
+  return edge_continuity(options).max_edge_length(range, beam_angle);
 }
+
+// A vertex of the virtual axis column: the pixels of the two straddling beams in the row
+// that made it (row-major, as vertex_of_pixel), -1 for a beam that did not return.
+struct VirtualApex {
+  std::int32_t vertex;
+  std::array<std::int32_t, 2> pixels;
+};
 
 // Triangulates images one after another, keeping its working memory (and the per-row and
 // per-column trigonometry while the image angles stay the same) from scan to scan. Works
@@ -78,6 +95,8 @@ class RowTriangulator {
   // The vertex of each pixel of the last image (rows*cols, row-major), -1 for a missing
   // return. Returns of the beam on the rotation axis may share a vertex.
   const std::vector<std::int32_t>& vertex_of_pixel() const;
+  // The vertices of the virtual axis column of the last image (they are no pixel's).
+  const std::vector<VirtualApex>& virtual_apices() const;
   const TriangulationOptions& options() const;
 
  private:
