@@ -4,6 +4,8 @@
 #include <limits>
 #include <vector>
 
+#include "range/beam_grid.h"
+
 namespace comap::pcl_bridge {
 
 pcl::PointCloud<pcl::PointXYZI> to_organized_cloud(const range::RangeImage& image) {
@@ -11,12 +13,8 @@ pcl::PointCloud<pcl::PointXYZI> to_organized_cloud(const range::RangeImage& imag
                                         static_cast<std::uint32_t>(image.rows));
   cloud.is_dense = false;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const range::FanTrigonometry fan(image);
-  const std::vector<float>& cos_theta = fan.cos_theta;
-  const std::vector<float>& sin_theta = fan.sin_theta;
+  const range::BeamGrid grid(image);
   for (int r = 0; r < image.rows; ++r) {
-    const float cp = std::cos(image.row_angles[r]);
-    const float sp = std::sin(image.row_angles[r]);
     for (int c = 0; c < image.cols; ++c) {
       auto& p = cloud.at(c, r);
       const std::size_t i = static_cast<std::size_t>(r) * image.cols + c;
@@ -26,10 +24,10 @@ pcl::PointCloud<pcl::PointXYZI> to_organized_cloud(const range::RangeImage& imag
         p.x = p.y = p.z = nan;
         continue;
       }
-      const float lateral = d * sin_theta[c];
-      p.x = d * cos_theta[c];
-      p.y = lateral * cp;
-      p.z = lateral * sp;
+      const Eigen::Vector3f q = grid.point(r, c, d);
+      p.x = q.x();
+      p.y = q.y();
+      p.z = q.z();
     }
   }
   return cloud;

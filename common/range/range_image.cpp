@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "range/beam_grid.h"
+
 namespace comap::range {
 
 bool RangeImage::is_consistent() const {

@@ -6,8 +6,6 @@
 #include <cstdint>
 #include <vector>
 
-#include "range/beam_grid.h"
-
 namespace comap::range {
 
 struct RangeImage {
@@ -48,10 +46,6 @@ struct RosiModel {
   // An image of this model's shape with its beam and row angles filled and no returns.
   RangeImage empty_image() const;
 };
-
-// The per-column trigonometry now lives in the beam grid (range/beam_grid.h); the old name
-// stays for common/cloud.
-using FanTrigonometry = BeamGrid;
 
 // Every valid return as a point in the sensor frame, in row-major order. When
 // intensities_out is given it receives the intensity of each returned point (empty when the

@@ -1,8 +1,8 @@
 #pragma once
-// The slave's record of scans published but not yet acknowledged (DESIGN.md: scans stay on
-// the slave until acknowledged). The scan data itself waits in the DDS writer's
-// transient-local history, which also republishes it to a master that (re)appears; this
-// tracks which sequence numbers are still owed an acknowledgement.
+// The slave's record of scans published but not yet acknowledged (docs/architecture.md: scans stay
+// on the slave until acknowledged). The scan data itself waits in the DDS writer's transient-local
+// history, which also republishes it to a master that (re)appears; this tracks which sequence
+// numbers are still owed an acknowledgement.
 #include <cstdint>
 #include <set>
 #include <string>

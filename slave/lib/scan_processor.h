@@ -1,7 +1,7 @@
 #pragma once
-// What a slave does to each scan before sending it (DESIGN.md data flow): texture it from
-// the camera, extract its geometric features (Alg. 1/2) anchored in the world with the pose
-// estimate, texture only the accepted regions, and record how it meshes the scan so the
+// What a slave does to each scan before sending it (docs/architecture.md, "One scan's walk"):
+// texture it from the camera, extract its geometric features (Alg. 1/2) anchored in the world with
+// the pose estimate, texture only the accepted regions, and record how it meshes the scan so the
 // master can rebuild that mesh exactly.
 #include <opencv2/core.hpp>
 #include <optional>
