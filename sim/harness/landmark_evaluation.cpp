@@ -1,6 +1,7 @@
 #include "landmark_evaluation.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -107,194 +108,305 @@ LandmarkKnowledge learn_from_sim(const World& world, const SimLearningOptions& o
   return learn_from_examples(examples, o.learning);
 }
 
+namespace {
+
+struct ClassCounts {
+  int tp = 0, fp = 0, fn = 0, truths = 0, partial_accepted = 0;
+  int truths_2_8 = 0, tp_2_8 = 0;  // landmarks 2-8 m away (the survey's range)
+  std::vector<double> centre_err, centre_err_2_8, width_err, height_err, normal_err_deg;
+};
+
+bool in_survey_range(const LandmarkTruth& t) { return t.distance >= 2.0 && t.distance <= 8.0; }
+
+const CornerMethod kCornerMethods[] = {CornerMethod::sojka, CornerMethod::shi_tomasi,
+                                       CornerMethod::harris};
+
+// The truth's leaf corners that the left camera sees: in the image, and no surface in front
+// of a point just inside the leaf from the corner, a few millimetres in front of it.
+std::array<bool, 4> visible_corners(const World& world, const RenderedStereo& f,
+                                    const LandmarkTruth& t, const cv::Size& image) {
+  std::array<bool, 4> seen{};
+  const Eigen::Vector3d eye = f.T_world_left.translation();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d& tc = t.corners_left_px[i];
+    if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < image.width - 3 && tc.y() < image.height - 3))
+      continue;
+    const Eigen::Vector3d p = t.corners_world[i] +
+                              0.02 * (t.centre_world - t.corners_world[i]).normalized() +
+                              0.005 * t.normal_world;
+    const Eigen::Vector3d ray = p - eye;
+    const auto hit = world.raycast(eye, ray.normalized(), ray.norm() + 0.05);
+    seen[i] = !hit || hit->distance > ray.norm() - 0.02;
+  }
+  return seen;
+}
+
+// Accumulates the scores of frames against their truth; report() writes them as JSON.
+class Scoreboard {
+ public:
+  Scoreboard(const World& world, const EvaluationOptions& options)
+      : world_(world), options_(options) {}
+
+  void score_frame(std::size_t frame_index, const RenderedStereo& f,
+                   const LandmarkExtraction& res) {
+    (f.lighting == Lighting::day ? day_frames_ : night_frames_)++;
+    const std::size_t misses_before = misses_.size(), fps_before = false_positives_.size();
+    record_timings(res);
+    for (const auto& r : res.rejected) rejections_[r.reason]++;
+    count_truths(f);
+    cv::Mat grey;
+    cv::cvtColor(f.left, grey, cv::COLOR_BGR2GRAY);
+    std::vector<bool> truth_used(f.truth.size(), false);
+    for (const DetectedLandmark& d : res.landmarks) {
+      const int best = best_match(d, f, truth_used);
+      if (best < 0) {
+        record_false_positive(frame_index, d);
+        continue;
+      }
+      truth_used[best] = true;
+      score_hit(frame_index, f, d, f.truth[best], grey);
+    }
+    for (std::size_t ti = 0; ti < f.truth.size(); ++ti)
+      if (!truth_used[ti] && countable(f.truth[ti], options_.min_visibility))
+        record_miss(frame_index, f.truth[ti], res);
+    if (options_.on_error_frame &&
+        (misses_.size() > misses_before || false_positives_.size() > fps_before)) {
+      nlohmann::json errors = nlohmann::json::array();
+      for (std::size_t i = misses_before; i < misses_.size(); ++i) errors.push_back(misses_[i]);
+      for (std::size_t i = fps_before; i < false_positives_.size(); ++i)
+        errors.push_back(false_positives_[i]);
+      options_.on_error_frame(f, res, errors);
+    }
+  }
+
+  void report(nlohmann::json& out) {
+    out["day_frames"] = day_frames_;
+    out["night_frames"] = night_frames_;
+    out["classes"] = class_report();
+    out["corner_error_px"] = corner_report();
+    out["stages"] = stage_report();
+    out["rejections"] = rejections_;
+    out["false_positive_detail"] = false_positives_;
+    out["missed_detail"] = misses_;
+    out["true_positive_detail"] = hits_;
+  }
+
+ private:
+  void record_timings(const LandmarkExtraction& res) {
+    stage_ms_["preprocess"].push_back(res.timings.preprocess);
+    stage_ms_["dense_stereo"].push_back(res.timings.dense_stereo);
+    stage_ms_["regions"].push_back(res.timings.regions);
+    stage_ms_["classify"].push_back(res.timings.classify);
+    stage_ms_["corners"].push_back(res.timings.corners);
+    stage_ms_["extraction"].push_back(res.timings.extraction());
+    stage_ms_["pipeline"].push_back(res.timings.total);
+  }
+
+  void count_truths(const RenderedStereo& f) {
+    for (const auto& t : f.truth)
+      if (countable(t, options_.min_visibility)) {
+        counts_[t.landmark_class].truths++;
+        if (in_survey_range(t)) counts_[t.landmark_class].truths_2_8++;
+      }
+  }
+
+  // The unused truth of the detection's class with the largest box overlap >= match_iou.
+  int best_match(const DetectedLandmark& d, const RenderedStereo& f,
+                 const std::vector<bool>& truth_used) const {
+    int best = -1;
+    double best_iou = options_.match_iou;
+    for (std::size_t ti = 0; ti < f.truth.size(); ++ti) {
+      if (truth_used[ti] || f.truth[ti].landmark_class != d.landmark_class) continue;
+      const double v = iou(d.box_left, f.truth[ti].box_left);
+      if (v >= best_iou) {
+        best_iou = v;
+        best = static_cast<int>(ti);
+      }
+    }
+    return best;
+  }
+
+  void record_false_positive(std::size_t frame_index, const DetectedLandmark& d) {
+    ++counts_[d.landmark_class].fp;
+    false_positives_.push_back(
+        {{"frame", frame_index},
+         {"class", d.landmark_class},
+         {"box", {d.box_left.x, d.box_left.y, d.box_left.width, d.box_left.height}},
+         {"size", {d.size.x(), d.size.y()}},
+         {"distance", d.distance}});
+  }
+
+  void score_hit(std::size_t frame_index, const RenderedStereo& f, const DetectedLandmark& d,
+                 const LandmarkTruth& t, const cv::Mat& grey) {
+    ClassCounts& cc = counts_[d.landmark_class];
+    if (!countable(t, options_.min_visibility)) {
+      ++cc.partial_accepted;  // a real landmark, but seen less than required
+      return;
+    }
+    ++cc.tp;
+    if (in_survey_range(t)) ++cc.tp_2_8;
+    const double e = (d.centre_world - t.centre_world).norm();
+    cc.centre_err.push_back(e);
+    if (in_survey_range(t)) cc.centre_err_2_8.push_back(e);
+    const Eigen::Vector3d eye = f.T_world_left.translation();
+    hits_.push_back({{"frame", frame_index},
+                     {"class", d.landmark_class},
+                     {"element", t.element},
+                     {"distance", t.distance},
+                     {"centre_error", e},
+                     {"range_error", (d.centre_world - eye).norm() - (t.centre_world - eye).norm()},
+                     {"size", {d.size.x(), d.size.y()}},
+                     {"surroundings", d.surroundings_used}});
+    cc.width_err.push_back(std::abs(d.size.x() - t.size.x()));
+    cc.height_err.push_back(std::abs(d.size.y() - t.size.y()));
+    cc.normal_err_deg.push_back(
+        std::acos(std::clamp(d.normal_world.dot(t.normal_world), -1.0, 1.0)) * 180.0 / M_PI);
+    if (d.landmark_class == "door") score_corners(f, d, t, grey);
+  }
+
+  // Corners of the same region by each detector, and the region outline's quad, against the
+  // truth's leaf corners the left camera sees.
+  void score_corners(const RenderedStereo& f, const DetectedLandmark& d, const LandmarkTruth& t,
+                     const cv::Mat& grey) {
+    const std::array<bool, 4> seen = visible_corners(world_, f, t, grey.size());
+    auto score = [&](const std::string& method, int i, bool found, const auto& px) {
+      if (!seen[i]) return;
+      corner_total_[method]++;
+      if (!found) return;
+      corner_found_[method]++;
+      const Eigen::Vector2d& tc = t.corners_left_px[i];
+      corner_err_[method].push_back(std::hypot(px.x - tc.x(), px.y - tc.y()));
+    };
+    for (CornerMethod m : kCornerMethods) {
+      std::array<bool, 4> found{};
+      const auto px = landmark_corners(grey, d, m, options_.extractor, &found);
+      for (int i = 0; i < 4; ++i) score(to_string(m), i, found[i], px[i]);
+    }
+    const auto quad = mask_quad(d.mask, d.mask_roi.tl());
+    for (int i = 0; i < 4; ++i) score("region_outline", i, true, quad[i]);
+  }
+
+  // A missed truth and where it was lost: no region of its outline, no candidate, or the
+  // rejection of the candidate that overlaps it most.
+  void record_miss(std::size_t frame_index, const LandmarkTruth& t, const LandmarkExtraction& res) {
+    counts_[t.landmark_class].fn++;
+    std::string lost = "segmentation";
+    double best_region = 0.0;
+    for (const cv::Rect& b : res.region_boxes)
+      best_region = std::max(best_region, iou(b, t.box_left));
+    if (best_region >= 0.5) lost = "prefilter (colour, fill, size)";
+    double best_rej = 0.5;
+    const RejectedCandidate* candidate = nullptr;
+    for (const auto& r : res.rejected)
+      if (iou(r.box, t.box_left) >= best_rej) {
+        best_rej = iou(r.box, t.box_left);
+        lost = r.reason;
+        candidate = &r;
+      }
+    nlohmann::json miss = {
+        {"frame", frame_index},
+        {"lost_at", lost},
+        {"region_iou", best_region},
+        {"class", t.landmark_class},
+        {"element", t.element},
+        {"distance", t.distance},
+        {"size", {t.size.x(), t.size.y()}},
+        {"visible", {t.visible_left, t.visible_right}},
+        {"box", {t.box_left.x, t.box_left.y, t.box_left.width, t.box_left.height}}};
+    if (candidate && candidate->distance > 0)  // what the extractor measured of it
+      miss["candidate"] = {{"size", {candidate->size.x(), candidate->size.y()}},
+                           {"distance", candidate->distance}};
+    misses_.push_back(std::move(miss));
+  }
+
+  nlohmann::json class_report() {
+    nlohmann::json classes;
+    auto ratio = [](int num, int den) {
+      return den > 0 ? nlohmann::json(static_cast<double>(num) / den) : nlohmann::json(nullptr);
+    };
+    for (const char* name : kClasses) {
+      const ClassCounts& c = counts_[name];
+      nlohmann::json j;
+      j["truths"] = c.truths;
+      j["true_positives"] = c.tp;
+      j["false_positives"] = c.fp;
+      j["missed"] = c.fn;
+      j["accepted_below_visibility"] = c.partial_accepted;
+      j["precision"] = ratio(c.tp, c.tp + c.fp);
+      j["recall"] = ratio(c.tp, c.truths);
+      j["truths_2_8m"] = c.truths_2_8;
+      j["recall_2_8m"] = ratio(c.tp_2_8, c.truths_2_8);
+      j["centre_error_m"] = stats(c.centre_err);
+      j["centre_error_2_8m_m"] = stats(c.centre_err_2_8);
+      j["width_error_m"] = stats(c.width_err);
+      j["height_error_m"] = stats(c.height_err);
+      j["normal_error_deg"] = stats(c.normal_err_deg);
+      classes[name] = j;
+    }
+    return classes;
+  }
+
+  nlohmann::json corner_report() {
+    nlohmann::json corners;
+    for (const auto& [name, errs] : corner_err_) {
+      nlohmann::json j = stats(errs);
+      j["found"] = corner_found_[name];
+      j["truth_corners"] = corner_total_[name];
+      corners[name] = j;
+    }
+    for (CornerMethod m : kCornerMethods)
+      if (!corners.contains(to_string(m))) corners[to_string(m)] = stats({});
+    return corners;
+  }
+
+  nlohmann::json stage_report() const {
+    nlohmann::json timing;
+    for (const auto& [stage, v] : stage_ms_) {
+      double sum = 0;
+      for (double x : v) sum += x;
+      const double mean = v.empty() ? 0.0 : sum / v.size();
+      timing[stage] = {{"mean_ms", mean},
+                       {"p95_ms", quantile(v, 0.95)},
+                       {"fps", mean > 0 ? nlohmann::json(1000.0 / mean) : nlohmann::json(nullptr)}};
+    }
+    return timing;
+  }
+
+  const World& world_;
+  const EvaluationOptions& options_;
+  std::map<std::string, ClassCounts> counts_;
+  std::map<std::string, std::vector<double>> corner_err_;
+  std::map<std::string, int> corner_found_, corner_total_;
+  std::map<std::string, std::vector<double>> stage_ms_;
+  std::map<std::string, int> rejections_;
+  nlohmann::json false_positives_ = nlohmann::json::array();
+  nlohmann::json misses_ = nlohmann::json::array();
+  nlohmann::json hits_ = nlohmann::json::array();
+  int day_frames_ = 0, night_frames_ = 0;
+};
+
+}  // namespace
+
 nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o,
                                   const LandmarkKnowledge* given) {
-  nlohmann::json report;
   LandmarkKnowledge knowledge;
   int learned_examples = 0;
-  if (given) {
+  if (given)
     knowledge = *given;
-  } else {
+  else
     knowledge = learn_from_sim(world, o.learning, &learned_examples);
-  }
   knowledge.min_visibility = o.min_visibility;
   const LandmarkExtractor extractor(knowledge, o.extractor);
   const StereoRig rig;
   std::vector<double> render_ms;
   const auto frames = render_frames(world, o.frames, derive_seed(o.seed, 0xe7a1), rig, &render_ms);
 
-  struct ClassCounts {
-    int tp = 0, fp = 0, fn = 0, truths = 0, partial_accepted = 0;
-    int truths_2_8 = 0, tp_2_8 = 0;  // landmarks 2-8 m away (the survey's range)
-    std::vector<double> centre_err, centre_err_2_8, width_err, height_err, normal_err_deg;
-  };
-  std::map<std::string, ClassCounts> counts;
-  const CornerMethod methods[] = {CornerMethod::sojka, CornerMethod::shi_tomasi,
-                                  CornerMethod::harris};
-  std::map<std::string, std::vector<double>> corner_err;
-  std::map<std::string, int> corner_found, corner_total;
-  std::map<std::string, std::vector<double>> stage_ms;
-  std::map<std::string, int> rejections;
-  nlohmann::json false_positives = nlohmann::json::array();
-  nlohmann::json misses = nlohmann::json::array();
-  nlohmann::json hits = nlohmann::json::array();
-  int day_frames = 0, night_frames = 0;
+  Scoreboard scores(world, o);
+  for (std::size_t fi = 0; fi < frames.size(); ++fi)
+    scores.score_frame(fi, frames[fi], extractor.extract(stereo_frame_of(frames[fi], rig)));
 
-  for (std::size_t fi = 0; fi < frames.size(); ++fi) {
-    const RenderedStereo& f = frames[fi];
-    (f.lighting == Lighting::day ? day_frames : night_frames)++;
-    const LandmarkExtraction res = extractor.extract(stereo_frame_of(f, rig));
-    const std::size_t misses_before = misses.size(), fps_before = false_positives.size();
-    stage_ms["preprocess"].push_back(res.timings.preprocess);
-    stage_ms["dense_stereo"].push_back(res.timings.dense_stereo);
-    stage_ms["regions"].push_back(res.timings.regions);
-    stage_ms["classify"].push_back(res.timings.classify);
-    stage_ms["corners"].push_back(res.timings.corners);
-    stage_ms["extraction"].push_back(res.timings.extraction());
-    stage_ms["pipeline"].push_back(res.timings.total);
-    for (const auto& r : res.rejected) rejections[r.reason]++;
-
-    std::vector<bool> truth_used(f.truth.size(), false);
-    for (const auto& t : f.truth)
-      if (countable(t, o.min_visibility)) {
-        counts[t.landmark_class].truths++;
-        if (t.distance >= 2.0 && t.distance <= 8.0) counts[t.landmark_class].truths_2_8++;
-      }
-    cv::Mat grey;
-    cv::cvtColor(f.left, grey, cv::COLOR_BGR2GRAY);
-    for (const DetectedLandmark& d : res.landmarks) {
-      int best = -1;
-      double best_iou = o.match_iou;
-      for (std::size_t ti = 0; ti < f.truth.size(); ++ti) {
-        if (truth_used[ti] || f.truth[ti].landmark_class != d.landmark_class) continue;
-        const double v = iou(d.box_left, f.truth[ti].box_left);
-        if (v >= best_iou) {
-          best_iou = v;
-          best = static_cast<int>(ti);
-        }
-      }
-      ClassCounts& cc = counts[d.landmark_class];
-      if (best < 0) {
-        ++cc.fp;
-        false_positives.push_back(
-            {{"frame", fi},
-             {"class", d.landmark_class},
-             {"box", {d.box_left.x, d.box_left.y, d.box_left.width, d.box_left.height}},
-             {"size", {d.size.x(), d.size.y()}},
-             {"distance", d.distance}});
-        continue;
-      }
-      truth_used[best] = true;
-      const LandmarkTruth& t = f.truth[best];
-      if (!countable(t, o.min_visibility)) {
-        ++cc.partial_accepted;  // a real landmark, but seen less than required
-        continue;
-      }
-      ++cc.tp;
-      if (t.distance >= 2.0 && t.distance <= 8.0) ++cc.tp_2_8;
-      const double e = (d.centre_world - t.centre_world).norm();
-      cc.centre_err.push_back(e);
-      if (t.distance >= 2.0 && t.distance <= 8.0) cc.centre_err_2_8.push_back(e);
-      hits.push_back({{"frame", fi},
-                      {"class", d.landmark_class},
-                      {"element", t.element},
-                      {"distance", t.distance},
-                      {"centre_error", e},
-                      {"range_error", (d.centre_world - f.T_world_left.translation()).norm() -
-                                          (t.centre_world - f.T_world_left.translation()).norm()},
-                      {"size", {d.size.x(), d.size.y()}},
-                      {"surroundings", d.surroundings_used}});
-      cc.width_err.push_back(std::abs(d.size.x() - t.size.x()));
-      cc.height_err.push_back(std::abs(d.size.y() - t.size.y()));
-      cc.normal_err_deg.push_back(
-          std::acos(std::clamp(d.normal_world.dot(t.normal_world), -1.0, 1.0)) * 180.0 / M_PI);
-      if (d.landmark_class != "door") continue;
-      // Corners of the same region by each detector against the truth's leaf corners that
-      // the left camera sees (in the image, no surface in front of them).
-      std::array<bool, 4> corner_seen{};
-      const Eigen::Vector3d eye = f.T_world_left.translation();
-      for (int i = 0; i < 4; ++i) {
-        const Eigen::Vector2d& tc = t.corners_left_px[i];
-        if (!(tc.x() >= 3 && tc.y() >= 3 && tc.x() < grey.cols - 3 && tc.y() < grey.rows - 3))
-          continue;
-        // A point just inside the leaf from the corner, a few millimetres in front of it.
-        const Eigen::Vector3d p = t.corners_world[i] +
-                                  0.02 * (t.centre_world - t.corners_world[i]).normalized() +
-                                  0.005 * t.normal_world;
-        const Eigen::Vector3d ray = p - eye;
-        const auto hit = world.raycast(eye, ray.normalized(), ray.norm() + 0.05);
-        corner_seen[i] = !hit || hit->distance > ray.norm() - 0.02;
-      }
-      for (CornerMethod m : methods) {
-        std::array<bool, 4> found{};
-        const auto px = landmark_corners(grey, d, m, o.extractor, &found);
-        for (int i = 0; i < 4; ++i) {
-          const Eigen::Vector2d& tc = t.corners_left_px[i];
-          if (!corner_seen[i]) continue;
-          corner_total[to_string(m)]++;
-          if (!found[i]) continue;
-          corner_found[to_string(m)]++;
-          corner_err[to_string(m)].push_back(std::hypot(px[i].x - tc.x(), px[i].y - tc.y()));
-        }
-      }
-      {
-        const auto quad = mask_quad(d.mask, d.mask_roi.tl());
-        for (int i = 0; i < 4; ++i) {
-          const Eigen::Vector2d& tc = t.corners_left_px[i];
-          if (!corner_seen[i]) continue;
-          corner_total["region_outline"]++;
-          corner_found["region_outline"]++;
-          corner_err["region_outline"].push_back(
-              std::hypot(quad[i].x - tc.x(), quad[i].y - tc.y()));
-        }
-      }
-    }
-    for (std::size_t ti = 0; ti < f.truth.size(); ++ti) {
-      const auto& t = f.truth[ti];
-      if (truth_used[ti] || !countable(t, o.min_visibility)) continue;
-      counts[t.landmark_class].fn++;
-      // Where it was lost: no region of its outline, no candidate, or the rejection.
-      std::string lost = "segmentation";
-      double best_region = 0.0;
-      for (const cv::Rect& b : res.region_boxes)
-        best_region = std::max(best_region, iou(b, t.box_left));
-      if (best_region >= 0.5) lost = "prefilter (colour, fill, size)";
-      double best_rej = 0.5;
-      const RejectedCandidate* candidate = nullptr;
-      for (const auto& r : res.rejected)
-        if (iou(r.box, t.box_left) >= best_rej) {
-          best_rej = iou(r.box, t.box_left);
-          lost = r.reason;
-          candidate = &r;
-        }
-      nlohmann::json miss = {
-          {"frame", fi},
-          {"lost_at", lost},
-          {"region_iou", best_region},
-          {"class", t.landmark_class},
-          {"element", t.element},
-          {"distance", t.distance},
-          {"size", {t.size.x(), t.size.y()}},
-          {"visible", {t.visible_left, t.visible_right}},
-          {"box", {t.box_left.x, t.box_left.y, t.box_left.width, t.box_left.height}}};
-      if (candidate && candidate->distance > 0)  // what the extractor measured of it
-        miss["candidate"] = {{"size", {candidate->size.x(), candidate->size.y()}},
-                             {"distance", candidate->distance}};
-      misses.push_back(std::move(miss));
-    }
-    if (o.on_error_frame &&
-        (misses.size() > misses_before || false_positives.size() > fps_before)) {
-      nlohmann::json errors = nlohmann::json::array();
-      for (std::size_t i = misses_before; i < misses.size(); ++i) errors.push_back(misses[i]);
-      for (std::size_t i = fps_before; i < false_positives.size(); ++i)
-        errors.push_back(false_positives[i]);
-      o.on_error_frame(f, res, errors);
-    }
-  }
-
+  nlohmann::json report;
   report["frames"] = frames.size();
-  report["day_frames"] = day_frames;
-  report["night_frames"] = night_frames;
   report["seed"] = o.seed;
   report["image_size"] = {rig.camera.width, rig.camera.height};
   report["opencv_threads"] = cv::getNumThreads();
@@ -302,56 +414,8 @@ nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o
   report["knowledge"] = given ? nlohmann::json("given")
                               : nlohmann::json({{"learned_frames", o.learning.frames},
                                                 {"learned_examples", learned_examples}});
-  nlohmann::json classes;
-  for (const char* name : kClasses) {
-    const ClassCounts& c = counts[name];
-    nlohmann::json j;
-    j["truths"] = c.truths;
-    j["true_positives"] = c.tp;
-    j["false_positives"] = c.fp;
-    j["missed"] = c.fn;
-    j["accepted_below_visibility"] = c.partial_accepted;
-    j["precision"] = c.tp + c.fp > 0 ? nlohmann::json(static_cast<double>(c.tp) / (c.tp + c.fp))
-                                     : nlohmann::json(nullptr);
-    j["recall"] = c.truths > 0 ? nlohmann::json(static_cast<double>(c.tp) / c.truths)
-                               : nlohmann::json(nullptr);
-    j["truths_2_8m"] = c.truths_2_8;
-    j["recall_2_8m"] = c.truths_2_8 > 0
-                           ? nlohmann::json(static_cast<double>(c.tp_2_8) / c.truths_2_8)
-                           : nlohmann::json(nullptr);
-    j["centre_error_m"] = stats(c.centre_err);
-    j["centre_error_2_8m_m"] = stats(c.centre_err_2_8);
-    j["width_error_m"] = stats(c.width_err);
-    j["height_error_m"] = stats(c.height_err);
-    j["normal_error_deg"] = stats(c.normal_err_deg);
-    classes[name] = j;
-  }
-  report["classes"] = classes;
-  nlohmann::json corners;
-  for (const auto& [name, errs] : corner_err) {
-    nlohmann::json j = stats(errs);
-    j["found"] = corner_found[name];
-    j["truth_corners"] = corner_total[name];
-    corners[name] = j;
-  }
-  for (CornerMethod m : methods)
-    if (!corners.contains(to_string(m))) corners[to_string(m)] = stats({});
-  report["corner_error_px"] = corners;
-  nlohmann::json timing;
-  for (const auto& [stage, v] : stage_ms) {
-    double sum = 0;
-    for (double x : v) sum += x;
-    const double mean = v.empty() ? 0.0 : sum / v.size();
-    timing[stage] = {{"mean_ms", mean},
-                     {"p95_ms", quantile(v, 0.95)},
-                     {"fps", mean > 0 ? nlohmann::json(1000.0 / mean) : nlohmann::json(nullptr)}};
-  }
-  report["stages"] = timing;
   report["render_ms_mean"] = render_ms.empty() ? 0.0 : quantile(render_ms, 0.5);
-  report["rejections"] = rejections;
-  report["false_positive_detail"] = false_positives;
-  report["missed_detail"] = misses;
-  report["true_positive_detail"] = hits;
+  scores.report(report);
   return report;
 }
 
