@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "camera/optical_frame.h"
 #include "random.h"
 
 namespace comap::sim {
@@ -231,11 +232,7 @@ void boxes_from_labels(const cv::Mat& labels, std::vector<LandmarkTruth>& truth,
 }  // namespace
 
 StereoRig::StereoRig() {
-  Eigen::Matrix3d R;
-  R.col(0) = Eigen::Vector3d(0, -1, 0);  // camera x (right) = robot -y
-  R.col(1) = Eigen::Vector3d(0, 0, -1);  // camera y (down) = robot -z
-  R.col(2) = Eigen::Vector3d(1, 0, 0);   // camera z (forward) = robot x
-  T_robot_left.linear() = R;
+  T_robot_left.linear() = camera::R_body_optical();
   T_robot_left.translation() = Eigen::Vector3d(0.1, 0.0, 1.2);
 }
 

@@ -1,14 +1,12 @@
 #include "scan_processor.h"
 
+#include "camera/optical_frame.h"
+
 namespace comap::slave {
 
 SlaveCamera SlaveCamera::above_scanner() {
   SlaveCamera camera;
-  Eigen::Matrix3d R;  // columns: camera x, y, z in sensor coordinates
-  R.col(0) = -Eigen::Vector3d::UnitY();
-  R.col(1) = -Eigen::Vector3d::UnitZ();
-  R.col(2) = Eigen::Vector3d::UnitX();
-  camera.T_sensor_camera.linear() = R;
+  camera.T_sensor_camera.linear() = camera::R_body_optical();
   camera.T_sensor_camera.translation() = Eigen::Vector3d(0.0, 0.0, 0.10);
   return camera;
 }

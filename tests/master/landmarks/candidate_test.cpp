@@ -4,20 +4,13 @@
 
 #include <cmath>
 
+#include "level_camera.h"
+
 namespace comap::master::landmarks {
 namespace {
 
 // The camera level 1.2 m above the floor looking along world +x.
-Eigen::Isometry3d camera_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R;
-  R.col(0) = -Eigen::Vector3d::UnitY();
-  R.col(1) = -Eigen::Vector3d::UnitZ();
-  R.col(2) = Eigen::Vector3d::UnitX();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return T;
-}
+Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
 
 // A 157 x 359 px face 3 m ahead (disparity 21), standing on the floor: 0.9 x 2.05 m.
 Candidate face(double slope = 0.0) {

@@ -5,6 +5,7 @@
 #include "landmark_evaluation.h"
 #include "landmarks/landmark_corners.h"
 #include "landmarks/landmark_map.h"
+#include "level_camera.h"
 #include "measured_objects.h"
 #include "random.h"
 #include "simulated_stereo_camera.h"
@@ -23,16 +24,7 @@ constexpr double kDepth = 3.0;
 constexpr int kDisparity = 21;
 constexpr double kPxPerM = 525.0 / kDepth;
 
-Eigen::Isometry3d camera_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R;
-  R.col(0) = -Eigen::Vector3d::UnitY();  // camera x: world -y
-  R.col(1) = -Eigen::Vector3d::UnitZ();  // camera y: world -z
-  R.col(2) = Eigen::Vector3d::UnitX();   // camera z: world x
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return T;
-}
+Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
 
 // World point of left-image pixel (u, v) on the plane 3 m ahead.
 Eigen::Vector3d world_of(double u, double v) {

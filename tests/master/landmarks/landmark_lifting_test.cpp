@@ -2,20 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "level_camera.h"
+
 namespace comap::master::landmarks {
 namespace {
 
 // The camera level 1.2 m above the floor looking along world +x.
-Eigen::Isometry3d camera_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R;
-  R.col(0) = -Eigen::Vector3d::UnitY();
-  R.col(1) = -Eigen::Vector3d::UnitZ();
-  R.col(2) = Eigen::Vector3d::UnitX();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return T;
-}
+Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
 
 // A 0.9 x 2.05 m door standing on the floor 3 m ahead: camera-frame corners.
 Corners3d door(double bottom = 0.0, double height = 2.05) {

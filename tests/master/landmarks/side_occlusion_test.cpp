@@ -2,21 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "level_camera.h"
+
 namespace comap::master::landmarks {
 namespace {
 
 // A face at disparity 21 (3 m) in a wall of the same depth, the camera level 1.2 m above the
 // floor looking along world +x (as in the extractor test).
-Eigen::Isometry3d camera_pose() {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  Eigen::Matrix3d R;
-  R.col(0) = -Eigen::Vector3d::UnitY();
-  R.col(1) = -Eigen::Vector3d::UnitZ();
-  R.col(2) = Eigen::Vector3d::UnitX();
-  T.linear() = R;
-  T.translation() = Eigen::Vector3d(0, 0, 1.2);
-  return T;
-}
+Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
 
 struct Scene {
   cv::Mat disparity = cv::Mat(480, 640, CV_32F, cv::Scalar(21.0f));
