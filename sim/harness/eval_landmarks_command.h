@@ -9,7 +9,7 @@
 
 namespace comap::sim {
 
-// Knowledge: from `knowledge_path` (a `comap-master learn` file) when not empty, else
+// Knowledge: from `knowledge_path` (a `comap-sim learn` file) when not empty, else
 // learned on sim frames whose seed is kept apart from the evaluation's. When `dump_dir` is
 // not empty, every frame with a miss or a false positive is also written there as a PNG:
 // the left image with the truth and detection boxes and the reason each miss was lost,

@@ -31,7 +31,7 @@ struct SimLearningOptions {
   landmarks::LandmarkExtractorOptions extractor;
 };
 
-// The learning phase on sim frames (half day, half night): the `comap-master learn` core.
+// The learning phase on sim frames (half day, half night): the `comap-sim learn` core.
 landmarks::LandmarkKnowledge learn_from_sim(const World& world, const SimLearningOptions& options,
                                             int* examples_used = nullptr);
 

@@ -76,6 +76,19 @@ class Robustness : public ::testing::Test {
     return {json::parse(out.substr(out.find_first_of("[{"))), took};
   }
 
+  void flood_with_bad_scans(bool full_size);
+  // A scan of a robot outside the fleet (rejected, and acknowledged as such), 1 x 1 or of
+  // the full RoSi size.
+  static scan::ScanRecord bad_scan(bool full_size) {
+    range::RosiModel model;
+    if (!full_size) model.beams = model.rows = 1;
+    scan::ScanRecord bad;
+    bad.robot_id = "intruder";
+    bad.image = model.empty_image();
+    bad.image.ranges.assign(bad.image.size(), 2.0f);
+    return bad;
+  }
+
   ReservedDomain domain_;
   fs::path dir_;
 };
@@ -110,16 +123,30 @@ TEST_F(Robustness, AReaderThatNeverTakesItsRepliesStopsNobody) {
 TEST_F(Robustness, AReaderThatNeverTakesTheAcksStopsNobody) {
   auto master = start_master();
   const auto stuck = stuck_reader("comap/scan_ack");
+  {  // 5,000 rejected scans: 5,000 acks the stuck reader never takes
+    dds::Participant participant(domain_options());
+    dds::Writer<comap_msg_Scan> writer(participant, dds::scan_qos());
+    scan::ScanRecord bad = bad_scan(false);
+    for (std::uint32_t seq = 0; seq < 5000; ++seq) {
+      bad.seq = seq;
+      writer.write(dds::WireScan(bad).msg());
+    }
+    EXPECT_TRUE(writer.wait_for_acks(30.0));
+  }
   ASSERT_EQ(replay("rosi-1", "sim/logs/rosi-1.mcap"), 0);
   ASSERT_EQ(replay("rosi-2", "sim/logs/rosi-2.mcap"), 0);
   const auto [stats, took] = query({"stats"});
   ASSERT_FALSE(stats.is_null()) << master->output();
   EXPECT_EQ(stats["scans"], 15) << stats.dump();
+  EXPECT_EQ(stats["rejected"], 5000) << stats.dump();
   EXPECT_EQ(stats["node"]["acks_timed_out"], 0) << stats.dump();
   EXPECT_TRUE(master->running());
 }
 
-TEST_F(Robustness, AFloodOfBadScansStarvesNoQueryAndLeavesNoMemoryBehind) {
+// Scans from a robot outside the fleet, as fast as one writer can send them: full-size RoSi
+// images (48,000 ranges each: the memory) or 1 x 1 images (the rate: the master's loop
+// must not take scans until none are left while queries wait).
+void Robustness::flood_with_bad_scans(bool full_size) {
   auto master = start_master();
   const long rss_before = rss_kib(master->pid());
   std::atomic<bool> flooding{true};
@@ -128,11 +155,7 @@ TEST_F(Robustness, AFloodOfBadScansStarvesNoQueryAndLeavesNoMemoryBehind) {
   std::thread flood([&] {
     dds::Participant participant(domain_options());
     dds::Writer<comap_msg_Scan> writer(participant, dds::scan_qos());
-    range::RosiModel model;  // full-size RoSi images: 48,000 ranges each
-    scan::ScanRecord bad;
-    bad.robot_id = "intruder";  // not in the fleet: rejected
-    bad.image = model.empty_image();
-    bad.image.ranges.assign(bad.image.size(), 2.0f);
+    scan::ScanRecord bad = bad_scan(full_size);
     for (std::uint32_t seq = 0; flooding; ++seq) {
       bad.seq = seq;
       writer.try_write(dds::WireScan(bad).msg());
@@ -155,16 +178,29 @@ TEST_F(Robustness, AFloodOfBadScansStarvesNoQueryAndLeavesNoMemoryBehind) {
   const auto [stats, took] = query({"stats"});
   ASSERT_FALSE(stats.is_null()) << master->output();
   std::printf(
-      "[ measured ] %llu bad scans sent, %llu rejected; slowest stats %.2f s; RSS %ld MiB "
+      "[ measured ] %s: %llu bad scans sent, %llu rejected; slowest stats %.2f s; RSS %ld MiB "
       "before, %ld MiB peak, %ld MiB after\n",
-      static_cast<unsigned long long>(sent.load()),
+      full_size ? "full-size" : "1 x 1", static_cast<unsigned long long>(sent.load()),
       static_cast<unsigned long long>(stats.value("rejected", 0ull)), slowest, rss_before / 1024,
       peak.load() / 1024, rss_after / 1024);
   EXPECT_GT(stats.value("rejected", 0), 100);
   EXPECT_LT(peak.load() - rss_before, 200 * 1024) << "the flood grew the master by over 200 MiB";
-  EXPECT_LT(rss_after - rss_before, 64 * 1024) << "the flood's memory stayed";
+  // Full-size scans leave ~4 MiB behind. Tiny ones are not held to it: every scan is its own
+  // instance (robot, seq), and the instances of a writer that never unregisters them stay in
+  // the master's reader (~0.3 KiB each: 40,000 scans ~18 MiB, 183,000 ~46 MiB). Keeping an
+  // unknown participant from writing at all is DDS Security's part (docs/architecture.md).
+  if (full_size) {
+    EXPECT_LT(rss_after - rss_before, 16 * 1024) << "the flood's memory stayed";
+  }
+  EXPECT_LT(slowest, 2.0) << "a stats query waited behind the flood";
   EXPECT_TRUE(master->running());
 }
+
+TEST_F(Robustness, AFloodOfFullSizeBadScansStarvesNoQueryAndLeavesNoMemoryBehind) {
+  flood_with_bad_scans(true);
+}
+
+TEST_F(Robustness, AFloodOfTinyBadScansStarvesNoQuery) { flood_with_bad_scans(false); }
 
 // A script that starts the robots in the background (SIGINT ignored, as a non-interactive
 // shell does) and stops them with one SIGINT each: every process exits cleanly, with 0.

@@ -203,7 +203,7 @@ TEST(LandmarkExtractor, CornerDetectorsAgreeOnTheDrawnDoor) {
 namespace comap::master::landmarks {
 namespace {
 
-// Frame 11 of `comap-master eval-landmarks --frames 200 --seed 1`, by night: the exit door
+// Frame 11 of `comap-sim eval-landmarks --frames 200 --seed 1`, by night: the exit door
 // at the end of the office corridor, 6.7 m ahead. The floor in front of its bottom edge
 // lies nearer than the door, and dense stereo is noisy on the dim walls beside it; neither
 // may count as an occluder, or the door's outline would be unseen.
