@@ -5,7 +5,7 @@ file(GLOB_RECURSE COMAP_MASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 add_library(comap_master STATIC ${COMAP_MASTER_SOURCES})
 target_include_directories(comap_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(comap_master PUBLIC comap_common comap_config SQLite::SQLite3
-  nlohmann_json::nlohmann_json ${OpenCV_LIBS})
+  nlohmann_json::nlohmann_json ${OpenCV_LIBS} Ceres::ceres)
 
 file(GLOB COMAP_MASTER_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/node/*.cpp)
 add_library(comap_master_node STATIC ${COMAP_MASTER_NODE_SOURCES})
