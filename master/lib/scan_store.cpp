@@ -8,7 +8,7 @@ namespace comap::master {
 namespace {
 
 constexpr const char* kSchemaName = "comap-scan-store";
-constexpr int kSchemaVersion = 1;
+constexpr int kSchemaVersion = 2;  // 2: scan_poses
 
 // arrival is an explicit INTEGER PRIMARY KEY (the rowid): it is what for_each orders by,
 // and unlike an implicit rowid VACUUM may not renumber it. (robot_id, seq) is the logical
@@ -23,6 +23,15 @@ CREATE TABLE IF NOT EXISTS scans(
   payload  BLOB    NOT NULL,
   UNIQUE (robot_id, seq));
 CREATE TABLE IF NOT EXISTS rejections(reason TEXT PRIMARY KEY, count INTEGER NOT NULL);
+)sql";
+
+// Version 2: the optimized pose of each scan (translation, unit quaternion x y z w).
+constexpr const char* kPosesSchema = R"sql(
+CREATE TABLE IF NOT EXISTS scan_poses(
+  robot_id TEXT NOT NULL, seq INTEGER NOT NULL,
+  x REAL NOT NULL, y REAL NOT NULL, z REAL NOT NULL,
+  qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL, qw REAL NOT NULL,
+  PRIMARY KEY (robot_id, seq));
 )sql";
 
 struct StmtDeleter {
@@ -50,7 +59,7 @@ std::string column_text(sqlite3_stmt* s, int i) {
 }  // namespace
 
 struct ScanStore::Statements {
-  Stmt insert, contains, for_each, size, robots, count_rejection, rejections;
+  Stmt insert, contains, for_each, size, robots, count_rejection, rejections, put_pose, poses;
 };
 
 void ScanStore::fail(const std::string& what) const {
@@ -77,6 +86,7 @@ ScanStore::ScanStore(const std::string& path) : path_(path), st_(std::make_uniqu
     const bool fresh = is_fresh_store();
     set_durability();
     if (fresh) create_schema();
+    migrate();
     check_schema_version();
     prepare_statements();
   } catch (...) {
@@ -128,11 +138,31 @@ void ScanStore::create_schema() {
   exec("BEGIN IMMEDIATE", "begin creating the schema");
   try {
     exec(kSchema, "create the schema");
+    exec(kPosesSchema, "create the pose table");
     const std::string meta = std::string("INSERT OR IGNORE INTO comap_meta VALUES ('schema', '") +
                              kSchemaName + "'), ('version', '" + std::to_string(kSchemaVersion) +
                              "')";
     exec(meta.c_str(), "write the schema version");
     exec("COMMIT", "commit the schema");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+// Version 1 stores (no pose table) gain it; anything else is left to the version check.
+void ScanStore::migrate() {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT value FROM comap_meta WHERE key = 'version'", -1, &raw,
+                         nullptr) != SQLITE_OK)
+    fail("read comap_meta");
+  Stmt s(raw);
+  if (sqlite3_step(s.get()) != SQLITE_ROW || column_text(s.get(), 0) != "1") return;
+  exec("BEGIN IMMEDIATE", "begin migrating the store to version 2");
+  try {
+    exec(kPosesSchema, "create the pose table");
+    exec("UPDATE comap_meta SET value = '2' WHERE key = 'version'", "write the schema version");
+    exec("COMMIT", "commit the migration");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
@@ -175,6 +205,11 @@ void ScanStore::prepare_statements() {
           "INSERT INTO rejections(reason, count) VALUES (?1, ?2) "
           "ON CONFLICT(reason) DO UPDATE SET count = count + excluded.count");
   prepare(st_->rejections, "SELECT reason, count FROM rejections ORDER BY reason");
+  prepare(st_->put_pose,
+          "INSERT INTO scan_poses VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) "
+          "ON CONFLICT(robot_id, seq) DO UPDATE SET x = excluded.x, y = excluded.y, "
+          "z = excluded.z, qx = excluded.qx, qy = excluded.qy, qz = excluded.qz, qw = excluded.qw");
+  prepare(st_->poses, "SELECT * FROM scan_poses ORDER BY robot_id, seq");
 }
 
 ScanStore::~ScanStore() {
@@ -304,6 +339,49 @@ std::map<std::string, std::uint64_t> ScanStore::rejections() {
     if (rc == SQLITE_DONE) return out;
     if (rc != SQLITE_ROW) fail("read rejection counters");
     out[column_text(use.stmt, 0)] = static_cast<std::uint64_t>(sqlite3_column_int64(use.stmt, 1));
+  }
+}
+
+void ScanStore::put_poses(const std::vector<StoredPose>& poses) {
+  if (poses.empty()) return;
+  exec("BEGIN IMMEDIATE", "begin storing poses");
+  try {
+    for (const StoredPose& p : poses) {
+      Use use(st_->put_pose.get());
+      const Eigen::Quaterniond q(p.T_world_robot.rotation());
+      const Eigen::Vector3d t = p.T_world_robot.translation();
+      sqlite3_bind_text(use.stmt, 1, p.robot_id.data(), static_cast<int>(p.robot_id.size()),
+                        SQLITE_STATIC);
+      sqlite3_bind_int64(use.stmt, 2, static_cast<sqlite3_int64>(p.seq));
+      const double values[7] = {t.x(), t.y(), t.z(), q.x(), q.y(), q.z(), q.w()};
+      for (int i = 0; i < 7; ++i) sqlite3_bind_double(use.stmt, 3 + i, values[i]);
+      if (sqlite3_step(use.stmt) != SQLITE_DONE)
+        fail("store the pose of scan (" + p.robot_id + ", " + std::to_string(p.seq) + ")");
+    }
+    exec("COMMIT", "commit poses");
+  } catch (...) {
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+std::vector<StoredPose> ScanStore::poses() {
+  Use use(st_->poses.get());
+  std::vector<StoredPose> out;
+  for (;;) {
+    const int rc = sqlite3_step(use.stmt);
+    if (rc == SQLITE_DONE) return out;
+    if (rc != SQLITE_ROW) fail("read scan poses");
+    StoredPose p;
+    p.robot_id = column_text(use.stmt, 0);
+    p.seq = static_cast<std::uint32_t>(sqlite3_column_int64(use.stmt, 1));
+    double v[7];
+    for (int i = 0; i < 7; ++i) v[i] = sqlite3_column_double(use.stmt, 2 + i);
+    p.T_world_robot = Eigen::Isometry3d::Identity();
+    p.T_world_robot.linear() =
+        Eigen::Quaterniond(v[6], v[3], v[4], v[5]).normalized().toRotationMatrix();
+    p.T_world_robot.translation() = Eigen::Vector3d(v[0], v[1], v[2]);
+    out.push_back(std::move(p));
   }
 }
 

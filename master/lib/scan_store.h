@@ -1,10 +1,12 @@
 #pragma once
 // The master's durable scan store (SQLite). A scan is stored here, committed and synced,
 // before the master acknowledges it; a restarted master replays it in arrival order to
-// re-fuse the same map. Duplicates (same robot_id + seq) are recognised and never
-// overwrite what is stored. Rejection counters live in the same file.
+// re-fuse the same map, with the optimized poses stored beside the scans. Duplicates (same robot_id
+// + seq) are recognised and never overwrite what is stored. Rejection counters live in the same
+// file.
 //
 // One ScanStore is one connection: use it from one thread at a time.
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -25,6 +27,13 @@ namespace comap::master {
 class StoreError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The pose the master's pose graph gave a stored scan (its robot pose in the world).
+struct StoredPose {
+  std::string robot_id;
+  std::uint32_t seq = 0;
+  Eigen::Isometry3d T_world_robot = Eigen::Isometry3d::Identity();
 };
 
 struct StoredScan {
@@ -69,6 +78,11 @@ class ScanStore {
   void count_rejection(std::string_view reason, int n = 1);
   std::map<std::string, std::uint64_t> rejections();
 
+  // The optimized poses: put_poses replaces those of the given scans in ONE transaction (a
+  // restarted master answers the same map); poses() returns them all, by robot and seq.
+  void put_poses(const std::vector<StoredPose>& poses);
+  std::vector<StoredPose> poses();
+
   const std::string& path() const { return path_; }
 
  private:
@@ -78,6 +92,7 @@ class ScanStore {
   void set_durability();
   void create_schema();
   void check_schema_version();
+  void migrate();
   void prepare_statements();
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;

@@ -225,6 +225,68 @@ TEST_F(ScanStoreTest, AFileThatIsNotAStoreIsAClearError) {
   }
 }
 
+Eigen::Isometry3d pose_at(double x, double yaw) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(x, -2.0 * x, 0.25);
+  return T;
+}
+
+TEST_F(ScanStoreTest, OptimizedPosesAreReplacedInPlaceAndSurviveReopen) {
+  {
+    ScanStore store(path());
+    store.put_poses({{"b", 2, pose_at(1.0, 0.1)}, {"a", 7, pose_at(2.0, -0.2)}});
+    store.put_poses({{"b", 2, pose_at(3.0, 0.3)}});  // the graph moved it again
+  }
+  ScanStore store(path());
+  const auto poses = store.poses();
+  ASSERT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses[0].robot_id, "a");
+  EXPECT_EQ(poses[0].seq, 7u);
+  EXPECT_TRUE(poses[0].T_world_robot.isApprox(pose_at(2.0, -0.2), 1e-12));
+  EXPECT_EQ(poses[1].robot_id, "b");
+  EXPECT_TRUE(poses[1].T_world_robot.isApprox(pose_at(3.0, 0.3), 1e-12));
+}
+
+TEST_F(ScanStoreTest, AVersionOneStoreGainsThePoseTableAndKeepsItsScans) {
+  {
+    ScanStore store(path());
+    store.put(make_scan("a", 1));
+  }
+  {  // what a version-1 build left behind
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db,
+                           "DROP TABLE scan_poses; UPDATE comap_meta SET value = '1' WHERE key = "
+                           "'version'",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  ScanStore store(path());
+  ASSERT_EQ(read_all(store).size(), 1u);
+  store.put_poses({{"a", 1, pose_at(1.0, 0.5)}});
+  EXPECT_EQ(store.poses().size(), 1u);
+}
+
+TEST_F(ScanStoreTest, AStoreOfAnotherVersionIsAClearError) {
+  { ScanStore store(path()); }
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "UPDATE comap_meta SET value = '9' WHERE key = 'version'", nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  try {
+    ScanStore store(path());
+    FAIL() << "opened a version-9 store";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("schema version 9"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(ScanStoreTest, ACallbackThatThrowsLeavesTheStoreUsable) {
   ScanStore store(path());
   store.put_batch({make_scan("r", 1), make_scan("r", 2), make_scan("r", 3)});
