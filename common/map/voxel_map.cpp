@@ -1,7 +1,9 @@
 #include "map/voxel_map.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -40,6 +42,54 @@ inline bool in_extent(const Eigen::Vector3f& v) {
   // Written so that NaN fails every comparison.
   return v.x() >= -kLimit && v.x() < kLimit && v.y() >= -kLimit && v.y() < kLimit &&
          v.z() >= -kLimit && v.z() < kLimit;
+}
+
+// The voxel's integer coordinates (its min corner in voxel units).
+inline Eigen::Vector3i unpack(std::uint64_t key) {
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
+  return {static_cast<std::int32_t>((key >> 42) & kMask) - kOffset,
+          static_cast<std::int32_t>((key >> 21) & kMask) - kOffset,
+          static_cast<std::int32_t>(key & kMask) - kOffset};
+}
+
+void check_count(std::size_t got, std::size_t per_point, std::size_t points, const char* field,
+                 const char* verb) {
+  if (got == 0 || got == per_point * points) return;
+  throw std::invalid_argument(std::string("VoxelMap::") + verb + ": " + field + " has " +
+                              std::to_string(got) + " entries for " + std::to_string(points) +
+                              " points (empty or " + std::to_string(per_point) + " per point)");
+}
+
+void check_sizes(const ScanPoints& scan, const char* verb) {
+  const std::size_t n = scan.points.size();
+  check_count(scan.intensities.size(), 1, n, "intensities", verb);
+  check_count(scan.colours_rgb.size(), 3, n, "colours_rgb", verb);
+  check_count(scan.colour_seen.size(), 1, n, "colour_seen", verb);
+  if (scan.colours_rgb.empty() != scan.colour_seen.empty())
+    throw std::invalid_argument(std::string("VoxelMap::") + verb +
+                                ": colours_rgb and colour_seen must both be given or both empty");
+}
+
+// ceil(a / 2^shift) <= b, without overflow.
+inline bool at_most(std::uint64_t a, int shift, std::uint64_t b) {
+  return (a >> shift) + ((a & ((std::uint64_t{1} << shift) - 1)) != 0) <= b;
+}
+
+// The sums are ones that voxel.hits points can have: each offset <= 2^24 (fine) and 2^16
+// (coarse), each intensity and colour channel <= 255. A remove() that subtracted more than
+// was there wraps a sum around to a huge value and fails this.
+bool holds_its_sums(const Voxel& v) {
+  if (v.intensity_hits > v.hits || v.colour_hits > v.hits || v.scans > v.hits ||
+      (v.hits > 0) != (v.scans > 0))
+    return false;
+  for (std::uint64_t s : v.sum)
+    if (!at_most(s, 24, v.hits)) return false;
+  for (std::uint64_t s : v.sum_sq)
+    if (!at_most(s, 32, v.hits)) return false;
+  if (v.intensity_sum > 255 * std::uint64_t{v.intensity_hits}) return false;
+  for (std::uint64_t s : v.colour_sum)
+    if (s > 255 * std::uint64_t{v.colour_hits}) return false;
+  return true;
 }
 
 }  // namespace
@@ -112,18 +162,24 @@ void VoxelMap::make_room(std::size_t more) {
   if (voxels_.capacity() < needed) voxels_.reserve(std::max(needed, 2 * voxels_.capacity()));
 }
 
-void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
-                      const Eigen::Isometry3d& T_world_sensor,
-                      const std::vector<std::uint8_t>* intensities) {
-  if (intensities && intensities->size() != points_sensor.size())
-    throw std::invalid_argument("VoxelMap::insert: " + std::to_string(intensities->size()) +
-                                " intensities for " + std::to_string(points_sensor.size()) +
-                                " points");
+std::uint32_t VoxelMap::next_stamp() {
+  if (++stamp_ == 0) {  // after 2^32 calls: no stale stamp may equal a new one
+    for (Voxel& v : voxels_) v.stamp = 0;
+    stamp_ = 1;
+  }
+  return stamp_;
+}
+
+template <bool kAdd>
+std::size_t VoxelMap::accumulate(const View& scan, const Eigen::Isometry3d& T_world_sensor,
+                                 std::size_t end, std::vector<std::uint32_t>* touched) {
   const Eigen::Matrix3f R = T_world_sensor.linear().cast<float>();
   const Eigen::Vector3f t = T_world_sensor.translation().cast<float>();
-  const std::uint8_t* intensity = intensities ? intensities->data() : nullptr;
-
-  make_room(points_sensor.size());
+  const Eigen::Vector3f* points = scan.points;
+  const std::uint8_t* intensity = scan.intensities;
+  const std::uint8_t* rgb = scan.colours_rgb;
+  const std::uint8_t* seen = scan.colour_seen;
+  const std::uint32_t stamp = next_stamp();
 
   // Scan-ordered points are spatially coherent: consecutive points often share a voxel,
   // which then costs no probe at all.
@@ -131,20 +187,22 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
   std::uint64_t last_key = 0;
   std::uint32_t last_index = 0;
   std::uint64_t fused = 0;
-  const std::size_t n = points_sensor.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f q = R * points_sensor[i] + t;
+  std::size_t i = 0;
+  for (; i < end; ++i) {
+    const Eigen::Vector3f q = R * points[i] + t;
     const Eigen::Vector3f v = q * inv_voxel_size_;
     if (!in_extent(v)) continue;
-    const std::uint64_t key = pack(floor_to_int(v.x()), floor_to_int(v.y()), floor_to_int(v.z()));
+    const std::int32_t ix = floor_to_int(v.x()), iy = floor_to_int(v.y()), iz = floor_to_int(v.z());
+    const std::uint64_t key = pack(ix, iy, iz);
     std::uint32_t index;
     if (have_last && key == last_key) {
       index = last_index;
     } else {
       Slot& slot = slots_[find_slot(key)];
-      if (slot.index == kEmpty) {  // room was made above: no rehash here
+      if (slot.index == kEmpty) {
+        if constexpr (!kAdd) break;  // not in the map: the caller rolls back
         slot = Slot{tag_of(key), static_cast<std::uint32_t>(voxels_.size())};
-        voxels_.emplace_back().key = key;
+        voxels_.emplace_back().key = key;  // room was made by the caller: no rehash here
       }
       index = slot.index;
       have_last = true;
@@ -152,22 +210,208 @@ void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
       last_index = index;
     }
     Voxel& voxel = voxels_[index];
-    ++voxel.hits;
-    voxel.centroid += (q - voxel.centroid) * (1.0f / static_cast<float>(voxel.hits));
-    if (intensity) {
-      ++voxel.intensity_hits;
-      voxel.intensity += (static_cast<float>(intensity[i]) - voxel.intensity) /
-                         static_cast<float>(voxel.intensity_hits);
+    const bool has_colour = seen && seen[i];
+    if constexpr (!kAdd) {
+      // A count that would go below zero: this point was never fused here.
+      if (voxel.hits == 0 || (intensity && voxel.intensity_hits == 0) ||
+          (has_colour && voxel.colour_hits == 0) || (voxel.stamp != stamp && voxel.scans == 0))
+        break;
+    }
+    if (voxel.stamp != stamp) {
+      voxel.stamp = stamp;
+      if constexpr (kAdd)
+        ++voxel.scans;
+      else
+        --voxel.scans;
+      if (touched) touched->push_back(index);
+    }
+    // The offset inside the voxel, v - floor(v), is exact in float for |v| >= 1 and for
+    // v in [0, 1) (Sterbenz); in (-1, 0) it may round up to 1, still in range.
+    const float f[3] = {v.x() - static_cast<float>(ix), v.y() - static_cast<float>(iy),
+                        v.z() - static_cast<float>(iz)};
+    std::uint64_t u[3], c[3];
+    for (int k = 0; k < 3; ++k) {
+      u[k] = static_cast<std::uint64_t>(static_cast<double>(f[k]) * kFineScale + 0.5);
+      c[k] = (u[k] + 128) >> 8;  // 2^-16 voxel, <= 2^16
+    }
+    const std::uint64_t sq[6] = {c[0] * c[0], c[0] * c[1], c[0] * c[2],
+                                 c[1] * c[1], c[1] * c[2], c[2] * c[2]};
+    // Unsigned arithmetic is modular: a subtraction is undone exactly by the addition.
+    if constexpr (kAdd) {
+      ++voxel.hits;
+      for (int k = 0; k < 3; ++k) voxel.sum[k] += u[k];
+      for (int k = 0; k < 6; ++k) voxel.sum_sq[k] += sq[k];
+      if (intensity) {
+        ++voxel.intensity_hits;
+        voxel.intensity_sum += intensity[i];
+      }
+      if (has_colour) {
+        ++voxel.colour_hits;
+        for (int k = 0; k < 3; ++k) voxel.colour_sum[k] += rgb[3 * i + k];
+      }
+    } else {
+      --voxel.hits;
+      for (int k = 0; k < 3; ++k) voxel.sum[k] -= u[k];
+      for (int k = 0; k < 6; ++k) voxel.sum_sq[k] -= sq[k];
+      if (intensity) {
+        --voxel.intensity_hits;
+        voxel.intensity_sum -= intensity[i];
+      }
+      if (has_colour) {
+        --voxel.colour_hits;
+        for (int k = 0; k < 3; ++k) voxel.colour_sum[k] -= rgb[3 * i + k];
+      }
     }
     ++fused;
   }
-  points_inserted_ += fused;
+  if constexpr (kAdd)
+    points_inserted_ += fused;
+  else
+    points_inserted_ -= fused;
+  return i;
+}
+
+VoxelMap::View VoxelMap::view(const ScanPoints& scan, const char* verb) {
+  check_sizes(scan, verb);
+  auto data = [](const std::vector<std::uint8_t>& v) { return v.empty() ? nullptr : v.data(); };
+  return {scan.points.data(), data(scan.intensities), data(scan.colours_rgb),
+          data(scan.colour_seen)};
+}
+
+void VoxelMap::insert(const ScanPoints& scan, const Eigen::Isometry3d& T_world_sensor) {
+  const View v = view(scan, "insert");
+  make_room(scan.points.size());
+  accumulate<true>(v, T_world_sensor, scan.points.size(), nullptr);
+}
+
+void VoxelMap::insert(const std::vector<Eigen::Vector3f>& points_sensor,
+                      const Eigen::Isometry3d& T_world_sensor,
+                      const std::vector<std::uint8_t>* intensities) {
+  if (intensities && intensities->size() != points_sensor.size())
+    throw std::invalid_argument("VoxelMap::insert: intensities has " +
+                                std::to_string(intensities->size()) + " entries for " +
+                                std::to_string(points_sensor.size()) + " points");
+  make_room(points_sensor.size());
+  accumulate<true>(
+      View{points_sensor.data(), intensities ? intensities->data() : nullptr, nullptr, nullptr},
+      T_world_sensor, points_sensor.size(), nullptr);
+}
+
+void VoxelMap::remove(const ScanPoints& scan, const Eigen::Isometry3d& T_world_sensor_old) {
+  const View v = view(scan, "remove");
+  std::vector<std::uint32_t> touched;
+  const std::size_t n = scan.points.size();
+  const std::size_t stop = accumulate<false>(v, T_world_sensor_old, n, &touched);
+  bool fits = stop == n;
+  for (std::size_t k = 0; fits && k < touched.size(); ++k)
+    fits = holds_its_sums(voxels_[touched[k]]);
+  if (!fits) {
+    // Add back what was taken (exact: modular arithmetic), so the map is as before.
+    accumulate<true>(v, T_world_sensor_old, stop, nullptr);
+    throw std::invalid_argument(
+        "VoxelMap::remove: the scan was not fused at this pose (" +
+        (stop < n ? "point " + std::to_string(stop) + " has no voxel or count to leave"
+                  : std::string("a voxel's sums would not hold its remaining points")) +
+        ")");
+  }
+  std::vector<std::uint32_t> empty;
+  for (std::uint32_t index : touched)
+    if (voxels_[index].hits == 0) empty.push_back(index);
+  // Highest position first: the last voxel moved into a freed place is never one that is
+  // still to be deleted.
+  std::sort(empty.begin(), empty.end(), std::greater<>());
+  for (std::uint32_t index : empty) erase(index);
+}
+
+void VoxelMap::move(const ScanPoints& scan, const Eigen::Isometry3d& T_world_sensor_old,
+                    const Eigen::Isometry3d& T_world_sensor_new) {
+  const View v = view(scan, "move");
+  make_room(scan.points.size());  // so the insert below cannot fail after the remove
+  remove(scan, T_world_sensor_old);
+  accumulate<true>(v, T_world_sensor_new, scan.points.size(), nullptr);
+}
+
+void VoxelMap::erase(std::uint32_t index) {
+  // Backward-shift deletion: later slots of the probe run move up into the hole unless
+  // their home lies cyclically in (hole, slot].
+  std::size_t hole = find_slot(voxels_[index].key);
+  for (std::size_t j = (hole + 1) & mask_; slots_[j].index != kEmpty; j = (j + 1) & mask_) {
+    const std::size_t home = slots_[j].tag & mask_;
+    const bool stays = hole <= j ? (hole < home && home <= j) : (hole < home || home <= j);
+    if (stays) continue;
+    slots_[hole] = slots_[j];
+    hole = j;
+  }
+  slots_[hole].index = kEmpty;
+  const auto last = static_cast<std::uint32_t>(voxels_.size() - 1);
+  if (index != last) {
+    voxels_[index] = voxels_[last];
+    slots_[find_slot(voxels_[index].key)].index = index;
+  }
+  voxels_.pop_back();
+}
+
+Eigen::Vector3f VoxelMap::centroid(const Voxel& voxel) const {
+  const Eigen::Vector3d corner = unpack(voxel.key).cast<double>();
+  const double n = voxel.hits > 0 ? static_cast<double>(voxel.hits) * kFineScale : 1.0;
+  const Eigen::Vector3d offset(static_cast<double>(voxel.sum[0]) / n,
+                               static_cast<double>(voxel.sum[1]) / n,
+                               static_cast<double>(voxel.sum[2]) / n);
+  return ((corner + offset) * voxel_size_).cast<float>();
+}
+
+VoxelSurface VoxelMap::surface(const Voxel& voxel) const {
+  VoxelSurface s;
+  s.position = centroid(voxel);
+  s.hits = voxel.hits;
+  s.scans = voxel.scans;
+  if (voxel.intensity_hits > 0)
+    s.intensity = static_cast<float>(static_cast<double>(voxel.intensity_sum) /
+                                     static_cast<double>(voxel.intensity_hits));
+  if (voxel.colour_hits > 0) {
+    s.has_colour = true;
+    for (int k = 0; k < 3; ++k)
+      s.colour[k] = static_cast<std::uint8_t>((voxel.colour_sum[k] + voxel.colour_hits / 2) /
+                                              voxel.colour_hits);
+  }
+  if (voxel.hits < 3) return s;
+  // Covariance in (2^-16 voxel)^2; the mean from the fine sums.
+  const double n = static_cast<double>(voxel.hits);
+  const double to_coarse = kCoarseScale / kFineScale;
+  const Eigen::Vector3d m(static_cast<double>(voxel.sum[0]) / n * to_coarse,
+                          static_cast<double>(voxel.sum[1]) / n * to_coarse,
+                          static_cast<double>(voxel.sum[2]) / n * to_coarse);
+  Eigen::Matrix3d C;
+  const int at[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      C(r, c) = static_cast<double>(voxel.sum_sq[at[r][c]]) / n - m[r] * m[c];
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(C);
+  const Eigen::Vector3d lambda = eigen.eigenvalues();  // ascending
+  // No unique least direction: the two smallest spreads agree within the rounding of the
+  // 2^-16 offsets (variance <= 1/4 unit^2).
+  if (!(lambda[1] - lambda[0] > 1.0)) return s;
+  Eigen::Vector3d normal = eigen.eigenvectors().col(0).normalized();
+  Eigen::Index largest = 0;
+  normal.cwiseAbs().maxCoeff(&largest);
+  if (normal[largest] < 0) normal = -normal;
+  s.normal = normal.cast<float>();
+  s.thickness =
+      static_cast<float>(std::sqrt(std::max(lambda[0], 0.0)) / kCoarseScale * voxel_size_);
+  return s;
+}
+
+std::vector<VoxelSurface> VoxelMap::surfaces() const {
+  std::vector<VoxelSurface> out;
+  out.reserve(voxels_.size());
+  for (const Voxel& v : voxels_) out.push_back(surface(v));
+  return out;
 }
 
 std::vector<Eigen::Vector3f> VoxelMap::points() const {
   std::vector<Eigen::Vector3f> out;
   out.reserve(voxels_.size());
-  for (const Voxel& v : voxels_) out.push_back(v.centroid);
+  for (const Voxel& v : voxels_) out.push_back(centroid(v));
   return out;
 }
 
@@ -197,21 +441,23 @@ std::vector<Eigen::Vector3f> VoxelMap::points_in_box(const Eigen::Vector3f& min,
       for (std::int32_t y = y0; y <= y1; ++y)
         for (std::int32_t z = z0; z <= z1; ++z) {
           const Slot& s = slots_[find_slot(pack(x, y, z))];
-          if (s.index != kEmpty && inside(voxels_[s.index].centroid)) hits.push_back(s.index);
+          if (s.index != kEmpty && inside(centroid(voxels_[s.index]))) hits.push_back(s.index);
         }
     std::sort(hits.begin(), hits.end());
     out.reserve(hits.size());
-    for (std::uint32_t i : hits) out.push_back(voxels_[i].centroid);
+    for (std::uint32_t i : hits) out.push_back(centroid(voxels_[i]));
     return out;
   }
-  for (const Voxel& v : voxels_)
-    if (inside(v.centroid)) out.push_back(v.centroid);
+  for (const Voxel& v : voxels_) {
+    const Eigen::Vector3f p = centroid(v);
+    if (inside(p)) out.push_back(p);
+  }
   return out;
 }
 
 Eigen::AlignedBox3f VoxelMap::bounds() const {
   Eigen::AlignedBox3f box;  // empty
-  for (const Voxel& v : voxels_) box.extend(v.centroid);
+  for (const Voxel& v : voxels_) box.extend(centroid(v));
   return box;
 }
 

@@ -2,15 +2,15 @@
 
 #include <utility>
 
+#include "map/scan_points.h"
+
 namespace comap::master {
 
 ScanIngest::ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map)
     : store_(store), limits_(std::move(limits)), map_(map) {}
 
 void ScanIngest::fuse(const scan::ScanRecord& record) {
-  std::vector<std::uint8_t> intensities;
-  const auto points = range::to_points(record.image, &intensities);
-  map_.insert(points, record.T_world_sensor(), intensities.empty() ? nullptr : &intensities);
+  map_.insert(map::scan_points(record.image), record.T_world_sensor());
   ++scans_fused_;
   ++per_robot_[record.robot_id];
   for (const auto& feature : record.features) ++features_[feature.feature_class];

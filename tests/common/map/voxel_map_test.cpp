@@ -66,7 +66,7 @@ TEST(VoxelMap, NoisyPlaneFusesWithinNoiseOverRootN) {
   for (const Voxel& v : map.voxels()) {
     hits += v.hits;
     if (v.hits < 10) continue;  // the rare tail voxels of the band's far outliers
-    const double error = std::abs(v.centroid.z() - z0);
+    const double error = std::abs(map.centroid(v).z() - z0);
     // 5 sigma_mean per voxel, plus float round-off of the sensor->world round trip.
     EXPECT_LT(error, 5 * sigma / std::sqrt(double(v.hits)) + 2e-5) << "hits " << v.hits;
     weighted_sq += error * error * v.hits;
@@ -154,8 +154,8 @@ TEST(VoxelMap, AveragesPointsAndIntensitiesPerVoxel) {
   const Voxel& v = map.voxels()[0];
   EXPECT_EQ(v.hits, 3u);
   EXPECT_EQ(v.intensity_hits, 2u);
-  EXPECT_FLOAT_EQ(v.intensity, 150.0f);
-  EXPECT_TRUE(v.centroid.isApprox(Eigen::Vector3f(0.3f, 0.4f, 0.5f), 1e-6f));
+  EXPECT_FLOAT_EQ(map.surface(v).intensity, 150.0f);
+  EXPECT_TRUE(map.centroid(v).isApprox(Eigen::Vector3f(0.3f, 0.4f, 0.5f), 1e-6f));
   const std::vector<std::uint8_t> short_intensity = {1};
   EXPECT_THROW(map.insert(points, Eigen::Isometry3d::Identity(), &short_intensity),
                std::invalid_argument);
