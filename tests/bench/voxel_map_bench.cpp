@@ -61,6 +61,7 @@ void set_counters(benchmark::State& state, std::size_t points, std::size_t voxel
   state.counters["points"] = static_cast<double>(points);
   state.counters["voxels"] = static_cast<double>(voxels);
   state.counters["leaf_m"] = leaf_size();
+  state.counters["voxel_bytes"] = sizeof(comap::map::Voxel);
 }
 
 // One scan into an empty map (allocation and every voxel new): what VoxelGrid does.
@@ -92,6 +93,24 @@ void BM_VoxelMap_FuseScan_IntoMap(benchmark::State& state) {
   set_counters(state, points.size(), map.size());
 }
 BENCHMARK(BM_VoxelMap_FuseScan_IntoMap)->Unit(benchmark::kMillisecond);
+
+// What a pose-graph correction costs: one scan of that 20-scan map moved to a nearby pose
+// (remove at the old pose, insert at the new), and back, so the map stays the same size.
+void BM_VoxelMap_MoveScan_InMap(benchmark::State& state) {
+  comap::map::ScanPoints scan;
+  scan.points = room_scan();
+  VoxelMap map(leaf_size());
+  for (int i = 0; i < 20; ++i) map.insert(scan, sensor_pose(0.3 * i));
+  const Eigen::Isometry3d a = sensor_pose(0.3 * 7), b = sensor_pose(0.3 * 7 + 0.01);
+  bool there = false;
+  for (auto _ : state) {
+    there ? map.move(scan, b, a) : map.move(scan, a, b);
+    there = !there;
+    benchmark::DoNotOptimize(map.voxels().data());
+  }
+  set_counters(state, scan.points.size(), map.size());
+}
+BENCHMARK(BM_VoxelMap_MoveScan_InMap)->Unit(benchmark::kMillisecond);
 
 // PCL's VoxelGrid on the same points at the same leaf size. It gets them already in the
 // world frame (the transform is done outside the timing), so the comparison favours PCL.
