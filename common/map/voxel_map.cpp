@@ -231,7 +231,9 @@ std::size_t VoxelMap::accumulate(const View& scan, const Eigen::Isometry3d& T_wo
                         v.z() - static_cast<float>(iz)};
     std::uint64_t u[3], c[3];
     for (int k = 0; k < 3; ++k) {
-      u[k] = static_cast<std::uint64_t>(static_cast<double>(f[k]) * kFineScale + 0.5);
+      // f * 2^24 is exact in float; truncating it only drops bits below 2^-24 voxel, which
+      // a float offset has only for |v| < 1.
+      u[k] = static_cast<std::uint32_t>(f[k] * static_cast<float>(kFineScale));
       c[k] = (u[k] + 128) >> 8;  // 2^-16 voxel, <= 2^16
     }
     const std::uint64_t sq[6] = {c[0] * c[0], c[0] * c[1], c[0] * c[2],

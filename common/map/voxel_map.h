@@ -7,7 +7,7 @@
 // them) do not depend on the order scans came in: inserting A, B, C and then moving B to a
 // new pose gives the same voxels, bit for bit, as inserting A, B', C.
 //   - A point's offset inside its voxel (world point / voxel size minus the voxel's integer
-//     coordinates, in [0, 1]) is rounded to 2^-24 voxel for the first moments (sum): finer
+//     coordinates, in [0, 1]) is cut to 2^-24 voxel for the first moments (sum): finer
 //     than the float world point it comes from, so the mean is the float points' exact mean.
 //   - The second moments (sum_sq: xx xy xz yy yz zz) take the offset rounded to 2^-16 voxel
 //     (0.5 um at 3.5 cm), so a square fits 32 bits and 2^32 points fit 64 bits. The
