@@ -1,0 +1,52 @@
+#pragma once
+// The target a scan registers to: surface points with unit normals in a voxel hash
+// (registration/voxel_hash.h) for nearest-neighbour search.
+//
+// Built from any point set in the target frame (the fused map's voxel centroids, another
+// scan's points in the world frame):
+//  1. one centroid per voxel of `point_spacing` (evens out the density of a scan, whose
+//     points crowd near the scanner);
+//  2. each centroid's normal from the PCA of the centroids within `normal_radius` (the
+//     eigenvector of the smallest eigenvalue of their covariance); a point with fewer than
+//     `min_normal_neighbours` neighbours, or whose surface variation
+//     lambda_min / (lambda_0 + lambda_1 + lambda_2) exceeds `max_surface_variation` (an edge,
+//     a corner, clutter: no plane to slide on), is dropped;
+//  3. the kept points bucketed in a voxel hash of `search_cell_size` and stored in bucket
+//     order, so the points of a voxel are contiguous.
+// nearest() is exact within search_cell_size: it visits the query's voxel, then only those of
+// the 26 neighbours whose box lies closer than the best distance so far.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "registration/registration_options.h"
+#include "registration/voxel_hash.h"
+
+namespace comap::master::registration {
+
+class RegistrationTarget {
+ public:
+  RegistrationTarget() = default;
+  // Throws std::invalid_argument for invalid options (registration_options.h).
+  static RegistrationTarget build(const std::vector<Eigen::Vector3f>& points,
+                                  const TargetOptions& options = {});
+
+  // The index of the nearest target point within max_distance (<= search_cell_size; larger
+  // values are clamped to it) and its squared distance, or -1.
+  std::int32_t nearest(const Eigen::Vector3f& query, float max_distance,
+                       float* distance_squared) const;
+
+  const std::vector<Eigen::Vector3f>& points() const { return points_; }
+  const std::vector<Eigen::Vector3f>& normals() const { return normals_; }
+  std::size_t size() const { return points_.size(); }
+  bool empty() const { return points_.empty(); }
+  const TargetOptions& options() const { return options_; }
+
+ private:
+  TargetOptions options_;
+  std::vector<Eigen::Vector3f> points_;   // in voxel-hash order
+  std::vector<Eigen::Vector3f> normals_;  // unit, sign arbitrary
+  VoxelHash hash_;                        // its order() is the identity over points_
+};
+
+}  // namespace comap::master::registration
