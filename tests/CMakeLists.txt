@@ -20,7 +20,7 @@ endfunction()
 
 comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds)
 comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common comap_common_pcl)
-comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_common)
+comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_slave comap_common)
 comap_test_binary(comap_slave_tests slave comap_slave_node comap_sim comap_common)
 comap_test_binary(comap_integration_tests integration comap_dds comap_common nlohmann_json::nlohmann_json)
 

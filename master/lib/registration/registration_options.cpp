@@ -22,8 +22,14 @@ void validate(const TargetOptions& o) {
               o.max_surface_variation <= 1.0 / 3.0,
           "max_surface_variation", "must be in (0, 1/3]");
   require(positive(o.search_cell_size), "search_cell_size", "must be a finite length > 0");
-  require(o.search_cell_size >= o.point_spacing, "search_cell_size",
+  require(positive(o.fine_search_cell_size), "fine_search_cell_size",
+          "must be a finite length > 0");
+  require(o.fine_search_cell_size >= o.point_spacing, "fine_search_cell_size",
           "must not be smaller than point_spacing");
+  require(o.search_cell_size >= o.fine_search_cell_size, "search_cell_size",
+          "must not be smaller than fine_search_cell_size");
+  require(positive(o.coarse_point_spacing) && o.coarse_point_spacing >= o.point_spacing,
+          "coarse_point_spacing", "must be a finite length >= point_spacing");
 }
 
 void validate(const RegistrationOptions& o) {

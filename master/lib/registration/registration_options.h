@@ -24,8 +24,13 @@ struct TargetOptions {
   int min_normal_neighbours = 6;        // fewer: no normal, the point is dropped
   double max_surface_variation = 0.08;  // lambda_min / (lambda sum): above it (edge, clutter)
                                         // the point has no plane and is dropped
-  double search_cell_size = 0.5;        // m: cell of the nearest-neighbour hash; the search finds
-                                        // the exact nearest point within this distance
+  // Two search levels: queries within fine_search_cell_size search every point in a hash of
+  // that cell size (exact nearest neighbour); wider ones, up to search_cell_size, search one
+  // point per voxel of coarse_point_spacing in a hash of search_cell_size (nearest of that
+  // subset: the coarse stage needs a nearby plane, not the nearest point).
+  double fine_search_cell_size = 0.2;  // m
+  double search_cell_size = 1.0;       // m
+  double coarse_point_spacing = 0.2;   // m
 };
 
 struct RegistrationOptions {
@@ -33,7 +38,7 @@ struct RegistrationOptions {
   double source_voxel_size = 0.10;
   // Correspondence distance schedule (Zhang 1994, above). d_max_initial must not exceed the
   // target's search_cell_size (checked by register_scan).
-  double d_max_initial = 0.5;
+  double d_max_initial = 1.0;
   double d_max_final = 0.10;
   double resolution = 0.05;  // xi: the data resolution of Zhang's rule, m
   // Geman-McClure kernel on the point-to-plane residual, scale k (m); it follows the schedule:
@@ -44,7 +49,7 @@ struct RegistrationOptions {
   // shrinking, or after max_iterations (then converged = false).
   int max_iterations = 60;
   double translation_epsilon = 1e-4;  // m
-  double rotation_epsilon = 1e-5;     // rad
+  double rotation_epsilon = 1e-4;     // rad
   // Fewer matched source points than this at any iteration: not converged.
   int min_inliers = 100;
   // The information matrix divides by sigma^2 with sigma = max(fitness, min_residual_sigma).

@@ -68,23 +68,48 @@ RegistrationTarget RegistrationTarget::build(const std::vector<Eigen::Vector3f>&
     kept_normals.push_back(solver.eigenvectors().col(0).normalized().cast<float>());
   }
 
-  // 3. The search hash, points stored in its order.
-  VoxelHash search;
-  search.build(kept_points, options.search_cell_size);
+  // 3. The fine level, points stored in its order.
+  Level& fine = target.fine_;
+  fine.hash.build(kept_points, options.fine_search_cell_size);
   target.points_.resize(kept_points.size());
   target.normals_.resize(kept_points.size());
+  fine.index.resize(kept_points.size());
   for (std::size_t k = 0; k < kept_points.size(); ++k) {
-    target.points_[k] = kept_points[search.order()[k]];
-    target.normals_[k] = kept_normals[search.order()[k]];
+    target.points_[k] = kept_points[fine.hash.order()[k]];
+    target.normals_[k] = kept_normals[fine.hash.order()[k]];
+    fine.index[k] = static_cast<std::uint32_t>(k);
   }
-  target.hash_ = std::move(search);
+  // The coarse level: the first point of each coarse_point_spacing voxel.
+  VoxelHash subsample;
+  subsample.build(target.points_, options.coarse_point_spacing);
+  std::vector<Eigen::Vector3f> coarse_points;
+  std::vector<std::uint32_t> coarse_source;
+  coarse_points.reserve(subsample.voxel_count());
+  coarse_source.reserve(subsample.voxel_count());
+  for (std::uint32_t v = 0; v < subsample.voxel_count(); ++v) {
+    const std::uint32_t k = subsample.order()[subsample.voxel_begin(v)];
+    coarse_points.push_back(target.points_[k]);
+    coarse_source.push_back(k);
+  }
+  Level& coarse = target.coarse_;
+  coarse.hash.build(coarse_points, options.search_cell_size);
+  coarse.index.resize(coarse_points.size());
+  for (std::size_t k = 0; k < coarse_points.size(); ++k)
+    coarse.index[k] = coarse_source[coarse.hash.order()[k]];
   return target;
 }
 
 std::int32_t RegistrationTarget::nearest(const Eigen::Vector3f& query, float max_distance,
                                          float* distance_squared) const {
-  const float cell = hash_.cell_size();
-  const float inv = hash_.inverse_cell_size();
+  const bool fine = max_distance <= fine_.hash.cell_size();
+  return nearest_in(fine ? fine_ : coarse_, query, max_distance, distance_squared);
+}
+
+std::int32_t RegistrationTarget::nearest_in(const Level& level, const Eigen::Vector3f& query,
+                                            float max_distance, float* distance_squared) const {
+  const VoxelHash& hash = level.hash;
+  const float cell = hash.cell_size();
+  const float inv = hash.inverse_cell_size();
   const float limit = std::min(max_distance, cell);
   float best2 = limit * limit;
   std::int32_t best = -1;
@@ -94,22 +119,23 @@ std::int32_t RegistrationTarget::nearest(const Eigen::Vector3f& query, float max
   const VoxelCoord c{static_cast<std::int32_t>(floor.x()), static_cast<std::int32_t>(floor.y()),
                      static_cast<std::int32_t>(floor.z())};
   auto scan_voxel = [&](std::uint32_t v) {
-    const std::uint32_t e = hash_.voxel_begin(v + 1);
-    for (std::uint32_t k = hash_.voxel_begin(v); k < e; ++k) {
-      const float d2 = (points_[k] - query).squaredNorm();
+    const std::uint32_t e = hash.voxel_begin(v + 1);
+    for (std::uint32_t k = hash.voxel_begin(v); k < e; ++k) {
+      const std::uint32_t i = level.index[k];
+      const float d2 = (points_[i] - query).squaredNorm();
       if (d2 < best2) {
         best2 = d2;
-        best = static_cast<std::int32_t>(k);
+        best = static_cast<std::int32_t>(i);
       }
     }
   };
-  if (const std::uint32_t v = hash_.find(voxel_key(c)); v != VoxelHash::kNone) scan_voxel(v);
+  if (const std::uint32_t v = hash.find(voxel_key(c)); v != VoxelHash::kNone) scan_voxel(v);
   for (int dx = -1; dx <= 1; ++dx)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dz = -1; dz <= 1; ++dz) {
         if (dx == 0 && dy == 0 && dz == 0) continue;
         if (box_distance_squared(fraction, dx, dy, dz, cell) >= best2) continue;
-        const std::uint32_t v = hash_.find(voxel_key({c.x + dx, c.y + dy, c.z + dz}));
+        const std::uint32_t v = hash.find(voxel_key({c.x + dx, c.y + dy, c.z + dz}));
         if (v != VoxelHash::kNone) scan_voxel(v);
       }
   if (distance_squared) *distance_squared = best2;

@@ -11,10 +11,13 @@
 //     `min_normal_neighbours` neighbours, or whose surface variation
 //     lambda_min / (lambda_0 + lambda_1 + lambda_2) exceeds `max_surface_variation` (an edge,
 //     a corner, clutter: no plane to slide on), is dropped;
-//  3. the kept points bucketed in a voxel hash of `search_cell_size` and stored in bucket
-//     order, so the points of a voxel are contiguous.
-// nearest() is exact within search_cell_size: it visits the query's voxel, then only those of
-// the 26 neighbours whose box lies closer than the best distance so far.
+//  3. the kept points bucketed in a voxel hash of `fine_search_cell_size` and stored in bucket
+//     order, so the points of a voxel are contiguous (the fine level); one of them per voxel
+//     of `coarse_point_spacing` bucketed in a hash of `search_cell_size` (the coarse level).
+// nearest() searches the fine level when max_distance <= fine_search_cell_size (exact), else
+// the coarse level (the nearest of its subset): it visits the query's voxel, then only those
+// of the 26 neighbours whose box lies closer than the best distance so far. So the many fine
+// iterations of the schedule touch ~10 points per query, the few coarse ones ~25.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -32,7 +35,8 @@ class RegistrationTarget {
                                   const TargetOptions& options = {});
 
   // The index of the nearest target point within max_distance (<= search_cell_size; larger
-  // values are clamped to it) and its squared distance, or -1.
+  // values are clamped to it; beyond fine_search_cell_size: of the coarse subset) and its
+  // squared distance, or -1.
   std::int32_t nearest(const Eigen::Vector3f& query, float max_distance,
                        float* distance_squared) const;
 
@@ -46,7 +50,13 @@ class RegistrationTarget {
   TargetOptions options_;
   std::vector<Eigen::Vector3f> points_;   // in voxel-hash order
   std::vector<Eigen::Vector3f> normals_;  // unit, sign arbitrary
-  VoxelHash hash_;                        // its order() is the identity over points_
+  struct Level {
+    VoxelHash hash;
+    std::vector<std::uint32_t> index;  // hash order -> position in points_
+  };
+  std::int32_t nearest_in(const Level& level, const Eigen::Vector3f& query, float max_distance,
+                          float* distance_squared) const;
+  Level fine_, coarse_;
 };
 
 }  // namespace comap::master::registration
