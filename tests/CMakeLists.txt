@@ -32,6 +32,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
   target_compile_definitions(comap-bench PRIVATE COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
     COMAP_SHARED_DATA="${COMAP_SHARED_DATA}" COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   target_include_directories(comap-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # PCL's registration (GICP, ICP) for bench/registration_bench.cpp only.
+  find_package(PCL REQUIRED COMPONENTS registration)
+  target_link_libraries(comap-bench PRIVATE ${PCL_REGISTRATION_LIBRARIES})
 endif()
 
 # A hostile or suspended client for the robustness tests (tests/integration/robustness_test.cpp).
