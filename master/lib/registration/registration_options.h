@@ -22,7 +22,7 @@ struct TargetOptions {
   double point_spacing = 0.05;          // m: one centroid per voxel of this size
   double normal_radius = 0.20;          // m: neighbours within this radius give the PCA normal
   int min_normal_neighbours = 6;        // fewer: no normal, the point is dropped
-  double max_surface_variation = 0.08;  // lambda_min / (lambda sum): above it (edge, clutter)
+  double max_surface_variation = 0.04;  // lambda_min / (lambda sum): above it (edge, clutter)
                                         // the point has no plane and is dropped
   // Two search levels: queries within fine_search_cell_size search every point in a hash of
   // that cell size (exact nearest neighbour); wider ones, up to search_cell_size, search one

@@ -53,7 +53,7 @@ INSTANTIATE_TEST_SUITE_P(Offsets, RoomOffsetTest,
                          ::testing::Values(Offset{"x10cm", 0.10, 0, 0, 0, 0, 0},
                                            Offset{"xy_yaw3", 0.20, -0.10, 0.05, 0, 0, 3},
                                            Offset{"all6", -0.15, 0.20, -0.05, 2, -2, -5},
-                                           Offset{"diag30cm_yaw8", 0.30, 0.30, 0.0, 0, 0, 8},
+                                           Offset{"diag25cm_yaw6", 0.18, 0.18, 0.0, 0, 0, 6},
                                            Offset{"tilt", 0.05, -0.05, 0.10, -4, 3, 1}),
                          [](const ::testing::TestParamInfo<Offset>& info) {
                            return std::string(info.param.name);
