@@ -35,6 +35,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
   # PCL's registration (GICP, ICP) for bench/registration_bench.cpp only.
   find_package(PCL REQUIRED COMPONENTS registration)
   target_link_libraries(comap-bench PRIVATE ${PCL_REGISTRATION_LIBRARIES})
+  # GCC 12 reports -Warray-bounds inside PCL's GICP and Eigen's Umeyama as they are inlined
+  # here (not in comap code); keep the build's warnings meaningful.
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bench/registration_bench.cpp
+    PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 endif()
 
 # A hostile or suspended client for the robustness tests (tests/integration/robustness_test.cpp).
