@@ -20,6 +20,7 @@ scan::ScanRecord simulate_station_scan(const Scenario& scenario, const World& wo
   record.seq = seq;
   record.stamp = start + station.stamp_offset;
   record.T_world_robot = station.T_world_robot_estimate;
+  if (station.pose_covariance) record.pose_covariance = *station.pose_covariance;
   record.T_robot_sensor = robot.T_robot_sensor;
   const Eigen::Isometry3d T_world_sensor = station.T_world_robot * robot.T_robot_sensor;
   record.image =

@@ -78,6 +78,25 @@ Eigen::Isometry3d parse_mount(Fields& robot) {
   return T;
 }
 
+// `odometry: none` or a mapping of WheelOdometryOptions (absent: none).
+void parse_odometry(Fields& top, Scenario& sc) {
+  const YAML::Node node = top.optional_node("odometry");
+  if (!node) return;
+  if (node.IsScalar() && node.Scalar() == "none") return;
+  if (!node.IsMap())
+    top.fail(node,
+             "key 'odometry' must be 'none' or a mapping (translation_per_m, "
+             "yaw_deg_per_10m, yaw_deg_per_90deg, seed)");
+  Fields f(node, top.source(), "odometry");
+  WheelOdometryOptions o;
+  o.translation_per_m = f.positive_or("translation_per_m", o.translation_per_m, true);
+  o.yaw_deg_per_10m = f.positive_or("yaw_deg_per_10m", o.yaw_deg_per_10m, true);
+  o.yaw_deg_per_90deg = f.positive_or("yaw_deg_per_90deg", o.yaw_deg_per_90deg, true);
+  o.seed = f.unsigned_integer("seed", sc.seed);
+  f.finish();
+  sc.odometry = o;
+}
+
 }  // namespace
 
 const RobotSpec& Scenario::robot(std::string_view id) const {
@@ -88,17 +107,33 @@ const RobotSpec& Scenario::robot(std::string_view id) const {
 
 std::vector<Station> robot_stations(const Scenario& scenario, const RobotSpec& robot) {
   const std::uint64_t robot_seed = derive_seed(scenario.seed, stable_hash(robot.id));
+  std::vector<PlanarPose> path;
+  for (const StationSpec& s : robot.stations) path.push_back({s.x, s.y, s.yaw});
+  std::vector<OdometryPose> odometry;
+  if (scenario.odometry)
+    odometry = integrate_wheel_odometry(
+        path, *scenario.odometry, derive_seed(scenario.odometry->seed, stable_hash(robot.id)));
+  const PoseNoise& noise = scenario.pose_noise;
   std::vector<Station> out;
-  for (std::size_t i = 0; i < robot.stations.size(); ++i) {
-    const StationSpec& s = robot.stations[i];
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const PlanarPose& truth = path[i];
+    const PlanarPose estimate = odometry.empty() ? truth : odometry[i].pose;
     Station st;
     st.index = static_cast<int>(i);
-    st.T_world_robot = geometry::planar_pose(s.x, s.y, 0.0, s.yaw);
+    st.T_world_robot = geometry::planar_pose(truth.x, truth.y, 0.0, truth.yaw);
     Rng rng(derive_seed(robot_seed, 2 * i));
-    const double dx = scenario.pose_noise.translation_sigma * rng.normal();
-    const double dy = scenario.pose_noise.translation_sigma * rng.normal();
-    const double dyaw = scenario.pose_noise.yaw_sigma * rng.normal();
-    st.T_world_robot_estimate = geometry::planar_pose(s.x + dx, s.y + dy, 0.0, s.yaw + dyaw);
+    const double dx = noise.translation_sigma * rng.normal();
+    const double dy = noise.translation_sigma * rng.normal();
+    const double dyaw = noise.yaw_sigma * rng.normal();
+    st.T_world_robot_estimate =
+        geometry::planar_pose(estimate.x + dx, estimate.y + dy, 0.0, estimate.yaw + dyaw);
+    if (!odometry.empty()) {
+      geometry::Matrix6d C = pose_covariance(odometry[i].covariance, *scenario.odometry);
+      C(0, 0) += noise.translation_sigma * noise.translation_sigma;
+      C(1, 1) += noise.translation_sigma * noise.translation_sigma;
+      C(5, 5) += noise.yaw_sigma * noise.yaw_sigma;
+      st.pose_covariance = C;
+    }
     const double t = robot.start_offset + scenario.station_interval * static_cast<double>(i);
     st.stamp_offset = std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(t * 1e9)));
     st.scan_seed = derive_seed(robot_seed, 2 * i + 1);
@@ -131,6 +166,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
     sc.pose_noise.yaw_sigma = f.positive_or("yaw_sigma_deg", 0.0, true) * kDeg;
     f.finish();
   }
+  parse_odometry(top, sc);
 
   std::set<std::string> ids;
   const auto robots = sequence(top.node("robots"), source, "robots");

@@ -8,6 +8,10 @@
 //   rosi: {max_range: 8.0}              # optional RosiModel overrides
 //   scan_noise: {dropout: 0.002}        # optional ScanNoise overrides
 //   pose_noise: {translation_sigma: 0.0, yaw_sigma_deg: 0.0}   # optional, default exact
+//   odometry: none                      # optional, default none: the estimate is the truth
+//   odometry: {translation_per_m: 0.02, yaw_deg_per_10m: 1.0, yaw_deg_per_90deg: 1.0, seed: 3}
+//                                       # drifting wheel odometry (wheel_odometry.h); every key
+//                                       # optional (these defaults; seed: the scenario's)
 //   robots:
 //     - id: rosi-1
 //       start_offset: 0.0               # optional, seconds
@@ -17,12 +21,14 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "range/range_image.h"
 #include "rosi_simulator.h"
+#include "wheel_odometry.h"
 #include "world.h"
 
 namespace comap::sim {
@@ -53,6 +59,8 @@ struct Scenario {
   range::RosiModel rosi;
   ScanNoise scan_noise;
   PoseNoise pose_noise;
+  // Drifting odometry between the stations; none: the estimate is the true station pose.
+  std::optional<WheelOdometryOptions> odometry;
   std::vector<RobotSpec> robots;
 
   // Throws std::out_of_range for an unknown id.
@@ -61,10 +69,17 @@ struct Scenario {
 
 // One visit of one robot: where it truly is, what its pose estimate says, when it scans
 // (offset from the scenario start) and the seed of that scan's simulation.
+//
+// The estimate: with odometry, the wheel odometry's pose at the station (driven from the
+// true first station); else the true pose. pose_noise then adds independent noise per
+// station (translation_sigma on x and y, yaw_sigma on yaw). The covariance: with odometry,
+// the odometry's (wheel_odometry.h) plus pose_noise's variances; else none (the scan keeps
+// the default of scan::ScanRecord).
 struct Station {
   int index = 0;
   Eigen::Isometry3d T_world_robot = Eigen::Isometry3d::Identity();           // truth
   Eigen::Isometry3d T_world_robot_estimate = Eigen::Isometry3d::Identity();  // logged
+  std::optional<geometry::Matrix6d> pose_covariance;                         // logged
   std::chrono::nanoseconds stamp_offset{0};
   std::uint64_t scan_seed = 0;
 };

@@ -7,6 +7,9 @@ world: ../worlds/office.yaml
 seed: 20240611
 station_interval: 20.0
 pose_noise: {translation_sigma: 0.0, yaw_sigma_deg: 0.0}
+# The logged pose estimate is the true station pose until the master registers scans; then
+# the drift of sim/scenarios/office-drift.yaml becomes the default.
+odometry: none
 
 robots:
   # In each room the stations stand near the four corners, each looking across the room to

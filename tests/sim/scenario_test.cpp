@@ -132,5 +132,59 @@ TEST(RobotStations, PoseNoiseIsSeededAndOfTheRightSize) {
   EXPECT_TRUE(again[5].T_world_robot_estimate.isApprox(st[5].T_world_robot_estimate));
 }
 
+TEST(ParseScenario, OdometryIsNoneOrStrictOptions) {
+  const auto with = [](const std::string& line) {
+    std::string text = kScenario;
+    text.replace(text.find("seed: 11\n"), 9, "seed: 11\n" + line + "\n");
+    return text;
+  };
+  EXPECT_FALSE(parse_scenario(kScenario, "sc.yaml", "/").odometry.has_value());
+  EXPECT_FALSE(parse_scenario(with("odometry: none"), "sc.yaml", "/").odometry.has_value());
+  const Scenario sc = parse_scenario(
+      with("odometry: {translation_per_m: 0.05, yaw_deg_per_10m: 2, yaw_deg_per_90deg: 0.5}"),
+      "sc.yaml", "/");
+  ASSERT_TRUE(sc.odometry.has_value());
+  EXPECT_DOUBLE_EQ(sc.odometry->translation_per_m, 0.05);
+  EXPECT_DOUBLE_EQ(sc.odometry->yaw_deg_per_10m, 2.0);
+  EXPECT_DOUBLE_EQ(sc.odometry->yaw_deg_per_90deg, 0.5);
+  EXPECT_EQ(sc.odometry->seed, 11u);  // the scenario's seed unless given
+  const Scenario defaults = parse_scenario(with("odometry: {seed: 5}"), "sc.yaml", "/");
+  ASSERT_TRUE(defaults.odometry.has_value());
+  EXPECT_DOUBLE_EQ(defaults.odometry->translation_per_m, 0.02);
+  EXPECT_EQ(defaults.odometry->seed, 5u);
+  EXPECT_THAT(error_of(with("odometry: {translation_per_m: 0.02, drift: 1}")), HasSubstr("drift"));
+  EXPECT_THAT(error_of(with("odometry: {translation_per_m: -0.02}")),
+              HasSubstr("translation_per_m"));
+  EXPECT_THAT(error_of(with("odometry: lots")), HasSubstr("bad.yaml:3"));
+  EXPECT_THAT(error_of(with("odometry: lots")), HasSubstr("'none' or a mapping"));
+}
+
+TEST(RobotStations, OdometryDriftsFromTheTrueStartAndCarriesItsCovariance) {
+  std::string text = kScenario;
+  text.replace(text.find("seed: 11\n"), 9, "seed: 11\nodometry: {seed: 3}\n");
+  Scenario sc = parse_scenario(text, "sc.yaml", "/");
+  sc.robots[0].stations = {{1, 2, 0}, {9, 2, 0}, {9, 8, M_PI / 2}, {1, 8, M_PI}};
+  const auto st = robot_stations(sc, sc.robots[0]);
+  ASSERT_EQ(st.size(), 4u);
+  EXPECT_TRUE(st[0].T_world_robot_estimate.isApprox(st[0].T_world_robot));
+  double previous = -1.0;
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    SCOPED_TRACE(i);
+    ASSERT_TRUE(st[i].pose_covariance.has_value());
+    const double trace = st[i].pose_covariance->trace();
+    EXPECT_GT(trace, previous);
+    previous = trace;
+    EXPECT_EQ(st[i].T_world_robot_estimate.translation().z(), 0.0);
+  }
+  EXPECT_GT((st[3].T_world_robot_estimate.translation() - st[3].T_world_robot.translation()).norm(),
+            1e-4);
+  // The truth does not move; without odometry there is no covariance to send.
+  sc.odometry.reset();
+  const auto exact = robot_stations(sc, sc.robots[0]);
+  EXPECT_TRUE(exact[3].T_world_robot.isApprox(st[3].T_world_robot));
+  EXPECT_TRUE(exact[3].T_world_robot_estimate.isApprox(exact[3].T_world_robot));
+  EXPECT_FALSE(exact[3].pose_covariance.has_value());
+}
+
 }  // namespace
 }  // namespace comap::sim
