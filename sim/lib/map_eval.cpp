@@ -1,5 +1,7 @@
 #include "map_eval.h"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -139,6 +141,42 @@ bool unobstructed(const World& world, const Eigen::Vector3d& origin, const Eigen
   return hit && hit->distance >= distance - tolerance;
 }
 
+double signed_distance(const World& world, const Eigen::Vector3d& p) {
+  const double d = world.distance_to_surface(p);
+  return world.inside_solid(p) ? -d : d;
+}
+
+// The point-to-plane offset of the map (the header's formula).
+void estimate_offset(const std::vector<Eigen::Vector3f>& map_points, const World& world,
+                     const MapEvalOptions& options, MapQuality& q) {
+  constexpr double h = 1e-4;
+  const std::size_t stride =
+      std::max<std::size_t>(1, map_points.size() / std::max<std::size_t>(1, options.offset_points));
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < map_points.size(); i += stride) {
+    if (!map_points[i].allFinite()) continue;
+    const Eigen::Vector3d p = map_points[i].cast<double>();
+    const double s = signed_distance(world, p);
+    if (std::abs(s) > options.cover_radius) continue;
+    Eigen::Vector3d n;
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector3d e = Eigen::Vector3d::Unit(a) * h;
+      n[a] = (signed_distance(world, p + e) - signed_distance(world, p - e)) / (2.0 * h);
+    }
+    if (!(n.norm() > 0.5)) continue;  // on a ridge of the distance field: no normal
+    n.normalize();
+    A += n * n.transpose();
+    b += s * n;
+    ++q.num_offset_points;
+  }
+  if (q.num_offset_points < 3) return;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
+  // Each direction needs a share of the points' normals (1 % of them).
+  q.offset_valid = eig.eigenvalues().minCoeff() > 0.01 * static_cast<double>(q.num_offset_points);
+  if (q.offset_valid) q.offset = A.ldlt().solve(b);
+}
+
 }  // namespace
 
 bool station_sees(const World& world, const Eigen::Isometry3d& T_world_sensor,
@@ -173,7 +211,9 @@ MapQuality evaluate_map(const std::vector<Eigen::Vector3f>& map_points, const Wo
                  static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(dist.size()))) - 1);
     std::nth_element(dist.begin(), dist.begin() + static_cast<std::ptrdiff_t>(k), dist.end());
     q.p95 = dist[k];
+    q.wall_thickness_p95 = 2.0 * q.p95;
   }
+  estimate_offset(map_points, world, options, q);
 
   // Completeness.
   const PointHash hash(map_points, options.cover_radius);

@@ -1,18 +1,25 @@
 // comap-sim eval | eval-landmark-map | eval-landmarks | learn: what the robots made, against
 // the simulated world's truth (each says which truth it used).
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cloud/cloud_io.h"
 #include "commands.h"
+#include "dds/scan_convert.h"
 #include "eval_landmarks_command.h"
 #include "landmark_evaluation.h"
 #include "landmark_map_eval.h"
 #include "landmarks/landmark_knowledge_io.h"
 #include "map_eval.h"
+#include "pose_error.h"
 #include "process/data_files.h"
+#include "scan_store.h"
 #include "scenario.h"
 #include "world_reader.h"
 
@@ -35,33 +42,128 @@ void add_world_flags(CLI::App* app, WorldFlags& f, const char* scenario_help) {
   app->add_option("--scenario", f.scenario, scenario_help)->check(CLI::ExistingFile);
 }
 
+nlohmann::json figures(const ErrorFigures& f, double scale) {
+  const auto round = [scale](double v) { return std::round(v * scale * 100.0) / 100.0; };
+  return {{"median", round(f.median)}, {"p95", round(f.p95)}, {"max", round(f.max)}};
+}
+
+// Truth of a stored scan: the true pose of the scenario station with the scan's stamp (the
+// scenario epoch + the station's offset: recorded logs, whatever robot id replays them), else
+// the station `seq` of the robot `robot_id` (a live simulated slave stamps with its clock).
+class StationTruth {
+ public:
+  explicit StationTruth(const Scenario& scenario) {
+    for (const auto& robot : scenario.robots)
+      for (const auto& station : robot_stations(scenario, robot)) {
+        by_stamp_[kScenarioEpochNs + station.stamp_offset.count()] = station.T_world_robot;
+        by_seq_[{robot.id, static_cast<std::uint32_t>(station.index)}] = station.T_world_robot;
+      }
+  }
+  const Eigen::Isometry3d* find(const scan::ScanRecord& scan) const {
+    if (auto it = by_stamp_.find(to_nanoseconds(scan.stamp)); it != by_stamp_.end())
+      return &it->second;
+    if (auto it = by_seq_.find({scan.robot_id, scan.seq}); it != by_seq_.end()) return &it->second;
+    return nullptr;
+  }
+
+ private:
+  std::map<std::int64_t, Eigen::Isometry3d> by_stamp_;
+  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> by_seq_;
+};
+
+// The absolute pose error of the poses the master holds for its stored scans (today: the
+// pose each slave sent) against the scenario's true station poses.
+nlohmann::json eval_trajectory(const std::string& store_path, const Scenario& scenario) {
+  const StationTruth truth(scenario);
+  master::ScanStore store(store_path);
+  std::vector<PosePair> pairs;
+  std::map<std::string, std::vector<PosePair>> per_robot;
+  nlohmann::json unmatched = nlohmann::json::array();
+  std::size_t scans = 0;
+  store.for_each([&](const master::StoredScan& stored) {
+    ++scans;
+    const scan::ScanRecord scan = dds::scan_from_cdr(stored.payload);
+    const Eigen::Isometry3d* T = truth.find(scan);
+    if (!T) {
+      unmatched.push_back(scan.robot_id + "/" + std::to_string(scan.seq));
+      return;
+    }
+    pairs.push_back({scan.T_world_robot, *T});
+    per_robot[scan.robot_id].push_back(pairs.back());
+  });
+  const auto report = [](const std::vector<PosePair>& p) {
+    const PoseErrors e = absolute_pose_error(p);
+    return nlohmann::json{{"scans", e.poses},
+                          {"translation_mm", figures(e.translation, 1e3)},
+                          {"rotation_deg", figures(e.rotation, 180.0 / M_PI)}};
+  };
+  nlohmann::json out = report(pairs);
+  out["truth used"] = "the true station poses of " + scenario.source +
+                      ", matched by scan stamp (scenario epoch + station offset), else by "
+                      "robot id and seq";
+  out["poses scored"] = "T_world_robot of every scan in the master's store " + store_path;
+  out["stored_scans"] = scans;
+  out["unmatched"] = unmatched;
+  nlohmann::json robots = nlohmann::json::object();
+  for (const auto& [id, p] : per_robot) robots[id] = report(p);
+  out["per_robot"] = robots;
+  return out;
+}
+
+std::string one_decimal(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", v);
+  return text;
+}
+
 // Truth: the world's surfaces; with a scenario, completeness counts only what its stations
-// could see.
-int eval_map(const std::string& map_path, const WorldFlags& f) {
+// could see, and with a store, the scans' poses are scored against the stations' true poses.
+int eval_map(const std::string& map_path, const WorldFlags& f, const std::string& store_path) {
   const auto points = pcl_bridge::read_cloud(map_path);
   std::vector<Eigen::Isometry3d> stations;
   range::RosiModel model;
+  std::optional<Scenario> scenario;
   if (!f.scenario.empty()) {
-    const auto scenario = load_scenario(f.scenario);
-    model = scenario.rosi;
-    for (const auto& robot : scenario.robots)
-      for (const auto& station : robot_stations(scenario, robot))
+    scenario = load_scenario(f.scenario);
+    model = scenario->rosi;
+    for (const auto& robot : scenario->robots)
+      for (const auto& station : robot_stations(*scenario, robot))
         stations.push_back(station.T_world_robot * robot.T_robot_sensor);
   }
   const MapQuality q = evaluate_map(points, f.load(), stations, model);
+  const double completeness = stations.empty() ? q.completeness_world : q.completeness_visible;
   nlohmann::json out = {{"map", map_path},
                         {"map_points", q.num_map_points},
                         {"rms", q.rms},
                         {"p95", q.p95},
                         {"max", q.max},
                         {"surface_samples", q.num_samples},
-                        {"completeness_world", q.completeness_world}};
-  if (!stations.empty()) {
-    out["visible_samples"] = q.num_visible;
-    out["completeness"] = q.completeness_visible;
-  } else {
-    out["completeness"] = q.completeness_world;
+                        {"completeness_world", q.completeness_world},
+                        {"completeness", completeness},
+                        {"wall_thickness_p95", q.wall_thickness_p95},
+                        {"offset_valid", q.offset_valid},
+                        {"offset", {q.offset.x(), q.offset.y(), q.offset.z()}}};
+  out["truth used"] =
+      "the true surfaces of " + (f.world.empty() ? scenario->world_path : f.world) +
+      (stations.empty() ? std::string()
+                        : "; visibility from the true station poses of " + scenario->source);
+  if (!stations.empty()) out["visible_samples"] = q.num_visible;
+  std::string line = "map RMS " + one_decimal(q.rms * 1e3) + " mm, p95 " +
+                     one_decimal(q.p95 * 1e3) + " mm, wall thickness p95 " +
+                     one_decimal(q.wall_thickness_p95 * 1e3) + " mm, completeness " +
+                     one_decimal(completeness * 100.0) + " %";
+  if (q.offset_valid) line += ", offset " + one_decimal(q.offset.norm() * 1e3) + " mm";
+  if (!store_path.empty()) {
+    if (!scenario) throw std::invalid_argument("--store needs --scenario (the true poses)");
+    out["trajectory"] = eval_trajectory(store_path, *scenario);
+    const auto& t = out["trajectory"];
+    line += "; pose error median/p95/max " + one_decimal(t["translation_mm"]["median"]) + "/" +
+            one_decimal(t["translation_mm"]["p95"]) + "/" +
+            one_decimal(t["translation_mm"]["max"]) + " mm, " +
+            one_decimal(t["rotation_deg"]["median"]) + "/" + one_decimal(t["rotation_deg"]["p95"]) +
+            "/" + one_decimal(t["rotation_deg"]["max"]) + " deg";
   }
+  out["summary"] = line;
   std::cout << out.dump(2) << "\n";
   return 0;
 }
@@ -111,11 +213,19 @@ struct ExtractorFlags {
 std::vector<Command> add_eval_commands(CLI::App& app) {
   auto map_path = std::make_shared<std::string>();
   auto mf = std::make_shared<WorldFlags>();
-  auto* ev = app.add_subcommand("eval", "a fused map's RMS to the true surfaces, completeness");
+  auto* ev =
+      app.add_subcommand("eval",
+                         "a fused map against the true surfaces (RMS, thickness, completeness, "
+                         "offset) and, with --store, the scans' absolute pose error");
   ev->add_option("--map", *map_path, "map file (.ply or .pcd)")
       ->required()
       ->check(CLI::ExistingFile);
   add_world_flags(ev, *mf, "scenario YAML: completeness counts only what its stations could see");
+  auto store_path = std::make_shared<std::string>();
+  ev->add_option("--store", *store_path,
+                 "the master's scan store (SQLite): score every stored scan's pose against the "
+                 "scenario's true station poses")
+      ->check(CLI::ExistingFile);
 
   auto landmarks_path = std::make_shared<std::string>();
   auto lf = std::make_shared<WorldFlags>();
@@ -150,7 +260,7 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
   lrn->add_option("--out", nf->out, "knowledge file to write (YAML)");
 
   return {
-      {ev, [map_path, mf] { return eval_map(*map_path, *mf); }},
+      {ev, [map_path, mf, store_path] { return eval_map(*map_path, *mf, *store_path); }},
       {elm, [landmarks_path, lf, gate] { return eval_landmark_map(*landmarks_path, *lf, *gate); }},
       {evl,
        [xf] {

@@ -93,5 +93,36 @@ TEST_F(MapEval, SimulatedScansGiveAMapOfSensorAccuracy) {
   EXPECT_NEAR(qn.completeness_visible, qe.completeness_visible, 0.02);
 }
 
+// The offset finds a shift of the whole map that the RMS hardly shows: only the surfaces
+// facing the shift move away from the truth.
+TEST_F(MapEval, OffsetRecoversAShiftOfTheMap) {
+  std::vector<Eigen::Vector3f> exact;
+  for (const SurfacePoint& s : visible) exact.push_back(s.position);
+  const MapQuality q0 = evaluate_map(exact, world, stations, model);
+  ASSERT_TRUE(q0.offset_valid);
+  EXPECT_LT(q0.offset.norm(), 1e-5);
+  EXPECT_GT(q0.num_offset_points, 1000u);
+  EXPECT_LT(q0.wall_thickness_p95, 2e-5);
+  for (const Eigen::Vector3f shift :
+       {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0.01f, 0), Eigen::Vector3f(0, 0, 0.01f),
+        Eigen::Vector3f(0.006f, -0.006f, 0.0045f)}) {
+    SCOPED_TRACE(shift.transpose());
+    std::vector<Eigen::Vector3f> shifted = exact;
+    for (auto& p : shifted) p += shift;
+    const MapQuality q = evaluate_map(shifted, world, stations, model);
+    ASSERT_TRUE(q.offset_valid);
+    EXPECT_LT((q.offset - shift.cast<double>()).norm(), 0.001) << q.offset.transpose();
+    EXPECT_NEAR(q.wall_thickness_p95, 2.0 * q.p95, 1e-12);
+  }
+}
+
+TEST_F(MapEval, OffsetNeedsSurfacesOfEveryDirection) {
+  std::vector<Eigen::Vector3f> floor_only;
+  for (const SurfacePoint& s : visible)
+    if (s.kind == SurfaceKind::floor) floor_only.push_back(s.position);
+  ASSERT_FALSE(floor_only.empty());
+  EXPECT_FALSE(evaluate_map(floor_only, world, stations, model).offset_valid);
+}
+
 }  // namespace
 }  // namespace comap::sim
