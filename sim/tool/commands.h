@@ -12,7 +12,7 @@ struct Command {
   std::function<int()> run;
 };
 
-// record, record-stereo, info: the shipped logs and how to read them.
+// record, record-stereo, info, import-3dtk: the shipped logs, how to read them, 3DTK data as logs.
 std::vector<Command> add_log_commands(CLI::App& app);
 // slave, stereo-camera: the simulated sensors as live participants of a DDS domain.
 std::vector<Command> add_live_commands(CLI::App& app);

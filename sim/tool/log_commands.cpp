@@ -1,4 +1,5 @@
-// comap-sim record | record-stereo | info.
+// comap-sim record | record-stereo | info | import-3dtk.
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 #include "dds/scan_log.h"
 #include "dds/stereo_convert.h"
 #include "feature_model.h"
+#include "import_3dtk_log.h"
 #include "process/data_files.h"
 #include "scan_processor.h"
 #include "scenario.h"
@@ -113,6 +115,37 @@ int info(const std::string& log_path) {
   return 0;
 }
 
+struct ImportFlags {
+  std::string dir, out, robot = "3dtk";
+  std::string models = process::data_file("slave/models/features.yaml");
+};
+
+// A 3DTK directory as one robot's scan log (sim/harness/import_3dtk_log.h), stamped from the
+// scenario epoch at 1 s per scan.
+int import_3dtk(const ImportFlags& f) {
+  slave::ScanProcessor processor(slave::load_feature_models(f.models),
+                                 slave::SlaveCamera::above_scanner());
+  Import3dtkLogOptions options;
+  options.robot_id = f.robot;
+  options.epoch_ns = kScenarioEpochNs;
+  const auto scans = import_3dtk_log(f.dir, f.out, processor, options);
+  nlohmann::json entries = nlohmann::json::array();
+  for (const auto& s : scans)
+    entries.push_back({{"source", s.source},
+                       {"rows", s.rows},
+                       {"cols", s.cols},
+                       {"valid_points", s.valid_points},
+                       {"fit_rms_mm", std::round(s.fit_rms_m * 1e6) / 1e3}});
+  std::cout << nlohmann::json{{"log", f.out},
+                              {"robot", f.robot},
+                              {"scans", scans.size()},
+                              {"bytes", fs::file_size(f.out)},
+                              {"entries", entries}}
+                   .dump(2)
+            << "\n";
+  return 0;
+}
+
 }  // namespace
 
 std::vector<Command> add_log_commands(CLI::App& app) {
@@ -140,7 +173,19 @@ std::vector<Command> add_log_commands(CLI::App& app) {
   auto log_path = std::make_shared<std::string>();
   auto* inf = app.add_subcommand("info", "list the scans in a log");
   inf->add_option("--log", *log_path, "MCAP scan log")->required()->check(CLI::ExistingFile);
+
+  auto imf = std::make_shared<ImportFlags>();
+  auto* imp = app.add_subcommand(
+      "import-3dtk", "a 3DTK scan directory (scanNNN.3d + .pose) as a scan log slaves replay");
+  imp->add_option("DIR", imf->dir, "3DTK scan directory")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  imp->add_option("--out", imf->out, "output MCAP scan log")->required();
+  imp->add_option("--robot", imf->robot, "robot id of the scans (a replaying slave sends its own)");
+  imp->add_option("--feature-models", imf->models, "the slave's feature models (YAML)")
+      ->check(CLI::ExistingFile);
   return {{rec, [rf] { return record(*rf); }},
+          {imp, [imf] { return import_3dtk(*imf); }},
           {rst, [sf] { return record_stereo(*sf); }},
           {inf, [log_path] { return info(*log_path); }}};
 }
