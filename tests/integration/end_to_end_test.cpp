@@ -2,6 +2,7 @@
 // three slaves replaying recorded logs, queries of the fused map.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -19,6 +20,28 @@ using std::chrono::milliseconds;
 using std::chrono::seconds;
 
 constexpr double kRangeNoise = 0.005;  // the scenario's RoSi noise, 1 sigma
+
+// Why a fused map (comap-sim eval's JSON) is not the world, or "" when it is: its points lie
+// within 1.5 range sigmas (RMS) of the true surfaces, it is not shifted from them by 3 mm or
+// more (the point-to-plane offset; a shift moves only the surfaces facing it, so the RMS
+// alone passes a map shifted by 1 cm), and it covers 80 % of what the stations could see.
+std::string map_check(const json& q) {
+  std::string why;
+  if (!(q["rms"].get<double>() < 1.5 * kRangeNoise))
+    why += "RMS " + std::to_string(q["rms"].get<double>()) + " m; ";
+  if (!q["offset_valid"].get<bool>()) {
+    why += "no offset estimate; ";
+  } else {
+    const auto& o = q["offset"];
+    const double offset =
+        std::sqrt(std::pow(o[0].get<double>(), 2) + std::pow(o[1].get<double>(), 2) +
+                  std::pow(o[2].get<double>(), 2));
+    if (!(offset < 0.003)) why += "offset " + o.dump() + " m; ";
+  }
+  if (!(q["completeness"].get<double>() > 0.8))
+    why += "completeness " + std::to_string(q["completeness"].get<double>()) + "; ";
+  return why;
+}
 
 class EndToEnd : public ::testing::Test {
  protected:
@@ -150,8 +173,23 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   ASSERT_EQ(rc, 0) << out;
   const json quality = json::parse(out.substr(out.find('{')));
   std::cout << "map quality: " << quality.dump() << "\n";
-  EXPECT_LT(quality["rms"].get<double>(), 2 * kRangeNoise);
-  EXPECT_GT(quality["completeness"].get<double>(), 0.8);
+  EXPECT_EQ(map_check(quality), "") << quality.dump();
+
+  // The same check rejects the map shifted by 1 cm, along a wall normal or up.
+  for (const Eigen::Vector3f shift : {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f)}) {
+    mesh::Mesh shifted = mesh::read_ply_file(path("map.ply"));
+    for (auto& v : shifted.vertices) v += shift;
+    mesh::write_ply_file(path("shifted.ply"), shifted);
+    const auto [shifted_rc, shifted_out] =
+        run({bin("comap-sim"), "eval", "--map", path("shifted.ply"), "--scenario",
+             source_path("sim/scenarios/office.yaml")},
+            path("shifted-eval.log"));
+    ASSERT_EQ(shifted_rc, 0) << shifted_out;
+    const json shifted_quality = json::parse(shifted_out.substr(shifted_out.find('{')));
+    std::cout << "map shifted by " << shift.transpose() << ": " << shifted_quality["summary"]
+              << "\n";
+    EXPECT_NE(map_check(shifted_quality), "") << shifted_quality.dump();
+  }
 
   // A box query returns exactly the exported points inside it.
   const json box =
