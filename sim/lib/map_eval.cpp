@@ -172,8 +172,8 @@ void estimate_offset(const std::vector<Eigen::Vector3f>& map_points, const World
   }
   if (q.num_offset_points < 3) return;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(A);
-  // Each direction needs a share of the points' normals (1 % of them).
-  q.offset_valid = eig.eigenvalues().minCoeff() > 0.01 * static_cast<double>(q.num_offset_points);
+  // Each direction needs the weight of offset_min_facing points facing it.
+  q.offset_valid = eig.eigenvalues().minCoeff() >= options.offset_min_facing;
   if (q.offset_valid) q.offset = A.ldlt().solve(b);
 }
 

@@ -9,8 +9,9 @@
 // has s(p) = n . t, so t = (sum n n^T)^-1 sum s n over up to offset_points points (evenly
 // strided). A map of unbiased scans has t ~ 0; a map shifted by 1 cm has |t| ~ 1 cm even when
 // its RMS barely moves (only the surfaces facing the shift see it). Only meaningful when the
-// map sees surfaces of all three directions (sum n n^T well conditioned; else offset_valid
-// is false).
+// map sees surfaces of all three directions: offset_valid needs the least eigenvalue of
+// sum n n^T to be offset_min_facing (100 points facing that direction: with 5 mm of noise,
+// 0.5 mm of standard error).
 #include <Eigen/Geometry>
 #include <cstddef>
 #include <vector>
@@ -25,6 +26,7 @@ struct MapEvalOptions {
   double cover_radius = 0.05;           // a sample is covered by a map point within this distance
   double visibility_tolerance = 0.005;  // a ray may stop this short of a sample and still see it
   std::size_t offset_points = 50000;    // map points used for the offset (strided)
+  double offset_min_facing = 100.0;     // the least eigenvalue of sum n n^T for a valid offset
 };
 
 struct MapQuality {

@@ -176,7 +176,8 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   EXPECT_EQ(map_check(quality), "") << quality.dump();
 
   // The same check rejects the map shifted by 1 cm, along a wall normal or up.
-  for (const Eigen::Vector3f shift : {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f)}) {
+  for (const Eigen::Vector3f& shift :
+       {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f)}) {
     mesh::Mesh shifted = mesh::read_ply_file(path("map.ply"));
     for (auto& v : shifted.vertices) v += shift;
     mesh::write_ply_file(path("shifted.ply"), shifted);
