@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cloud/cloud_io.h"
 #include "dds/scan_log.h"
 #include "integration/process.h"
 #include "mesh/mesh_io.h"
@@ -178,9 +179,9 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   // The same check rejects the map shifted by 1 cm, along a wall normal or up.
   for (const Eigen::Vector3f& shift :
        {Eigen::Vector3f(0.01f, 0, 0), Eigen::Vector3f(0, 0, 0.01f)}) {
-    mesh::Mesh shifted = mesh::read_ply_file(path("map.ply"));
-    for (auto& v : shifted.vertices) v += shift;
-    mesh::write_ply_file(path("shifted.ply"), shifted);
+    std::vector<Eigen::Vector3f> shifted = pcl_bridge::read_cloud(path("map.ply"));
+    for (auto& p : shifted) p += shift;
+    pcl_bridge::write_cloud(path("shifted.ply"), shifted);
     const auto [shifted_rc, shifted_out] =
         run({bin("comap-sim"), "eval", "--map", path("shifted.ply"), "--scenario",
              source_path("sim/scenarios/office.yaml")},
