@@ -71,15 +71,19 @@ class StationTruth {
   std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> by_seq_;
 };
 
-// The absolute pose error of the poses the master holds for its stored scans (today: the
-// pose each slave sent) against the scenario's true station poses.
+// The absolute pose error of the poses the master holds for its stored scans (its pose
+// graph's optimized pose where the store has one, else the pose the slave sent) against the
+// scenario's true station poses.
 nlohmann::json eval_trajectory(const std::string& store_path, const Scenario& scenario) {
   const StationTruth truth(scenario);
   master::ScanStore store(store_path);
-  std::vector<PosePair> pairs;
+  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> optimized;
+  for (const master::StoredPose& p : store.poses())
+    optimized[{p.robot_id, p.seq}] = p.T_world_robot;
+  std::vector<PosePair> pairs, as_sent;
   std::map<std::string, std::vector<PosePair>> per_robot;
   nlohmann::json unmatched = nlohmann::json::array();
-  std::size_t scans = 0;
+  std::size_t scans = 0, scored_optimized = 0;
   store.for_each([&](const master::StoredScan& stored) {
     ++scans;
     const scan::ScanRecord scan = dds::scan_from_cdr(stored.payload);
@@ -88,7 +92,13 @@ nlohmann::json eval_trajectory(const std::string& store_path, const Scenario& sc
       unmatched.push_back(scan.robot_id + "/" + std::to_string(scan.seq));
       return;
     }
-    pairs.push_back({scan.T_world_robot, *T});
+    Eigen::Isometry3d held = scan.T_world_robot;
+    if (auto it = optimized.find({stored.robot_id, stored.seq}); it != optimized.end()) {
+      held = it->second;
+      ++scored_optimized;
+    }
+    pairs.push_back({held, *T});
+    as_sent.push_back({scan.T_world_robot, *T});
     per_robot[scan.robot_id].push_back(pairs.back());
   });
   const auto report = [](const std::vector<PosePair>& p) {
@@ -101,7 +111,13 @@ nlohmann::json eval_trajectory(const std::string& store_path, const Scenario& sc
   out["truth used"] = "the true station poses of " + scenario.source +
                       ", matched by scan stamp (scenario epoch + station offset), else by "
                       "robot id and seq";
-  out["poses scored"] = "T_world_robot of every scan in the master's store " + store_path;
+  out["poses scored"] = "T_world_robot of every scan in the master's store " + store_path +
+                        ": the optimized pose for " + std::to_string(scored_optimized) +
+                        ", the pose the slave sent for " +
+                        std::to_string(pairs.size() - scored_optimized);
+  out["scored_optimized"] = scored_optimized;
+  // The slaves' own estimates, for comparison (the same as above without optimized poses).
+  out["as_sent"] = report(as_sent);
   out["stored_scans"] = scans;
   out["unmatched"] = unmatched;
   nlohmann::json robots = nlohmann::json::object();
