@@ -7,10 +7,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "map/voxel_key.h"
+
+#include "map/voxel_key.h"
+
 namespace comap::map {
 namespace {
 
 constexpr std::int32_t kOffset = VoxelMap::kMaxVoxelIndex + 1;  // 2^20
+static_assert(kOffset == kVoxelKeyBias, "the map spans what a voxel key packs");
 constexpr float kLimit = static_cast<float>(kOffset);
 constexpr std::size_t kInitialSlots = std::size_t{1} << 10;
 // Home slots come from a 32-bit tag, so the table stays below 2^32 slots.
@@ -20,12 +25,6 @@ constexpr std::size_t kMaxVoxels = std::size_t{1} << 31;
 inline std::int32_t floor_to_int(float v) {
   const auto i = static_cast<std::int32_t>(v);
   return i - static_cast<std::int32_t>(v < static_cast<float>(i));
-}
-
-// 21 bits per axis, biased to unsigned.
-inline std::uint64_t pack(std::int32_t x, std::int32_t y, std::int32_t z) {
-  return (static_cast<std::uint64_t>(x + kOffset) << 42) |
-         (static_cast<std::uint64_t>(y + kOffset) << 21) | static_cast<std::uint64_t>(z + kOffset);
 }
 
 // The murmur3 finalizer, folded to 32 bits: neighbouring voxels land in unrelated slots.
@@ -42,14 +41,6 @@ inline bool in_extent(const Eigen::Vector3f& v) {
   // Written so that NaN fails every comparison.
   return v.x() >= -kLimit && v.x() < kLimit && v.y() >= -kLimit && v.y() < kLimit &&
          v.z() >= -kLimit && v.z() < kLimit;
-}
-
-// The voxel's integer coordinates (its min corner in voxel units).
-inline Eigen::Vector3i unpack(std::uint64_t key) {
-  constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
-  return {static_cast<std::int32_t>((key >> 42) & kMask) - kOffset,
-          static_cast<std::int32_t>((key >> 21) & kMask) - kOffset,
-          static_cast<std::int32_t>(key & kMask) - kOffset};
 }
 
 void check_count(std::size_t got, std::size_t per_point, std::size_t points, const char* field,
@@ -193,7 +184,7 @@ std::size_t VoxelMap::accumulate(const View& scan, const Eigen::Isometry3d& T_wo
     const Eigen::Vector3f v = q * inv_voxel_size_;
     if (!in_extent(v)) continue;
     const std::int32_t ix = floor_to_int(v.x()), iy = floor_to_int(v.y()), iz = floor_to_int(v.z());
-    const std::uint64_t key = pack(ix, iy, iz);
+    const std::uint64_t key = pack_voxel_key(ix, iy, iz);
     std::uint32_t index;
     if (have_last && key == last_key) {
       index = last_index;
@@ -354,7 +345,7 @@ void VoxelMap::erase(std::uint32_t index) {
 }
 
 Eigen::Vector3f VoxelMap::centroid(const Voxel& voxel) const {
-  const Eigen::Vector3d corner = unpack(voxel.key).cast<double>();
+  const Eigen::Vector3d corner = unpack_voxel_key(voxel.key).cast<double>();
   const double n = voxel.hits > 0 ? static_cast<double>(voxel.hits) * kFineScale : 1.0;
   const Eigen::Vector3d offset(static_cast<double>(voxel.sum[0]) / n,
                                static_cast<double>(voxel.sum[1]) / n,
@@ -442,7 +433,7 @@ std::vector<Eigen::Vector3f> VoxelMap::points_in_box(const Eigen::Vector3f& min,
     for (std::int32_t x = x0; x <= x1; ++x)
       for (std::int32_t y = y0; y <= y1; ++y)
         for (std::int32_t z = z0; z <= z1; ++z) {
-          const Slot& s = slots_[find_slot(pack(x, y, z))];
+          const Slot& s = slots_[find_slot(pack_voxel_key(x, y, z))];
           if (s.index != kEmpty && inside(centroid(voxels_[s.index]))) hits.push_back(s.index);
         }
     std::sort(hits.begin(), hits.end());

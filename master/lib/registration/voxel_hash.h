@@ -12,6 +12,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "map/voxel_key.h"
+
 namespace comap::master::registration {
 
 struct VoxelCoord {
@@ -24,13 +26,8 @@ inline VoxelCoord voxel_of(const Eigen::Vector3f& p, float inverse_cell_size) {
           static_cast<std::int32_t>(std::floor(p.z() * inverse_cell_size))};
 }
 
-// 21 bits per axis, offset by 2^20; never equals VoxelHash::kEmpty (bit 63 stays clear).
-inline std::uint64_t voxel_key(const VoxelCoord& v) {
-  constexpr std::uint64_t kBias = 1u << 20, kMask = (1u << 21) - 1;
-  return ((static_cast<std::uint64_t>(v.x + kBias) & kMask) << 42) |
-         ((static_cast<std::uint64_t>(v.y + kBias) & kMask) << 21) |
-         (static_cast<std::uint64_t>(v.z + kBias) & kMask);
-}
+// map/voxel_key.h: never equals VoxelHash::kEmpty (bit 63 stays clear).
+inline std::uint64_t voxel_key(const VoxelCoord& v) { return map::pack_voxel_key(v.x, v.y, v.z); }
 
 class VoxelHash {
  public:
