@@ -9,8 +9,6 @@
 
 #include "map/voxel_key.h"
 
-#include "map/voxel_key.h"
-
 namespace comap::map {
 namespace {
 
