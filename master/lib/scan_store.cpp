@@ -86,8 +86,7 @@ ScanStore::ScanStore(const std::string& path) : path_(path), st_(std::make_uniqu
     const bool fresh = is_fresh_store();
     set_durability();
     if (fresh) create_schema();
-    migrate();
-    check_schema_version();
+    check_schema_version();  // migrating an older version in place
     prepare_statements();
   } catch (...) {
     st_.reset();
@@ -134,39 +133,35 @@ void ScanStore::set_durability() {
 }
 
 // IF NOT EXISTS / OR IGNORE: two processes creating the same fresh store both succeed.
-void ScanStore::create_schema() {
-  exec("BEGIN IMMEDIATE", "begin creating the schema");
+// Only this transaction is undone on an error; everything committed before stays.
+void ScanStore::in_transaction(const std::string& what, const std::function<void()>& body) {
+  exec("BEGIN IMMEDIATE", ("begin " + what).c_str());
   try {
+    body();
+    exec("COMMIT", ("commit " + what).c_str());
+  } catch (...) {
+    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+void ScanStore::create_schema() {
+  in_transaction("creating the schema", [&] {
     exec(kSchema, "create the schema");
     exec(kPosesSchema, "create the pose table");
     const std::string meta = std::string("INSERT OR IGNORE INTO comap_meta VALUES ('schema', '") +
                              kSchemaName + "'), ('version', '" + std::to_string(kSchemaVersion) +
                              "')";
     exec(meta.c_str(), "write the schema version");
-    exec("COMMIT", "commit the schema");
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  });
 }
 
-// Version 1 stores (no pose table) gain it; anything else is left to the version check.
-void ScanStore::migrate() {
-  sqlite3_stmt* raw = nullptr;
-  if (sqlite3_prepare_v2(db_, "SELECT value FROM comap_meta WHERE key = 'version'", -1, &raw,
-                         nullptr) != SQLITE_OK)
-    fail("read comap_meta");
-  Stmt s(raw);
-  if (sqlite3_step(s.get()) != SQLITE_ROW || column_text(s.get(), 0) != "1") return;
-  exec("BEGIN IMMEDIATE", "begin migrating the store to version 2");
-  try {
+// Version 1 (no pose table) to 2.
+void ScanStore::migrate_from_version_1() {
+  in_transaction("migrating the store to version 2", [&] {
     exec(kPosesSchema, "create the pose table");
     exec("UPDATE comap_meta SET value = '2' WHERE key = 'version'", "write the schema version");
-    exec("COMMIT", "commit the migration");
-  } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  });
 }
 
 void ScanStore::check_schema_version() {
@@ -179,9 +174,13 @@ void ScanStore::check_schema_version() {
   Stmt s(raw);
   if (sqlite3_step(s.get()) != SQLITE_ROW) fail("read comap_meta");
   const std::string name = column_text(s.get(), 0);
-  const std::string version = column_text(s.get(), 1);
+  std::string version = column_text(s.get(), 1);
   if (name != kSchemaName)
     throw StoreError("scan store '" + path_ + "': not a comap scan store (schema '" + name + "')");
+  if (version == "1") {
+    migrate_from_version_1();
+    version = "2";
+  }
   if (version != std::to_string(kSchemaVersion))
     throw StoreError("scan store '" + path_ + "': schema version " + version +
                      ", this build reads version " + std::to_string(kSchemaVersion));
@@ -262,16 +261,10 @@ std::vector<scan::AckStatus> ScanStore::put_batch(
   std::vector<scan::AckStatus> results;
   results.reserve(scans.size());
   if (scans.empty() && rejection_counts.empty()) return results;
-  exec("BEGIN IMMEDIATE", "begin a batch of scans");
-  try {
+  in_transaction("a batch of scans", [&] {
     for (const StoredScan& scan : scans) results.push_back(insert(scan));
     for (const auto& [reason, n] : rejection_counts) add_rejections(reason, n);
-    exec("COMMIT", "commit a batch of scans");
-  } catch (...) {
-    // Only this batch is undone; everything committed before stays.
-    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  });
   return results;
 }
 
@@ -344,8 +337,7 @@ std::map<std::string, std::uint64_t> ScanStore::rejections() {
 
 void ScanStore::put_poses(const std::vector<StoredPose>& poses) {
   if (poses.empty()) return;
-  exec("BEGIN IMMEDIATE", "begin storing poses");
-  try {
+  in_transaction("storing poses", [&] {
     for (const StoredPose& p : poses) {
       Use use(st_->put_pose.get());
       const Eigen::Quaterniond q(p.T_world_robot.rotation());
@@ -358,11 +350,7 @@ void ScanStore::put_poses(const std::vector<StoredPose>& poses) {
       if (sqlite3_step(use.stmt) != SQLITE_DONE)
         fail("store the pose of scan (" + p.robot_id + ", " + std::to_string(p.seq) + ")");
     }
-    exec("COMMIT", "commit poses");
-  } catch (...) {
-    if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
+  });
 }
 
 std::vector<StoredPose> ScanStore::poses() {

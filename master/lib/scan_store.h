@@ -92,7 +92,9 @@ class ScanStore {
   void set_durability();
   void create_schema();
   void check_schema_version();
-  void migrate();
+  void migrate_from_version_1();
+  // Runs body between BEGIN IMMEDIATE and COMMIT; on any error rolls back and rethrows.
+  void in_transaction(const std::string& what, const std::function<void()>& body);
   void prepare_statements();
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;
