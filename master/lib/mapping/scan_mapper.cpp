@@ -73,9 +73,11 @@ MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
                            const geometry::Matrix6d& covariance) {
   MappedScan out;
   out.T_world_sensor_estimate = T_world_sensor_estimate;
+  // Built before the graph learns of the scan, so a failure leaves nodes, targets and fused
+  // poses aligned.
+  auto target = registration::RegistrationTarget::build(scan.points, options_.target);
   out.node = graph_.add_scan(robot_id, seq, T_world_sensor_estimate, covariance);
-  targets_.push_back(registration::RegistrationTarget::build(scan.points, options_.target));
-  fused_.push_back(graph_.pose(out.node));  // placeholder until fused below
+  targets_.push_back(std::move(target));
 
   const Eigen::Isometry3d T_world_new = graph_.pose(out.node);
   for (PoseGraph::Node j : overlapping_scans(scan, out.node)) {
@@ -100,7 +102,7 @@ MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
   out.graph = graph_.optimize();
   out.T_world_sensor = graph_.pose(out.node);
   map_.insert(scan, out.T_world_sensor);
-  fused_.back() = out.T_world_sensor;
+  fused_.push_back(out.T_world_sensor);
   out.moved = fuse_again_moved_scans();
   return out;
 }
