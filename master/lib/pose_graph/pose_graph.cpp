@@ -45,7 +45,8 @@ geometry::Matrix6d square_root_information(const geometry::Matrix6d& covariance)
   return llt.matrixL().transpose();
 }
 
-// r = sqrt(I) [R_a^T (p_b - p_a) - p_ab; 2 vec(q_ab^-1 q_a^-1 q_b)] (the header's residual).
+// r = sqrt(I) [R_a^T (p_b - p_a) - p_ab; 2 vec(q_ab^-1 q_a^-1 q_b)] (the header's residual);
+// with a = the world (the identity) it is an anchor's.
 struct RelativePoseError {
   RelativePoseError(const Eigen::Isometry3d& T_a_b, const geometry::Matrix6d& sqrt_information)
       : p_ab(T_a_b.translation()), q_ab(T_a_b.rotation()), sqrt_info(sqrt_information) {}
@@ -66,28 +67,6 @@ struct RelativePoseError {
 
   Eigen::Vector3d p_ab;
   Eigen::Quaterniond q_ab;
-  geometry::Matrix6d sqrt_info;
-};
-
-// The anchor: the same residual against the world (translation in world coordinates).
-struct AnchorError {
-  AnchorError(const Eigen::Isometry3d& T_world_b, const geometry::Matrix6d& sqrt_information)
-      : p(T_world_b.translation()), q(T_world_b.rotation()), sqrt_info(sqrt_information) {}
-
-  template <typename T>
-  bool operator()(const T* pb, const T* qb, T* residual) const {
-    const Eigen::Map<const Eigen::Matrix<T, 3, 1>> p_b(pb);
-    const Eigen::Map<const Eigen::Quaternion<T>> q_b(qb);
-    const Eigen::Quaternion<T> dq = q.template cast<T>().conjugate() * q_b;
-    Eigen::Map<Eigen::Matrix<T, 6, 1>> r(residual);
-    r.template head<3>() = p_b - p.template cast<T>();
-    r.template tail<3>() = T(2.0) * dq.vec();
-    r.applyOnTheLeft(sqrt_info.template cast<T>());
-    return true;
-  }
-
-  Eigen::Vector3d p;
-  Eigen::Quaterniond q;
   geometry::Matrix6d sqrt_info;
 };
 
@@ -146,16 +125,18 @@ struct PoseGraph::Impl {
   std::map<std::pair<std::string, std::uint32_t>, Node> index;
   std::map<std::string, Node> last_of_robot;
   PoseGraphSummary counts;
+  NodeData world;  // the identity pose, constant: what anchors hold a scan to
 
   void add_block(NodeData& n) {
     problem.AddParameterBlock(n.p, 3);
     problem.AddParameterBlock(n.q, 4, new ceres::EigenQuaternionManifold());
   }
+  // An anchor is the relative residual against the world: a constant identity pose.
   void anchor(NodeData& n) {
     const auto sqrt_info = square_root_information(floored_covariance(n.covariance, options));
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AnchorError, 6, 3, 4>(
-                                 new AnchorError(n.estimate, sqrt_info)),
-                             nullptr, n.p, n.q);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseError, 6, 3, 4, 3, 4>(
+                                 new RelativePoseError(n.estimate, sqrt_info)),
+                             nullptr, world.p, world.q, n.p, n.q);
     ++counts.anchors;
   }
 };
@@ -163,6 +144,9 @@ struct PoseGraph::Impl {
 PoseGraph::PoseGraph(const PoseGraphOptions& options) : impl_(std::make_unique<Impl>()) {
   options.validate();
   impl_->options = options;
+  impl_->add_block(impl_->world);
+  impl_->problem.SetParameterBlockConstant(impl_->world.p);
+  impl_->problem.SetParameterBlockConstant(impl_->world.q);
 }
 
 PoseGraph::~PoseGraph() = default;
