@@ -41,6 +41,22 @@ StoredScan make_scan(const std::string& robot, std::uint32_t seq, std::size_t by
   return scan;
 }
 
+// Runs SQL on the file through a connection of its own, as another process would.
+::testing::AssertionResult execute_sql(const std::string& file, const char* sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open(file.c_str(), &db) != SQLITE_OK) {
+    sqlite3_close(db);
+    return ::testing::AssertionFailure() << "cannot open " << file;
+  }
+  char* message = nullptr;
+  const int rc = sqlite3_exec(db, sql, nullptr, nullptr, &message);
+  const std::string why = message ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(db);
+  if (rc != SQLITE_OK) return ::testing::AssertionFailure() << sql << ": " << why;
+  return ::testing::AssertionSuccess();
+}
+
 std::vector<StoredScan> read_all(ScanStore& store) {
   std::vector<StoredScan> out;
   store.for_each([&](const StoredScan& s) { out.push_back(s); });
@@ -109,17 +125,10 @@ TEST_F(ScanStoreTest, BatchIsOneTransactionWithPerItemResults) {
 TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
   ScanStore store(path());
   ASSERT_EQ(store.put(make_scan("r1", 1)), scan::AckStatus::stored);
-  {
-    // Failure injection from outside: a trigger that aborts the insert of seq 666.
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db,
-                           "CREATE TRIGGER boom BEFORE INSERT ON scans WHEN NEW.seq = 666 "
-                           "BEGIN SELECT RAISE(ABORT, 'injected failure'); END",
-                           nullptr, nullptr, nullptr),
-              SQLITE_OK);
-    sqlite3_close(db);
-  }
+  // Failure injection from outside: a trigger that aborts the insert of seq 666.
+  ASSERT_TRUE(execute_sql(path(),
+                          "CREATE TRIGGER boom BEFORE INSERT ON scans WHEN NEW.seq = 666 "
+                          "BEGIN SELECT RAISE(ABORT, 'injected failure'); END"));
   ScanStore reopened(path());  // the trigger is part of the schema the connection reads
   const std::vector<StoredScan> batch = {make_scan("r1", 2), make_scan("r1", 3),
                                          make_scan("r1", 666), make_scan("r1", 4)};
@@ -152,17 +161,10 @@ TEST_F(ScanStoreTest, ABatchCountsItsRejectionsInItsOwnTransaction) {
   EXPECT_TRUE(store.put_batch({}, {{"bad_size", 1}}).empty());
   EXPECT_EQ(store.rejections(),
             (std::map<std::string, std::uint64_t>{{"bad_size", 3}, {"non_finite", 1}}));
-  {
-    // When counting fails, the batch's scans are not stored either.
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db,
-                           "CREATE TRIGGER boom BEFORE UPDATE ON rejections "
-                           "BEGIN SELECT RAISE(ABORT, 'injected failure'); END",
-                           nullptr, nullptr, nullptr),
-              SQLITE_OK);
-    sqlite3_close(db);
-  }
+  // When counting fails, the batch's scans are not stored either.
+  ASSERT_TRUE(execute_sql(path(),
+                          "CREATE TRIGGER boom BEFORE UPDATE ON rejections "
+                          "BEGIN SELECT RAISE(ABORT, 'injected failure'); END"));
   EXPECT_THROW(store.put_batch({make_scan("r1", 2)}, counts), StoreError);
   EXPECT_FALSE(store.contains("r1", 2));
   EXPECT_EQ(store.size(), 1u);
@@ -201,12 +203,7 @@ TEST_F(ScanStoreTest, AFileThatIsNotAStoreIsAClearError) {
   }
 
   const std::string foreign = path("foreign.db");
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(foreign.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(db);
-  }
+  ASSERT_TRUE(execute_sql(foreign, "CREATE TABLE t(x)"));
   try {
     ScanStore store(foreign);
     FAIL() << "opened a foreign database";
@@ -253,16 +250,10 @@ TEST_F(ScanStoreTest, AVersionOneStoreGainsThePoseTableAndKeepsItsScans) {
     ScanStore store(path());
     store.put(make_scan("a", 1));
   }
-  {  // what a version-1 build left behind
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db,
-                           "DROP TABLE scan_poses; UPDATE comap_meta SET value = '1' WHERE key = "
-                           "'version'",
-                           nullptr, nullptr, nullptr),
-              SQLITE_OK);
-    sqlite3_close(db);
-  }
+  // What a version-1 build left behind.
+  ASSERT_TRUE(execute_sql(path(),
+                          "DROP TABLE scan_poses; UPDATE comap_meta SET value = '1' WHERE key = "
+                          "'version'"));
   ScanStore store(path());
   ASSERT_EQ(read_all(store).size(), 1u);
   store.put_poses({{"a", 1, pose_at(1.0, 0.5)}});
@@ -271,14 +262,7 @@ TEST_F(ScanStoreTest, AVersionOneStoreGainsThePoseTableAndKeepsItsScans) {
 
 TEST_F(ScanStoreTest, AStoreOfAnotherVersionIsAClearError) {
   { ScanStore store(path()); }
-  {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open(path().c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "UPDATE comap_meta SET value = '9' WHERE key = 'version'", nullptr,
-                           nullptr, nullptr),
-              SQLITE_OK);
-    sqlite3_close(db);
-  }
+  ASSERT_TRUE(execute_sql(path(), "UPDATE comap_meta SET value = '9' WHERE key = 'version'"));
   try {
     ScanStore store(path());
     FAIL() << "opened a version-9 store";
