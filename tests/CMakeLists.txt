@@ -3,26 +3,38 @@ include(GoogleTest)
 set(COMAP_SOURCE_ROOT ${PROJECT_SOURCE_DIR})
 set(COMAP_SHARED_DATA ${PROJECT_SOURCE_DIR}/../shared/data)
 
+# comap_test_binary(name folder [SERIAL gtest-filter] libraries...): the tests the filter
+# matches run alone (RUN_SERIAL): their figures are about the process under test, and another
+# test sharing the two cores would make them figures about the machine.
 function(comap_test_binary name folder)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "SERIAL" "")
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
     return()
   endif()
   add_executable(${name} ${sources})
-  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
+    GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
     COMAP_SHARED_DATA="${COMAP_SHARED_DATA}"
     COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(arg_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${arg_SERIAL}"
+      PROPERTIES TIMEOUT 600)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${arg_SERIAL}"
+      PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  endif()
 endfunction()
 
 comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds)
 comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common comap_common_pcl)
 comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_slave comap_common)
 comap_test_binary(comap_slave_tests slave comap_slave_node comap_sim comap_common)
-comap_test_binary(comap_integration_tests integration comap_dds comap_common comap_common_pcl
+comap_test_binary(comap_integration_tests integration SERIAL "Robustness.AFlood*" comap_dds comap_common comap_common_pcl
   nlohmann_json::nlohmann_json)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)
