@@ -41,14 +41,17 @@ nlohmann::json SlaveReport::to_json() const {
           {"rejected", rejected},
           {"repeated_acks", repeated_acks},
           {"pending", pending},
-          {"publish_timeouts", publish_timeouts}};
+          {"publish_timeouts", publish_timeouts},
+          {"resends", resends}};
 }
 
 struct SlaveNode::Endpoints {
   explicit Endpoints(const dds::Participant& p)
-      : scans(p, dds::scan_qos()), acks(p, dds::reliable_qos()), status(p, dds::status_qos()) {}
-  dds::Writer<comap_msg_Scan> scans;
+      : acks(p, dds::reliable_qos()), scans(p, dds::scan_qos()), status(p, dds::status_qos()) {}
+  // The ack reader first, so that its discovery usually precedes the scan writer's; the
+  // resend timer covers the case where it does not.
   dds::Reader<comap_msg_ScanAck> acks;
+  dds::Writer<comap_msg_Scan> scans;
   dds::Writer<comap_msg_SlaveStatus> status;
 };
 
@@ -56,7 +59,8 @@ SlaveNode::SlaveNode(const SlaveNodeOptions& options)
     : options_(options),
       participant_(options.domain),
       endpoints_(std::make_unique<Endpoints>(participant_)),
-      waitset_(participant_) {
+      waitset_(participant_),
+      outbox_(options.resend) {
   waitset_.attach_data(endpoints_->acks.get());
   last_pose_ = dds::to_wire(Eigen::Isometry3d::Identity());
 }
@@ -85,6 +89,7 @@ SlaveReport SlaveNode::run(ScanSource& source) {
     if (source_done_ && outbox_.pending() == 0 && options_.exit_when_done) break;
     waitset_.wait(period.count() > 0 ? 0.05 : 0.2);
     take_acks();
+    resend_due();
     if (Steady::now() >= next_status) {
       send_status();
       next_status = Steady::now() + seconds(options_.status_period);
@@ -96,7 +101,7 @@ SlaveReport SlaveNode::run(ScanSource& source) {
                      outbox_.published_count(), outbox_.stored(),
                      outbox_.duplicates(),      outbox_.rejected(),
                      outbox_.repeated_acks(),   outbox_.pending(),
-                     publish_timeouts_};
+                     publish_timeouts_,         outbox_.resends()};
   spdlog::info("{}: {} published, {} stored, {} already stored, {} rejected, {} pending",
                options_.robot_id, report.published, report.stored, report.already_stored,
                report.rejected, report.pending);
@@ -126,9 +131,25 @@ void SlaveNode::publish_due(ScanSource& source) {
                  msg.seq);
     return;
   }
-  outbox_.published(msg.seq);
+  const std::uint32_t seq = msg.seq;
+  outbox_.published(seq, Steady::now());
   last_pose_ = msg.T_world_robot;
+  in_flight_.emplace(seq, std::move(*held_));
   held_.reset();
+}
+
+void SlaveNode::resend_due() {
+  const auto now = Steady::now();
+  for (const std::uint32_t seq : outbox_.due_for_resend(now)) {
+    const auto it = in_flight_.find(seq);
+    if (it == in_flight_.end()) continue;
+    if (!endpoints_->scans.try_write(it->second.msg())) {
+      ++publish_timeouts_;
+      return;  // the master's reader is full: try again on the next turn
+    }
+    outbox_.resent(seq, now);
+    spdlog::info("{}: scan {} unacknowledged; sent again", options_.robot_id, seq);
+  }
 }
 
 void SlaveNode::take_acks() {
@@ -136,6 +157,7 @@ void SlaveNode::take_acks() {
     if (std::strncmp(ack.robot_id, options_.robot_id.c_str(), sizeof ack.robot_id) != 0) return;
     const scan::AckStatus status = status_of(ack.status);
     if (outbox_.acknowledge(ack.seq, status) != AckEffect::completed) return;
+    in_flight_.erase(ack.seq);
     if (status == scan::AckStatus::rejected)
       spdlog::warn("{}: scan {} rejected by the master: {}", options_.robot_id, ack.seq,
                    ack.reason);

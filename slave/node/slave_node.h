@@ -5,9 +5,12 @@
 // (re)appears receives every scan still unacknowledged from that history.
 //
 // Flow: at most `window` scans wait for acknowledgements; `rate_hz` paces the publishing. A
-// publish that times out (the master's reader is full) keeps the scan and tries again.
+// publish that times out (the master's reader is full) keeps the scan and tries again. A scan
+// that waits longer than its resend interval for its acknowledgement (scan_outbox.h: a lost
+// ack) is sent again; the node keeps the scans in flight (at most `window`) for that.
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -26,6 +29,7 @@ struct SlaveNodeOptions {
   double rate_hz = 0;       // 0: as fast as acknowledgements allow
   bool exit_when_done = false;
   double status_period = 1.0;
+  ResendOptions resend;
   // How this slave meshes its scans, sent with each scan that carries no recipe of its own,
   // so the master rebuilds exactly that mesh.
   range::TriangulationOptions triangulation;
@@ -37,7 +41,7 @@ struct SlaveReport {
   std::size_t scans = 0;  // the source's total
   std::uint64_t published = 0, stored = 0, already_stored = 0, rejected = 0, repeated_acks = 0;
   std::size_t pending = 0;
-  std::uint64_t publish_timeouts = 0;
+  std::uint64_t publish_timeouts = 0, resends = 0;
   nlohmann::json to_json() const;
 };
 
@@ -58,6 +62,7 @@ class SlaveNode {
   struct Endpoints;
   void publish_due(ScanSource& source);
   void take_acks();
+  void resend_due();
   void send_status();
 
   SlaveNodeOptions options_;
@@ -66,7 +71,8 @@ class SlaveNode {
   dds::WaitSet waitset_;
   std::atomic<bool> stopping_{false};
   ScanOutbox outbox_;
-  std::optional<OutgoingScan> held_;  // taken from the source, not yet published
+  std::optional<OutgoingScan> held_;                 // taken from the source, not yet published
+  std::map<std::uint32_t, OutgoingScan> in_flight_;  // published, not yet acknowledged
   bool source_done_ = false;
   std::size_t total_ = 0;
   std::uint64_t publish_timeouts_ = 0;

@@ -17,6 +17,17 @@ inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::strin
       ->check(CLI::NonNegativeNumber);
   app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")
       ->check(CLI::PositiveNumber);
+  app.add_option_function<double>(
+         "--resend-after",
+         [&options](double s) {
+           options.resend.first_interval =
+               std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                   std::chrono::duration<double>(s));
+         },
+         "send a scan again when unacknowledged for this many seconds (default 5; doubles per "
+         "resend, "
+         "up to 60)")
+      ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
   app.add_option("--mesh-edge-factor", options.triangulation.edge_factor,

@@ -6,9 +6,11 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "dds/bounded_string.h"
 #include "dds/endpoints.h"
 #include "dds/scan_convert.h"
 #include "geometry/pose.h"
@@ -53,6 +55,7 @@ class Robustness : public ::testing::Test {
         with_domain({bin("comap-master"), "--store", path("m.db"), "--fleet", path("fleet.yaml")}),
         path("master.log"));
     EXPECT_TRUE(master->wait_for_output("listening on domain", seconds(20))) << master->output();
+    master_ = master.get();
     return master;
   }
   // The slave's exit status once every scan of its log is acknowledged.
@@ -61,7 +64,7 @@ class Robustness : public ::testing::Test {
         run(with_domain({bin("comap-slave"), "--id", robot, "--replay", source_path(log),
                          "--exit-when-done", "--report", path(robot + ".json")}),
             path(robot + ".log"), seconds(90));
-    EXPECT_EQ(rc, 0) << out;
+    EXPECT_EQ(rc, 0) << out << "\n--- master ---\n" << (master_ ? master_->output() : "(none)");
     return rc;
   }
   // One comap-query; the JSON it printed (null when it failed) and how long it took.
@@ -91,6 +94,7 @@ class Robustness : public ::testing::Test {
 
   ReservedDomain domain_;
   fs::path dir_;
+  const ChildProcess* master_ = nullptr;  // the running master, for failure messages
 };
 
 long rss_kib(pid_t pid) {
@@ -141,6 +145,43 @@ TEST_F(Robustness, AReaderThatNeverTakesTheAcksStopsNobody) {
   EXPECT_EQ(stats["rejected"], 5000) << stats.dump();
   EXPECT_EQ(stats["node"]["acks_timed_out"], 0) << stats.dump();
   EXPECT_TRUE(master->running());
+}
+
+// A master whose first acknowledgement of every scan is lost (this test plays the master: it
+// answers only the second copy of each scan). The slave's resend timer must send each scan
+// again and finish; a slave without it would wait for ever.
+TEST_F(Robustness, ALostAcknowledgementIsHealedByTheSlavesResend) {
+  dds::Participant participant(domain_options());
+  dds::Reader<comap_msg_Scan> scans(participant, dds::scan_reader_qos());
+  dds::Writer<comap_msg_ScanAck> acks(participant, dds::ack_qos());
+  std::atomic<bool> done{false};
+  std::map<std::uint32_t, int> copies;
+  std::thread fake_master([&] {
+    while (!done) {
+      scans.take_each([&](const comap_msg_Scan& scan, const dds_sample_info_t&) {
+        if (++copies[scan.seq] < 2) return;  // the first copy's ack is "lost"
+        comap_msg_ScanAck ack{};
+        dds::copy_bounded(ack.robot_id, scan.robot_id);
+        ack.seq = scan.seq;
+        ack.status = copies[scan.seq] == 2 ? comap_msg_ACK_STORED : comap_msg_ACK_DUPLICATE;
+        acks.write(ack);
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+  const auto [rc, out] =
+      run(with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
+                       source_path("sim/logs/rosi-1.mcap"), "--exit-when-done", "--resend-after",
+                       "0.5", "--report", path("rosi-1.json")}),
+          path("rosi-1.log"), seconds(60));
+  done = true;
+  fake_master.join();
+  ASSERT_EQ(rc, 0) << out;
+  const json report = json::parse(std::ifstream(path("rosi-1.json")));
+  EXPECT_EQ(report["stored"], 8) << report.dump();
+  EXPECT_EQ(report["pending"], 0) << report.dump();
+  EXPECT_GE(report["resends"], 8) << report.dump();
+  for (const auto& [seq, n] : copies) EXPECT_GE(n, 2) << "scan " << seq;
 }
 
 // Scans from a robot outside the fleet, as fast as one writer can send them: full-size RoSi
