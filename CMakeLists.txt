@@ -11,6 +11,13 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra)
+# A clean build on two cores is dominated by headers every file shares (CLI11, JSON, Eigen,
+# OpenCV, GoogleTest): compiled in batches they are parsed and instantiated once per batch.
+# Files keep their helpers in namespaces of their own (or anonymous ones with distinct names)
+# so that the files of one batch never meet. -DCOMAP_UNITY=OFF builds file by file.
+option(COMAP_UNITY "compile the files of each target in batches" ON)
+set(CMAKE_UNITY_BUILD ${COMAP_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
 
 find_package(CycloneDDS REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)

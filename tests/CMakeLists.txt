@@ -13,6 +13,9 @@ function(comap_test_binary name folder)
     return()
   endif()
   add_executable(${name} ${sources})
+  # Compiled in batches (COMAP_UNITY in the top CMakeLists.txt): so that the files of one
+  # batch never meet, each test file keeps its helpers in a namespace named after the file
+  # (namespace <file>_test), not in an anonymous one.
   target_link_libraries(${name} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
     GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE

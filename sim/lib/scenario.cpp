@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "config/yaml_fields.h"
+#include "geometry/angles.h"
 #include "geometry/pose.h"
 #include "random.h"
 #include "world_reader.h"
@@ -21,7 +22,7 @@ using config::where;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using geometry::kDeg;
 
 void parse_rosi(Fields& top, range::RosiModel& m) {
   const YAML::Node node = top.optional_node("rosi");

@@ -2,13 +2,14 @@
 
 #include <cmath>
 
+#include "geometry/angles.h"
 #include "random.h"
 
 namespace comap::sim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using geometry::kDeg;
 constexpr double kMinDrive = 1e-3;  // metres: closer stations are one turn apart
 
 double wrap(double angle) { return std::remainder(angle, 2.0 * M_PI); }

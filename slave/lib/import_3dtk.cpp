@@ -12,10 +12,12 @@
 #include <map>
 #include <utility>
 
+#include "geometry/angles.h"
+
 namespace comap::slave {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using geometry::kDeg;
 
 [[noreturn]] void fail(const std::string& name, std::size_t line, const std::string& what) {
   throw Import3dtkError(line > 0 ? name + ":" + std::to_string(line) + ": " + what

@@ -5,6 +5,8 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include "geometry/angles.h"
+
 namespace comap::slave {
 
 const char* to_string(RegionRejection rejection) {
@@ -37,7 +39,7 @@ const char* to_string(RegionRejection rejection) {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using geometry::kDeg;
 
 __attribute__((format(printf, 1, 2))) std::string format(const char* fmt, ...) {
   char buffer[200];

@@ -7,7 +7,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace deployments_test {
 
 namespace fs = std::filesystem;
 
@@ -57,5 +57,5 @@ TEST(Deployments, ABrokenProfileIsRefusedWithCyclonesReason) {
   EXPECT_NE(out.find("profile"), std::string::npos) << out;
 }
 
-}  // namespace
+}  // namespace deployments_test
 }  // namespace comap::testing_support

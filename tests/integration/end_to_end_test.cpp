@@ -13,7 +13,7 @@
 #include "mesh/mesh_io.h"
 
 namespace comap::testing_support {
-namespace {
+namespace end_to_end_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -329,5 +329,5 @@ TEST_F(EndToEnd, UnknownFlagsAndConfigKeysAreErrors) {
   }
 }
 
-}  // namespace
+}  // namespace end_to_end_test
 }  // namespace comap::testing_support

@@ -4,7 +4,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace help_test {
 
 struct HelpCase {
   const char* binary;
@@ -36,5 +36,5 @@ INSTANTIATE_TEST_SUITE_P(EveryBinary, Help,
                            return name;
                          });
 
-}  // namespace
+}  // namespace help_test
 }  // namespace comap::testing_support

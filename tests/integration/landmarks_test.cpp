@@ -13,7 +13,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace landmarks_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -112,5 +112,5 @@ TEST(Landmarks, MasterMapsDoorsAndExtinguishersFromItsStereoCamera) {
   EXPECT_EQ(master.wait_for(seconds(15)), std::optional<int>(0)) << master.output();
 }
 
-}  // namespace
+}  // namespace landmarks_test
 }  // namespace comap::testing_support

@@ -8,7 +8,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace mcap_interop_test {
 
 namespace fs = std::filesystem;
 
@@ -40,5 +40,5 @@ TEST(McapInterop, ShippedScanLogsDecodeWithTheReferenceReader) {
   EXPECT_EQ(logs, 3);
 }
 
-}  // namespace
+}  // namespace mcap_interop_test
 }  // namespace comap::testing_support

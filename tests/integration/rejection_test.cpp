@@ -14,7 +14,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace rejection_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -141,5 +141,5 @@ TEST(Rejection, EachBadScanIsRejectedWithItsReasonAndNothingStoredIsLost) {
   EXPECT_EQ(again["rejected_by_reason"], s["rejected_by_reason"]);
 }
 
-}  // namespace
+}  // namespace rejection_test
 }  // namespace comap::testing_support

@@ -17,7 +17,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace robustness_test {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -265,5 +265,5 @@ TEST_F(Robustness, OneSigintEndsEveryBackgroundStartedProcessCleanly) {
   }
 }
 
-}  // namespace
+}  // namespace robustness_test
 }  // namespace comap::testing_support

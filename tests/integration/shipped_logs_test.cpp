@@ -9,7 +9,7 @@
 #include "integration/process.h"
 
 namespace comap::testing_support {
-namespace {
+namespace shipped_logs_test {
 
 namespace fs = std::filesystem;
 
@@ -42,5 +42,5 @@ TEST(ShippedLogs, AreReproducibleFromTheScenarioAndSmall) {
   fs::remove_all(out);
 }
 
-}  // namespace
+}  // namespace shipped_logs_test
 }  // namespace comap::testing_support

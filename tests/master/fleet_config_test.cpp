@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master {
-namespace {
+namespace fleet_config_test {
 
 TEST(FleetConfig, ParsesRobotsAndRangeNoise) {
   const auto c = parse_fleet_config(
@@ -50,5 +50,5 @@ TEST(FleetConfig, ShippedConfigsLoad) {
   EXPECT_EQ(c.robots.size(), 3u);
 }
 
-}  // namespace
+}  // namespace fleet_config_test
 }  // namespace comap::master

@@ -15,7 +15,7 @@ void PrintTo(AckStatus status, std::ostream* os) { *os << ack_status_name(status
 }  // namespace comap::scan
 
 namespace comap::master {
-namespace {
+namespace scan_ingest_test {
 
 namespace fs = std::filesystem;
 
@@ -224,5 +224,5 @@ TEST_F(ScanIngestTest, AFailureToCountRejectionsStoresNothingAndTheRetryFusesOnc
   EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
 }
 
-}  // namespace
+}  // namespace scan_ingest_test
 }  // namespace comap::master

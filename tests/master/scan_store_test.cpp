@@ -10,7 +10,7 @@
 #include <random>
 
 namespace comap::master {
-namespace {
+namespace scan_store_test {
 
 namespace fs = std::filesystem;
 
@@ -313,5 +313,5 @@ TEST_F(ScanStoreTest, GroupCommitIngestsOverAHundredScansPerSecond) {
   EXPECT_GT(rate, 100.0);
 }
 
-}  // namespace
+}  // namespace scan_store_test
 }  // namespace comap::master

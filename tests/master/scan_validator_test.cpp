@@ -10,7 +10,7 @@
 #include <set>
 
 namespace comap::master {
-namespace {
+namespace scan_validator_test {
 
 constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
 constexpr float kInf = std::numeric_limits<float>::infinity();
@@ -227,5 +227,5 @@ TEST(ScanValidator, IsALinearPass) {
   RecordProperty("validate_ms", std::to_string(ms));
 }
 
-}  // namespace
+}  // namespace scan_validator_test
 }  // namespace comap::master

@@ -10,7 +10,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace camera_renderer_test {
 
 using testing::kRoomYaml;
 
@@ -243,5 +243,5 @@ TEST(OfficeCamera, RenderTime) {
   }
 }
 
-}  // namespace
+}  // namespace camera_renderer_test
 }  // namespace comap::sim

@@ -8,7 +8,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace map_eval_test {
 
 class MapEval : public ::testing::Test {
  protected:
@@ -126,5 +126,5 @@ TEST_F(MapEval, OffsetNeedsSurfacesOfEveryDirection) {
   EXPECT_FALSE(evaluate_map(floor_only, world, stations, model).offset_valid);
 }
 
-}  // namespace
+}  // namespace map_eval_test
 }  // namespace comap::sim

@@ -7,7 +7,7 @@
 #include "geometry/pose.h"
 
 namespace comap::sim {
-namespace {
+namespace pose_error_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -37,5 +37,5 @@ TEST(AbsolutePoseError, NoPosesNoError) {
   EXPECT_EQ(one.p95, 3.0);
 }
 
-}  // namespace
+}  // namespace pose_error_test
 }  // namespace comap::sim

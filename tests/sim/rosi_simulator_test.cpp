@@ -11,7 +11,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace rosi_simulator_test {
 
 // One large wall: the plane x = distance facing -x, everything else far away.
 World plane_world(double reflectivity = 0.8, double distance = 3.0) {
@@ -141,5 +141,5 @@ TEST(SimulateScan, IntensityFollowsReflectivityAndIncidence) {
   EXPECT_GT(image.intensities[0], 0);
 }
 
-}  // namespace
+}  // namespace rosi_simulator_test
 }  // namespace comap::sim

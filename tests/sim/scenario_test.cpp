@@ -8,7 +8,7 @@
 #include "config/yaml_fields.h"
 
 namespace comap::sim {
-namespace {
+namespace scenario_test {
 
 using config::ConfigError;
 using ::testing::HasSubstr;
@@ -186,5 +186,5 @@ TEST(RobotStations, OdometryDriftsFromTheTrueStartAndCarriesItsCovariance) {
   EXPECT_FALSE(exact[3].pose_covariance.has_value());
 }
 
-}  // namespace
+}  // namespace scenario_test
 }  // namespace comap::sim

@@ -23,7 +23,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace shipped_files_test {
 
 namespace fs = std::filesystem;
 
@@ -208,11 +208,11 @@ TEST(ShippedFiles, OfficeScanTime) {
   EXPECT_LT(ms, 150.0);
 }
 
-}  // namespace
+}  // namespace shipped_files_test
 }  // namespace comap::sim
 
 namespace comap::sim {
-namespace {
+namespace shipped_files_test {
 
 TEST(ShippedFiles, OfficeScenarioCoversTheFloor) {
   const Scenario sc = load_scenario(std::string(COMAP_SOURCE_ROOT) + "/sim/scenarios/office.yaml");
@@ -242,5 +242,5 @@ TEST(ShippedFiles, OfficeScenarioCoversTheFloor) {
   EXPECT_LT(q.p95, 0.01);
 }
 
-}  // namespace
+}  // namespace shipped_files_test
 }  // namespace comap::sim

@@ -14,7 +14,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace stereo_renderer_test {
 
 using testing::kRoomYaml;
 
@@ -470,5 +470,5 @@ TEST_F(OfficeStereo, PairRenderTimeAndDebugFrames) {
   EXPECT_LT(ms, 800.0);
 }
 
-}  // namespace
+}  // namespace stereo_renderer_test
 }  // namespace comap::sim

@@ -7,7 +7,7 @@
 #include "random.h"
 
 namespace comap::sim {
-namespace {
+namespace wheel_odometry_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -91,5 +91,5 @@ TEST(WheelOdometry, PoseCovarianceFillsXYYawAndIsNeverSingular) {
   EXPECT_TRUE(C.isApprox(C.transpose()));
 }
 
-}  // namespace
+}  // namespace wheel_odometry_test
 }  // namespace comap::sim

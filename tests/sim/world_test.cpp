@@ -12,7 +12,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace world_test {
 
 using config::ConfigError;
 using ::testing::HasSubstr;
@@ -301,11 +301,11 @@ TEST(World, RejectsImpossibleGeometry) {
   EXPECT_THROW(World{spec}, std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace world_test
 }  // namespace comap::sim
 
 namespace comap::sim {
-namespace {
+namespace world_test {
 
 // The test room with a bin, a poster on the west wall and a framed window on the south wall.
 const std::string kDecorated =
@@ -471,5 +471,5 @@ TEST(WorldDecor, OfficeDistractorsChangeOnlyTheirOwnRays) {
   EXPECT_GT(changed, 50);
 }
 
-}  // namespace
+}  // namespace world_test
 }  // namespace comap::sim

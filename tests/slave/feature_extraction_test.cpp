@@ -23,7 +23,7 @@
 #include "world_reader.h"
 
 namespace comap::slave {
-namespace {
+namespace feature_extraction_test {
 
 // A 24 m x 8 m hall, ceiling 2.6 m, a red door (0.9 x 2.05) in the west wall facing +x,
 // optional extras (a red band on the south wall, an extinguisher).
@@ -434,5 +434,5 @@ TEST(FeatureExtraction, RejectsBadInput) {
                std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace feature_extraction_test
 }  // namespace comap::slave

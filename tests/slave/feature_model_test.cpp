@@ -12,7 +12,7 @@
 #include "world_reader.h"
 
 namespace comap::slave {
-namespace {
+namespace feature_model_test {
 
 using ::testing::HasSubstr;
 
@@ -152,5 +152,5 @@ TEST(FeatureModels, ColourSpaceIsRobustToLight) {
   EXPECT_NEAR(brightness_log_ratio(a, b), std::log(2.0), 1e-5);
 }
 
-}  // namespace
+}  // namespace feature_model_test
 }  // namespace comap::slave

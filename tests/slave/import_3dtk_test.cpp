@@ -15,7 +15,7 @@
 #include "range/row_triangulation.h"
 
 namespace comap::slave {
-namespace {
+namespace import_3dtk_test {
 
 constexpr double kDeg = M_PI / 180.0;
 const std::string kData = COMAP_SHARED_DATA "/3dtk";
@@ -290,5 +290,5 @@ TEST_P(Real3dtk, TriangulatesWithoutBridgingAndExportsAMeshThatReadsBack) {
 
 INSTANTIATE_TEST_SUITE_P(SampleScans, Real3dtk, ::testing::Values("scan000", "scan001"));
 
-}  // namespace
+}  // namespace import_3dtk_test
 }  // namespace comap::slave

@@ -10,7 +10,7 @@
 #include <functional>
 
 namespace comap::slave {
-namespace {
+namespace model_fit_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -158,5 +158,5 @@ TEST(ModelFit, RejectionsHaveNames) {
   EXPECT_STREQ(to_string(RegionRejection::distance), "distance");
 }
 
-}  // namespace
+}  // namespace model_fit_test
 }  // namespace comap::slave

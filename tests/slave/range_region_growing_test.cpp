@@ -10,7 +10,7 @@
 #include <set>
 
 namespace comap::slave {
-namespace {
+namespace range_region_growing_test {
 
 constexpr int kRows = 40, kCols = 60;
 constexpr int kBoxRow = 25;     // rows from here on, red columns: the box, 1 m nearer
@@ -129,5 +129,5 @@ TEST(RangeRegionGrowing, NeedsColours) {
   EXPECT_THROW(TexturedReturns(s.image, range::EdgeContinuity{}), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace range_region_growing_test
 }  // namespace comap::slave

@@ -16,7 +16,7 @@
 #include "world_reader.h"
 
 namespace comap::slave {
-namespace {
+namespace range_texture_test {
 
 // A 12 m x 8 m room; optionally a box standing 2 m in front of the sensor.
 std::string room_yaml(bool with_box) {
@@ -279,5 +279,5 @@ TEST(RangeTexture, GreyImagesAndBadInput) {
   EXPECT_THROW(RangeTexturer(no_focal, Eigen::Isometry3d::Identity()), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace range_texture_test
 }  // namespace comap::slave

@@ -10,7 +10,7 @@
 #include <cmath>
 
 namespace comap::slave {
-namespace {
+namespace region_measurement_test {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kWidth = 0.9, kHeight = 2.0;
@@ -127,5 +127,5 @@ TEST(RegionMeasurement, AFrameCoversLittleOfItsRectangle) {
   EXPECT_NEAR(s.fill, expected, 0.02);
 }
 
-}  // namespace
+}  // namespace region_measurement_test
 }  // namespace comap::slave

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::slave {
-namespace {
+namespace scan_outbox_test {
 
 TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
   ScanOutbox outbox;
@@ -61,5 +61,5 @@ TEST(ScanOutbox, AnAcknowledgedScanIsNeverDue) {
   EXPECT_EQ(outbox.resends(), 0u);
 }
 
-}  // namespace
+}  // namespace scan_outbox_test
 }  // namespace comap::slave

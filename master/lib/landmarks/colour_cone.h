@@ -8,9 +8,11 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "geometry/angles.h"
+
 namespace comap::master::landmarks {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 // cos and sin of an OpenCV hue byte (0..179, steps of 2 degrees; 256 entries for any byte).
 struct HueTable {

@@ -5,11 +5,13 @@
 #include <map>
 #include <stdexcept>
 
+#include "geometry/angles.h"
+
 namespace comap::master::landmarks {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 using ExampleList = std::vector<const LabelledExample*>;
 

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
+#include "geometry/angles.h"
+
 namespace comap::master::landmarks {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
+using geometry::kPi;
 
 double wrap(double a) {
   while (a > kPi) a -= 2.0 * kPi;

@@ -5,7 +5,7 @@
 #include "camera/stereo_camera.h"
 
 namespace comap::camera {
-namespace {
+namespace pinhole_camera_test {
 
 TEST(PinholeCamera, ProjectAndRayRoundTrip) {
   const PinholeCamera cam;
@@ -40,5 +40,5 @@ TEST(StereoCamera, PointAndDisparityAgree) {
   EXPECT_LT((cam.project(p) - Eigen::Vector2d(100.0, 50.0)).norm(), 1e-9);
 }
 
-}  // namespace
+}  // namespace pinhole_camera_test
 }  // namespace comap::camera

@@ -8,7 +8,7 @@
 #include "dds/scan_convert.h"
 
 namespace comap::dds {
-namespace {
+namespace cdr_test {
 
 TEST(Cdr, ScanRoundTripsThroughCycloneSerializer) {
   const scan::ScanRecord original = testing_support::make_test_scan(42);
@@ -98,5 +98,5 @@ TEST(ScanConvert, NonUnitQuaternionStaysNonRigid) {
   EXPECT_TRUE(geometry::is_rigid(from_wire(pose)));
 }
 
-}  // namespace
+}  // namespace cdr_test
 }  // namespace comap::dds

@@ -13,7 +13,7 @@
 #include "dds/waitset.h"
 
 namespace comap::dds {
-namespace {
+namespace endpoints_test {
 
 std::string loopback_profile() { return COMAP_SOURCE_ROOT "/deployments/cyclone/loopback.xml"; }
 
@@ -103,11 +103,11 @@ TEST(DdsAdapter, GuardConditionWakesAWaitingThread) {
   waker.join();
 }
 
-}  // namespace
+}  // namespace endpoints_test
 }  // namespace comap::dds
 
 namespace comap::dds {
-namespace {
+namespace endpoints_test {
 
 // The slave releases acknowledged scans by unregistering their instances; a master that
 // joins later must then receive only the scans still owed an acknowledgement.
@@ -137,5 +137,5 @@ TEST(DdsAdapter, LateJoiningReaderGetsOnlyScansStillRegistered) {
   EXPECT_EQ(seqs, (std::vector<std::uint32_t>{1, 3}));
 }
 
-}  // namespace
+}  // namespace endpoints_test
 }  // namespace comap::dds

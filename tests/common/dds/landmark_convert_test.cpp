@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::dds {
-namespace {
+namespace landmark_convert_test {
 
 TEST(LandmarkConvert, AnEntryCrossesTheWireUnchangedButForTheMastersWeight) {
   map::LandmarkPatch p;
@@ -39,5 +39,5 @@ TEST(LandmarkConvert, AClassNameLongerThanTheBoundIsCutNotOverrun) {
   EXPECT_EQ(from_wire(msg).landmark_class, std::string(sizeof msg.landmark_class - 1, 'x'));
 }
 
-}  // namespace
+}  // namespace landmark_convert_test
 }  // namespace comap::dds

@@ -5,7 +5,7 @@
 #include "dds/cdr.h"
 
 namespace comap::dds {
-namespace {
+namespace map_reply_test {
 
 // Chunks written, as a client reads them: each sample through CDR, in the given order.
 std::vector<std::vector<std::uint8_t>> chunks_of(const MapAnswer& answer) {
@@ -83,5 +83,5 @@ TEST(MapReply, AnErrorIsOneChunkAndChunksThatDisagreeAreRefused) {
   EXPECT_THROW(mixed.take(), std::runtime_error);
 }
 
-}  // namespace
+}  // namespace map_reply_test
 }  // namespace comap::dds

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::dds {
-namespace {
+namespace shutdown_test {
 
 TEST(ShutdownSignal, CallbacksRunOnceAndAForgottenOneNever) {
   ShutdownSignal shutdown;
@@ -24,5 +24,5 @@ TEST(ShutdownSignal, CallbacksRunOnceAndAForgottenOneNever) {
   EXPECT_EQ(late, 1);
 }
 
-}  // namespace
+}  // namespace shutdown_test
 }  // namespace comap::dds

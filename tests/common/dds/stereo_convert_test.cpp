@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::dds {
-namespace {
+namespace stereo_convert_test {
 
 camera::StereoFrame a_frame() {
   camera::StereoFrame f;
@@ -58,5 +58,5 @@ TEST(StereoConvert, AFrameThatIsNoUsableStereoPairIsRefusedNamingWhy) {
   refused([](comap_msg_StereoFrame& m) { m.T_world_left.rotation_xyzw[3] = 2; }, "rigid");
 }
 
-}  // namespace
+}  // namespace stereo_convert_test
 }  // namespace comap::dds

@@ -18,7 +18,7 @@
 #include "log/mcap_writer.h"
 
 namespace comap::log {
-namespace {
+namespace mcap_node_check_test {
 
 namespace fs = std::filesystem;
 
@@ -210,5 +210,5 @@ INSTANTIATE_TEST_SUITE_P(Mcap, McapNodeCheck,
                            return info.param == McapCompression::kZstd ? "Zstd" : "None";
                          });
 
-}  // namespace
+}  // namespace mcap_node_check_test
 }  // namespace comap::log

@@ -14,7 +14,7 @@
 #include "log/mcap_writer.h"
 
 namespace comap::log {
-namespace {
+namespace mcap_test {
 
 namespace fs = std::filesystem;
 using Bytes = std::vector<std::uint8_t>;
@@ -628,5 +628,5 @@ TEST_F(McapTest, RejectsForeignCompressionAndUndefinedChannels) {
   }
 }
 
-}  // namespace
+}  // namespace mcap_test
 }  // namespace comap::log

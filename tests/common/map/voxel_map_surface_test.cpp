@@ -12,7 +12,7 @@
 #include "map/voxel_map.h"
 
 namespace comap::map {
-namespace {
+namespace voxel_map_surface_test {
 
 Eigen::Isometry3d pose(double yaw, double pitch, const Eigen::Vector3d& t) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -352,5 +352,5 @@ TEST(ScanPoints, TakesTheColoursOfTheReturnsInOrder) {
   EXPECT_TRUE(scan_points(image).colour_seen.empty());
 }
 
-}  // namespace
+}  // namespace voxel_map_surface_test
 }  // namespace comap::map

@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 namespace comap::map {
-namespace {
+namespace voxel_map_test {
 
 Eigen::Isometry3d some_pose() {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
@@ -220,5 +220,5 @@ TEST(VoxelMap, GrowsPastItsInitialTable) {
   EXPECT_EQ(reserved.points(), points);
 }
 
-}  // namespace
+}  // namespace voxel_map_test
 }  // namespace comap::map

@@ -9,7 +9,7 @@
 #include <string>
 
 namespace comap::mesh {
-namespace {
+namespace mesh_io_test {
 
 Mesh random_mesh(std::size_t vertices, std::size_t triangles, bool normals, bool colours,
                  unsigned seed = 3) {
@@ -229,5 +229,5 @@ TEST(MeshIo, FilesRoundTrip) {
   std::remove((base + ".obj").c_str());
 }
 
-}  // namespace
+}  // namespace mesh_io_test
 }  // namespace comap::mesh

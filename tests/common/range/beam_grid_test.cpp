@@ -11,7 +11,7 @@
 #include "range/range_image.h"
 
 namespace comap::range {
-namespace {
+namespace beam_grid_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -152,5 +152,5 @@ TEST(BeamGrid, EveryShippedRosiScanClosesItsHalfTurn) {
   EXPECT_GE(scans, 20);
 }
 
-}  // namespace
+}  // namespace beam_grid_test
 }  // namespace comap::range

@@ -8,7 +8,7 @@
 #include "cloud/organized_cloud.h"
 
 namespace comap::range {
-namespace {
+namespace range_image_test {
 
 TEST(RosiModel, EmptyImageHasThePaperShape) {
   const RangeImage image = RosiModel{}.empty_image();
@@ -64,5 +64,5 @@ TEST(OrganizedCloud, KeepsImageShapeWithNanForMissing) {
   EXPECT_NEAR(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z), 4.0f, 1e-5);
 }
 
-}  // namespace
+}  // namespace range_image_test
 }  // namespace comap::range

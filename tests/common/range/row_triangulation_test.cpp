@@ -11,7 +11,7 @@
 #include "support/ray_box.h"
 
 namespace comap::range {
-namespace {
+namespace row_triangulation_test {
 
 using Eigen::Vector3f;
 using range::RangeImage;
@@ -352,5 +352,5 @@ TEST(RowTriangulation, ApexGreyAveragesOnlyTheReturnsThatExist) {
   for (const int grey : apex_greys(triangulate_rows(both))) EXPECT_EQ(grey, 151);
 }
 
-}  // namespace
+}  // namespace row_triangulation_test
 }  // namespace comap::range

@@ -8,7 +8,7 @@
 #include <cmath>
 
 namespace comap::range {
-namespace {
+namespace textured_mesh_test {
 
 using Rgb = std::array<std::uint8_t, 3>;
 
@@ -87,5 +87,5 @@ TEST(TexturedMesh, ApexTakesTheCameraColourOfTheReturnsThatExist) {
   for (const Rgb& c : apex) EXPECT_EQ(c, (Rgb{200, 200, 200}));
 }
 
-}  // namespace
+}  // namespace textured_mesh_test
 }  // namespace comap::range

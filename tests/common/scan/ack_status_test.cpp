@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::scan {
-namespace {
+namespace ack_status_test {
 
 TEST(AckStatus, NamesAreTheCounterAndReportKeys) {
   EXPECT_EQ(ack_status_name(AckStatus::stored), "stored");
@@ -11,5 +11,5 @@ TEST(AckStatus, NamesAreTheCounterAndReportKeys) {
   EXPECT_EQ(ack_status_name(AckStatus::rejected), "rejected");
 }
 
-}  // namespace
+}  // namespace ack_status_test
 }  // namespace comap::scan

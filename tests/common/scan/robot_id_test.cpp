@@ -5,7 +5,7 @@
 #include <string>
 
 namespace comap::scan {
-namespace {
+namespace robot_id_test {
 
 TEST(RobotId, WellFormedIsOneToMaxOfLettersDigitsUnderscoreDotDash) {
   EXPECT_TRUE(is_well_formed_robot_id("slave_1"));
@@ -20,5 +20,5 @@ TEST(RobotId, WellFormedIsOneToMaxOfLettersDigitsUnderscoreDotDash) {
     EXPECT_FALSE(is_well_formed_robot_id(bad)) << bad;
 }
 
-}  // namespace
+}  // namespace robot_id_test
 }  // namespace comap::scan

@@ -5,7 +5,7 @@
 #include <string>
 
 namespace comap::text {
-namespace {
+namespace printable_test {
 
 using namespace std::string_literals;
 
@@ -78,5 +78,5 @@ TEST(EscapeForDisplay, TheResultIsPrintableAndTellsTheOriginalsApart) {
   EXPECT_TRUE(is_printable_utf8(escape_for_display(every_byte)));
 }
 
-}  // namespace
+}  // namespace printable_test
 }  // namespace comap::text

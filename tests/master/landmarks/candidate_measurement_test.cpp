@@ -8,7 +8,7 @@
 #include "synthetic_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace candidate_measurement_test {
 
 constexpr int kDisparity = 21;
 
@@ -104,5 +104,5 @@ TEST(CandidateMeasurement, DarkFramesLowerTheEdgeGradientToAPoint) {
   EXPECT_DOUBLE_EQ(region_stereo_options(o, 3.0).min_edge_gradient, 16.0);
 }
 
-}  // namespace
+}  // namespace candidate_measurement_test
 }  // namespace comap::master::landmarks

@@ -7,7 +7,7 @@
 #include "level_camera.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace candidate_test {
 
 // The camera level 1.2 m above the floor looking along world +x.
 Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
@@ -46,5 +46,5 @@ TEST(Candidate, ASlantedFaceIsWiderOnItsPlaneThanAsASilhouette) {
   EXPECT_LT(c.upright.view_angle, 0.07);
 }
 
-}  // namespace
+}  // namespace candidate_test
 }  // namespace comap::master::landmarks

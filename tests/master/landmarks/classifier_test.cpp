@@ -5,7 +5,7 @@
 #include "measured_objects.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace classifier_test {
 
 // A candidate as the extractor would measure it: an upright face `w` x `h` metres standing
 // at `bottom`, 3 m ahead, seen whole in both images.
@@ -60,5 +60,5 @@ TEST(Classifier, AcceptsADoorAndAnExtinguisherRejectsAWideRectangleAndABin) {
   EXPECT_EQ(classify(hidden, k).landmark_class, "door");
 }
 
-}  // namespace
+}  // namespace classifier_test
 }  // namespace comap::master::landmarks

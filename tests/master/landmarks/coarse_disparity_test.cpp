@@ -5,7 +5,7 @@
 #include "stereo_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace coarse_disparity_test {
 
 using testing::SlantedScene;
 
@@ -56,5 +56,5 @@ TEST(CoarseDisparity, RightInsideIsTheShareOfTheBoxInTheRightImage) {
   EXPECT_DOUBLE_EQ(right_inside(cv::Rect(0, 0, 10, 10), 30.0, 640), 0.0);
 }
 
-}  // namespace
+}  // namespace coarse_disparity_test
 }  // namespace comap::master::landmarks

@@ -5,7 +5,7 @@
 #include "landmarks/region_colour.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace colour_cone_test {
 
 // One row of OpenCV HSV pixels.
 cv::Mat row(std::initializer_list<cv::Vec3b> pixels) {
@@ -50,5 +50,5 @@ TEST(RegionColour, MeanHueOfARegionAcrossZeroDegrees) {
   EXPECT_DOUBLE_EQ(c[0].r / c[0].n, 30.0);
 }
 
-}  // namespace
+}  // namespace colour_cone_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace dense_stereo_test {
 
 TEST(DenseStereo, MedianDisparityOfTheValidPixels) {
   cv::Mat d(20, 20, CV_32F, cv::Scalar(-1.0f));
@@ -18,5 +18,5 @@ TEST(DenseStereo, MedianDisparityOfTheValidPixels) {
   EXPECT_FLOAT_EQ(static_cast<float>(median_disparity(d, cv::Rect(-10, -10, 15, 15))), 12.0f);
 }
 
-}  // namespace
+}  // namespace dense_stereo_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace detected_landmark_test {
 
 TEST(DetectedLandmark, ObservationWeighsByDistanceAndTakesTheLessSeenImage) {
   DetectedLandmark lm;
@@ -23,5 +23,5 @@ TEST(DetectedLandmark, ObservationWeighsByDistanceAndTakesTheLessSeenImage) {
   EXPECT_DOUBLE_EQ(lm.observation().weight, 1.0);
 }
 
-}  // namespace
+}  // namespace detected_landmark_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace disparity_plane_test {
 
 // Points on d = 0.05 u - 0.02 v + 12 along two vertical lines (a face's two sides).
 std::vector<DisparityPoint> two_sides(bool left, bool right) {
@@ -46,5 +46,5 @@ TEST(DisparityPlane, PriorWeightsPullTheFit) {
   EXPECT_NEAR(f.plane.c, 10.0 + 0.2 * 0.1 / 1.1, 1e-6);
 }
 
-}  // namespace
+}  // namespace disparity_plane_test
 }  // namespace comap::master::landmarks

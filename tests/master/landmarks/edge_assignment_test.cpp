@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 namespace comap::master::landmarks {
-namespace {
+namespace edge_assignment_test {
 
 constexpr int kWidth = 9, kHeight = 5, kEdge = 4;
 
@@ -74,5 +74,5 @@ TEST(EdgeAssignment, TwoPassesCrossALineTwoPixelsThick) {
   EXPECT_EQ(label, (std::vector<int>{0, 0, 0, -1}));
 }
 
-}  // namespace
+}  // namespace edge_assignment_test
 }  // namespace comap::master::landmarks

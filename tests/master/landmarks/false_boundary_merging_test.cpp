@@ -7,7 +7,7 @@
 #include <opencv2/core.hpp>
 
 namespace comap::master::landmarks {
-namespace {
+namespace false_boundary_merging_test {
 
 constexpr int kWidth = 20, kHeight = 10, kSplit = 10;
 
@@ -98,5 +98,5 @@ TEST(FalseBoundaryMerging, TheWeakLimitFollowsTheFramesEdges) {
   EXPECT_FLOAT_EQ(weak_gradient_limit(dark, options), options.weak_fraction * 60.0f);
 }
 
-}  // namespace
+}  // namespace false_boundary_merging_test
 }  // namespace comap::master::landmarks

@@ -8,7 +8,7 @@
 #include "synthetic_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace handle_evidence_test {
 
 constexpr double kDisparity = 21.0;  // 525 * 0.12 / 3
 
@@ -68,5 +68,5 @@ TEST(HandleEvidence, RejectionsNameWhatIsMissing) {
   EXPECT_EQ(handle_rejection(HandleEvidence::unknown, {true, false, false, false}), nullptr);
 }
 
-}  // namespace
+}  // namespace handle_evidence_test
 }  // namespace comap::master::landmarks

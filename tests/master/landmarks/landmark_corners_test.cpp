@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_corners_test {
 
 // A dark rectangle on a light grey image, its region's mask as the extractor keeps it.
 struct Drawn {
@@ -45,5 +45,5 @@ TEST(LandmarkCorners, ACornerOnTheImageBorderIsTheBorders) {
   EXPECT_NEAR(c[0].x, -0.5f, 1e-3);  // the mask's own edge, on the border
 }
 
-}  // namespace
+}  // namespace landmark_corners_test
 }  // namespace comap::master::landmarks

@@ -13,7 +13,7 @@
 #include "world_reader.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_extractor_test {
 
 using testing::DrawnDoor;
 using testing::DrawnScene;
@@ -197,11 +197,11 @@ TEST(LandmarkExtractor, CornerDetectorsAgreeOnTheDrawnDoor) {
   }
 }
 
-}  // namespace
+}  // namespace landmark_extractor_test
 }  // namespace comap::master::landmarks
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_extractor_test {
 
 // Frame 11 of `comap-sim eval-landmarks --frames 200 --seed 1`, by night: the exit door
 // at the end of the office corridor, 6.7 m ahead. The floor in front of its bottom edge
@@ -252,5 +252,5 @@ TEST(LandmarkExtractor, FloorAndDimWallsDoNotHideAFarDoorsOutline) {
   EXPECT_TRUE(bottom_hidden(neither));
 }
 
-}  // namespace
+}  // namespace landmark_extractor_test
 }  // namespace comap::master::landmarks

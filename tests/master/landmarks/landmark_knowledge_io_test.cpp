@@ -8,7 +8,7 @@
 #include "measured_objects.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_knowledge_io_test {
 
 TEST(LandmarkKnowledgeIo, YamlRoundTripAndStrictKeys) {
   const LandmarkKnowledge k = testing::measured_knowledge();
@@ -74,5 +74,5 @@ TEST(LandmarkKnowledgeIo, ShippedKnowledgeLoads) {
   EXPECT_GT(k.min_visibility, 0.7);
 }
 
-}  // namespace
+}  // namespace landmark_knowledge_io_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_knowledge_test {
 
 TEST(LandmarkKnowledge, HueDifferenceIsAnAngle) {
   EXPECT_DOUBLE_EQ(hue_difference(10.0, 350.0), 20.0);
@@ -35,5 +35,5 @@ TEST(LandmarkKnowledge, ColourMatchTakesTheClosestMatchingPrototype) {
   EXPECT_STREQ(to_string(Shape::cylinder), "cylinder");
 }
 
-}  // namespace
+}  // namespace landmark_knowledge_test
 }  // namespace comap::master::landmarks

@@ -5,7 +5,7 @@
 #include "measured_objects.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_learning_test {
 
 TEST(LandmarkLearning, MeasuredObjectsGiveSizeColourAndHandleModels) {
   const LandmarkKnowledge k = testing::measured_knowledge();
@@ -94,5 +94,5 @@ TEST(LandmarkLearning, ObservedExampleTakesTheBestOverlappingRegion) {
   EXPECT_FALSE(observe_example(seg, cv::Rect(400, 0, 50, 50), label).has_value());
 }
 
-}  // namespace
+}  // namespace landmark_learning_test
 }  // namespace comap::master::landmarks

@@ -5,7 +5,7 @@
 #include "level_camera.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_lifting_test {
 
 // The camera level 1.2 m above the floor looking along world +x.
 Eigen::Isometry3d camera_pose() { return level_camera_pose(); }
@@ -71,5 +71,5 @@ TEST(LandmarkLifting, ThePlacedLandmarkFacesTheCamera) {
   EXPECT_EQ(corners_normal(flat, Eigen::Vector3d::UnitY()), Eigen::Vector3d::UnitY());
 }
 
-}  // namespace
+}  // namespace landmark_lifting_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace landmark_map_test {
 
 LandmarkObservation door_at(const Eigen::Vector3d& c) {
   LandmarkObservation o;
@@ -77,5 +77,5 @@ TEST(LandmarkMap, QueriesByClassAndNearAPoint) {
   EXPECT_EQ(j[0]["corners"].size(), 4u);
 }
 
-}  // namespace
+}  // namespace landmark_map_test
 }  // namespace comap::master::landmarks

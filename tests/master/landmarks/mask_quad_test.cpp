@@ -5,7 +5,7 @@
 #include <opencv2/imgproc.hpp>
 
 namespace comap::master::landmarks {
-namespace {
+namespace mask_quad_test {
 
 TEST(MaskQuad, ARectangleGivesItsPixelEdges) {
   cv::Mat mask(60, 40, CV_8U, cv::Scalar(0));
@@ -43,5 +43,5 @@ TEST(MaskQuad, AnEmptyMaskGivesNothing) {
   for (const auto& p : q) EXPECT_EQ(p, cv::Point2f(0, 0));
 }
 
-}  // namespace
+}  // namespace mask_quad_test
 }  // namespace comap::master::landmarks

@@ -7,7 +7,7 @@
 #include "stereo_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace outline_matching_test {
 
 using testing::SlantedScene;
 
@@ -92,5 +92,5 @@ TEST(OutlineMatching, AMissingSideBorrowsItsStripsDisparity) {
   EXPECT_EQ(none.size(), 8u);
 }
 
-}  // namespace
+}  // namespace outline_matching_test
 }  // namespace comap::master::landmarks

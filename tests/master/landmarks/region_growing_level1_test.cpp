@@ -6,7 +6,7 @@
 #include <opencv2/core.hpp>
 
 namespace comap::master::landmarks {
-namespace {
+namespace region_growing_level1_test {
 
 constexpr int kWidth = 20, kHeight = 10;
 
@@ -71,5 +71,5 @@ TEST(RegionGrowingLevel1, TolerancesNeverGoBelowTheAmplifiedNoise) {
   EXPECT_FLOAT_EQ(night.mean, options.mean_noise_factor * 6.0f);
 }
 
-}  // namespace
+}  // namespace region_growing_level1_test
 }  // namespace comap::master::landmarks

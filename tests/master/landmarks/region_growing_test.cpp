@@ -6,7 +6,7 @@
 #include "synthetic_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace region_growing_test {
 
 using testing::draw_scene;
 using testing::DrawnScene;
@@ -130,5 +130,5 @@ TEST(RegionGrowing, NightImageKeepsTheDoorApartFromTheWall) {
   EXPECT_GT(iou, 0.9) << door->box;
 }
 
-}  // namespace
+}  // namespace region_growing_test
 }  // namespace comap::master::landmarks

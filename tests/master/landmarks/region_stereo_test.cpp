@@ -13,7 +13,7 @@
 #include "stereo_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace region_stereo_test {
 
 using testing::draw;
 using testing::SlantedScene;
@@ -88,5 +88,5 @@ TEST(RegionStereo, FaceAtTheLeftBorderIsStillMatched) {
   EXPECT_LT(m.stereo.right_inside, 1.0);
 }
 
-}  // namespace
+}  // namespace region_stereo_test
 }  // namespace comap::master::landmarks

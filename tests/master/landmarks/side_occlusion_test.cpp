@@ -5,7 +5,7 @@
 #include "level_camera.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace side_occlusion_test {
 
 // A face at disparity 21 (3 m) in a wall of the same depth, the camera level 1.2 m above the
 // floor looking along world +x (as in the extractor test).
@@ -55,5 +55,5 @@ TEST(SideOcclusion, TheFloorInFrontOfTheBottomEdgeHidesNothing) {
   EXPECT_TRUE(s.occluded()[3]);
 }
 
-}  // namespace
+}  // namespace side_occlusion_test
 }  // namespace comap::master::landmarks

@@ -7,7 +7,7 @@
 #include "synthetic_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace sojka_corners_test {
 
 using testing::draw_scene;
 using testing::DrawnScene;
@@ -96,5 +96,5 @@ TEST(SojkaCorners, MeasureSeparatesCornerEdgeAndFlat) {
   EXPECT_GT(corner.response, 20 * edge.response);
 }
 
-}  // namespace
+}  // namespace sojka_corners_test
 }  // namespace comap::master::landmarks

@@ -10,7 +10,7 @@
 #include "landmarks/stereo_calibration.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace stereo_real_test {
 
 const std::string kStereo = std::string(COMAP_SHARED_DATA) + "/stereo";
 
@@ -69,5 +69,5 @@ TEST(StereoDenseReal, AloeDisparityAgainstGroundTruth) {
   EXPECT_GT(density, 0.85);
 }
 
-}  // namespace
+}  // namespace stereo_real_test
 }  // namespace comap::master::landmarks

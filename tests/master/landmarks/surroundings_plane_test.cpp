@@ -5,7 +5,7 @@
 #include "stereo_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace surroundings_plane_test {
 
 using testing::SlantedScene;
 
@@ -76,5 +76,5 @@ TEST(SurroundingsPlane, AFaceOffTheWallKeepsItsOutlinesPlane) {
   EXPECT_FALSE(s.ok);                          // ...but the face is not flush with it
 }
 
-}  // namespace
+}  // namespace surroundings_plane_test
 }  // namespace comap::master::landmarks

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace comap::master::landmarks {
-namespace {
+namespace wall_protrusion_test {
 
 // A wall at disparity 21 (3 m) around a box face at `face_disparity`.
 struct Scene {
@@ -28,5 +28,5 @@ TEST(WallProtrusion, OnlyBothSidesSeenTell) {
   EXPECT_FALSE(s.protrudes(24.0));
 }
 
-}  // namespace
+}  // namespace wall_protrusion_test
 }  // namespace comap::master::landmarks

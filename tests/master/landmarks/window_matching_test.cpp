@@ -5,7 +5,7 @@
 #include "stereo_scene.h"
 
 namespace comap::master::landmarks {
-namespace {
+namespace window_matching_test {
 
 using testing::SlantedScene;
 
@@ -57,5 +57,5 @@ TEST(WindowMatching, DisparitiesOutsideTheRightImageAreNotTried) {
   EXPECT_GT(best_disparity(p.left, p.right, 200, 206, 5, 15, 0, 3).disparity, 0);
 }
 
-}  // namespace
+}  // namespace window_matching_test
 }  // namespace comap::master::landmarks

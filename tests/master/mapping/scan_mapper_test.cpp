@@ -14,7 +14,7 @@
 #include "scenario.h"
 
 namespace comap::master {
-namespace {
+namespace scan_mapper_test {
 
 struct SimScan {
   std::string robot;
@@ -104,5 +104,5 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
   EXPECT_LT(mapped.median_t, 0.75 * raw.median_t);
 }
 
-}  // namespace
+}  // namespace scan_mapper_test
 }  // namespace comap::master

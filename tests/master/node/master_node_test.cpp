@@ -16,7 +16,7 @@
 #include "integration/process.h"
 
 namespace comap::master {
-namespace {
+namespace master_node_test {
 
 namespace fs = std::filesystem;
 using Steady = std::chrono::steady_clock;
@@ -178,5 +178,5 @@ TEST_F(MasterNodeTest, AMeshExportDoesNotHoldUpTheIngest) {
               std::chrono::duration<double, std::milli>(answered - acked).count());
 }
 
-}  // namespace
+}  // namespace master_node_test
 }  // namespace comap::master

@@ -7,7 +7,7 @@
 #include <random>
 
 namespace comap::master {
-namespace {
+namespace pose_graph_test {
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -174,5 +174,5 @@ TEST(PoseGraph, RefusesWhatItCannotUse) {
   EXPECT_THROW(PoseGraph{bad}, std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace pose_graph_test
 }  // namespace comap::master

@@ -5,7 +5,7 @@
 #include <random>
 
 namespace comap::master {
-namespace {
+namespace tangent_convention_test {
 
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
@@ -63,5 +63,5 @@ TEST(TangentConvention, InformationAndCovarianceStayInverseAcrossTheConventions)
   EXPECT_LT((back * information - geometry::Matrix6d::Identity()).norm(), 1e-9);
 }
 
-}  // namespace
+}  // namespace tangent_convention_test
 }  // namespace comap::master

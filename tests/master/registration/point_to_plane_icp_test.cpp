@@ -10,7 +10,7 @@
 #include "registration/registration_target.h"
 
 namespace comap::master::registration {
-namespace {
+namespace point_to_plane_icp_test {
 
 using namespace testing;
 
@@ -128,5 +128,5 @@ TEST(PointToPlaneIcp, RefusesAScheduleWiderThanTheSearch) {
                std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace point_to_plane_icp_test
 }  // namespace comap::master::registration

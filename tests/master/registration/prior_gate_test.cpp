@@ -5,7 +5,7 @@
 #include "master/registration/synthetic_scene.h"
 
 namespace comap::master::registration {
-namespace {
+namespace prior_gate_test {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 
@@ -102,5 +102,5 @@ TEST(PriorGate, RefusesNonsenseOptions) {
                std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace prior_gate_test
 }  // namespace comap::master::registration

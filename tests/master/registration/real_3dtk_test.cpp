@@ -16,7 +16,7 @@
 #include "registration/registration_target.h"
 
 namespace comap::master::registration {
-namespace {
+namespace real_3dtk_test {
 
 const std::string kDir = std::string(COMAP_SHARED_DATA) + "/3dtk";
 
@@ -91,5 +91,5 @@ TEST(Real3dtk, Scan001OntoScan000MatchesSlam6d) {
   EXPECT_TRUE(decision.applied) << decision.detail;
 }
 
-}  // namespace
+}  // namespace real_3dtk_test
 }  // namespace comap::master::registration

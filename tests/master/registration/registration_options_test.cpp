@@ -7,7 +7,7 @@
 #include <string>
 
 namespace comap::master::registration {
-namespace {
+namespace registration_options_test {
 
 void expect_refused(const RegistrationOptions& options, const std::string& field) {
   try {
@@ -68,5 +68,5 @@ TEST(TargetOptions, EachNonsenseIsRefusedByName) {
   }
 }
 
-}  // namespace
+}  // namespace registration_options_test
 }  // namespace comap::master::registration

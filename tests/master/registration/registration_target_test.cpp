@@ -5,7 +5,7 @@
 #include "master/registration/synthetic_scene.h"
 
 namespace comap::master::registration {
-namespace {
+namespace registration_target_test {
 
 using namespace testing;
 
@@ -60,5 +60,5 @@ TEST(RegistrationTarget, RefusesNonsenseOptions) {
   EXPECT_THROW(RegistrationTarget::build({}, options), std::invalid_argument);
 }
 
-}  // namespace
+}  // namespace registration_target_test
 }  // namespace comap::master::registration

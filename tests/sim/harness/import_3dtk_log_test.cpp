@@ -16,7 +16,7 @@
 #include "replay_source.h"
 
 namespace comap::sim {
-namespace {
+namespace import_3dtk_log_test {
 
 namespace fs = std::filesystem;
 constexpr double kDeg = M_PI / 180.0;
@@ -141,5 +141,5 @@ TEST_F(Import3dtkLog, TheSampleDataSet) {
   EXPECT_EQ(dds::count_scans(path("3dtk.mcap")), imported.size());
 }
 
-}  // namespace
+}  // namespace import_3dtk_log_test
 }  // namespace comap::sim

@@ -9,7 +9,7 @@
 #include "world_reader.h"
 
 namespace comap::sim {
-namespace {
+namespace landmark_evaluation_test {
 
 using master::landmarks::ClassModel;
 using master::landmarks::LandmarkKnowledge;
@@ -70,5 +70,5 @@ TEST(LandmarkEvaluation, LearningOnSimFramesGivesBothClasses) {
   EXPECT_FALSE(door->colours.empty());
 }
 
-}  // namespace
+}  // namespace landmark_evaluation_test
 }  // namespace comap::sim
