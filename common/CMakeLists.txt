@@ -3,6 +3,9 @@ file(GLOB_RECURSE COMAP_COMMON_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(FILTER COMAP_COMMON_SOURCES EXCLUDE REGEX "/dds/|/cloud/|/config/|_main\\.cpp$")
 add_library(comap_common STATIC ${COMAP_COMMON_SOURCES})
+# Its private implementation holds types of the file's anonymous namespace, which GCC warns
+# about (-Wsubobject-linkage) once the file is not the main file of a batch.
+set_source_files_properties(range/row_triangulation.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(comap_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(comap_common PUBLIC Eigen3::Eigen opencv_core PRIVATE ZLIB::ZLIB zstd)
 

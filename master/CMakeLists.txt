@@ -3,6 +3,11 @@
 # them links the simulator.
 file(GLOB_RECURSE COMAP_MASTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 add_library(comap_master STATIC ${COMAP_MASTER_SOURCES})
+# Their private implementations hold types of the file's anonymous namespace, which GCC warns
+# about (-Wsubobject-linkage) once the file is not the main file of a batch. Ceres is heavy
+# too: the pose graph is best compiled on its own.
+set_source_files_properties(lib/scan_store.cpp lib/pose_graph/pose_graph.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_include_directories(comap_master PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
 target_link_libraries(comap_master PUBLIC comap_common comap_config SQLite::SQLite3
   nlohmann_json::nlohmann_json ${OpenCV_LIBS} Ceres::ceres)
