@@ -7,6 +7,7 @@
 
 #include "dds/bounded_string.h"
 #include "dds/cdr.h"
+#include "dds/matching.h"
 #include "dds/scan_convert.h"
 #include "text/printable.h"
 
@@ -52,6 +53,8 @@ IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state, 
       status_(participant, dds::status_qos()) {}
 
 std::size_t IngestLoop::turn() {
+  not_reached_this_turn_.clear();
+  if (!pending_acks_.empty()) write_matched_acks();
   const std::size_t taken = ingest_batch();
   take_status();
   return taken;
@@ -60,6 +63,7 @@ std::size_t IngestLoop::turn() {
 std::size_t IngestLoop::ingest_batch() {
   std::vector<IncomingScan> batch;
   std::vector<std::int64_t> published_ns;
+  std::vector<dds_instance_handle_t> writers;
   scans_.take_each(
       [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
         IncomingScan in;
@@ -67,6 +71,7 @@ std::size_t IngestLoop::ingest_batch() {
         in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
         batch.push_back(std::move(in));
         published_ns.push_back(info.source_timestamp);
+        writers.push_back(info.publication_handle);
       },
       batch_);
   if (batch.empty()) return 0;
@@ -75,8 +80,10 @@ std::size_t IngestLoop::ingest_batch() {
   std::vector<IngestOutcome> outcomes;
   for (int attempt = 1;; ++attempt) {
     try {
-      std::unique_lock<std::shared_mutex> lock(state_.map_mutex);
-      outcomes = state_.ingest.ingest(batch);  // a copy: a failed attempt can be retried
+      // The map lock only around storing and changing the map: queries are answered while a
+      // scan is registered.
+      outcomes = state_.ingest.ingest(  // a copy: a failed attempt can be retried
+          batch, [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
       break;
     } catch (const StoreError& e) {
       // Nothing was stored or acknowledged; slaves keep the scans until acknowledged.
@@ -93,11 +100,41 @@ std::size_t IngestLoop::ingest_batch() {
       if (outcomes[i].status == scan::AckStatus::stored)
         state_.latency.add((fused_ns - published_ns[i]) * 1e-9);
   }
-  for (const IngestOutcome& o : outcomes) acknowledge(o);
+  for (std::size_t i = 0; i < outcomes.size(); ++i) acknowledge(outcomes[i], writers[i]);
   return batch.size();
 }
 
-void IngestLoop::acknowledge(const IngestOutcome& o) {
+bool IngestLoop::reaches(const dds_guid_t& participant) {
+  if (reached_.count(participant)) return true;
+  if (not_reached_this_turn_.count(participant)) return false;
+  if (!dds::reaches_participant(acks_.get(), participant)) {
+    not_reached_this_turn_.insert(participant);
+    return false;
+  }
+  if (reached_.size() >= kMaxPendingAcks) reached_.clear();  // participants come and go
+  reached_.insert(participant);
+  return true;
+}
+
+void IngestLoop::write_matched_acks() {
+  const auto now = Steady::now();
+  for (auto it = pending_acks_.begin(); it != pending_acks_.end();) {
+    if (now < it->deadline && !reaches(it->participant)) {
+      ++it;
+      continue;
+    }
+    write_ack(it->ack);
+    it = pending_acks_.erase(it);
+  }
+}
+
+void IngestLoop::write_ack(const comap_msg_ScanAck& ack) {
+  // Keep-last per robot: never waits for a reader that does not acknowledge. A timeout (a
+  // full reader in this process) is counted; the slave republishes and is acked again.
+  if (!acks_.try_write(ack)) ++state_.counters.acks_timed_out;
+}
+
+void IngestLoop::acknowledge(const IngestOutcome& o, dds_instance_handle_t writer) {
   comap_msg_ScanAck ack{};
   dds::copy_bounded(ack.robot_id, o.robot_id);
   ack.seq = o.seq;
@@ -115,9 +152,18 @@ void IngestLoop::acknowledge(const IngestOutcome& o) {
       log_rejection(o);
       break;
   }
-  // Keep-last per robot: never waits for a reader that does not acknowledge. A timeout (a
-  // full reader in this process) is counted; the slave republishes and is acked again.
-  if (!acks_.try_write(ack)) ++state_.counters.acks_timed_out;
+  std::optional<dds_guid_t> sender;
+  if (const auto it = participant_of_writer_.find(writer); it != participant_of_writer_.end()) {
+    sender = it->second;
+  } else if ((sender = dds::participant_of_writer(scans_.get(), writer))) {
+    if (participant_of_writer_.size() >= kMaxPendingAcks) participant_of_writer_.clear();
+    participant_of_writer_[writer] = *sender;
+  }
+  if (sender && pending_acks_.size() < kMaxPendingAcks && !reaches(*sender)) {
+    pending_acks_.push_back({ack, *sender, Steady::now() + kMatchWait});
+    return;
+  }
+  write_ack(ack);
 }
 
 void IngestLoop::log_rejection(const IngestOutcome& o) {

@@ -2,8 +2,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include <map>
 #include <optional>
 
+#include "dds/matching.h"
 #include "dds/scan_convert.h"
 #include "mesh_fusion.h"
 #include "text/printable.h"
@@ -73,15 +75,38 @@ void QueryService::serve() {
       if (stopping_) return;
     }
     try {
-      waitset_.wait(0.5);
+      waitset_.wait(unmatched_.empty() ? 0.5 : 0.05);
+      answer_matched();
       requests_.take_each(
-          [&](const comap_msg_MapRequest& request, const dds_sample_info_t&) { answer(request); },
+          [&](const comap_msg_MapRequest& request, const dds_sample_info_t& info) {
+            const auto asker = dds::participant_of_writer(requests_.get(), info.publication_handle);
+            if (asker && unmatched_.size() < kMaxUnmatched &&
+                !dds::reaches_participant(replies_.get(), *asker)) {
+              unmatched_.push_back(
+                  {request, *asker, std::chrono::steady_clock::now() + kMatchWait});
+              return;
+            }
+            answer(request);
+          },
           16);
     } catch (const std::exception& e) {
       // A DDS failure of one turn (e.g. a reply that could not be written) is logged; the
       // service goes on with the next request.
       spdlog::error("query service: {}", e.what());
     }
+  }
+}
+
+void QueryService::answer_matched() {
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = unmatched_.begin(); it != unmatched_.end();) {
+    if (now < it->deadline && !dds::reaches_participant(replies_.get(), it->participant)) {
+      ++it;
+      continue;
+    }
+    const comap_msg_MapRequest request = it->request;
+    it = unmatched_.erase(it);
+    answer(request);
   }
 }
 
@@ -178,12 +203,18 @@ void QueryService::export_meshes() {
 }
 
 // The fused mesh is rebuilt from the store: each scan's mesh comes from its range image and
-// the slave's triangulation parameters, so nothing but the scans is kept.
+// the slave's triangulation parameters, placed at the pose the map fused it with (the stored
+// optimized pose, else the pose its slave sent), so nothing but the scans is kept.
 dds::MapAnswer QueryService::mesh_export(ScanStore& store) {
   MeshFusion fusion;
   std::size_t without_recipe = 0;
+  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> fused_poses;
+  for (const StoredPose& p : store.poses()) fused_poses[{p.robot_id, p.seq}] = p.T_world_robot;
   store.for_each([&](const StoredScan& stored) {
-    if (!fusion.add(dds::scan_from_cdr(stored.payload))) ++without_recipe;
+    scan::ScanRecord scan = dds::scan_from_cdr(stored.payload);
+    if (const auto it = fused_poses.find({stored.robot_id, stored.seq}); it != fused_poses.end())
+      scan.T_world_robot = it->second;
+    if (!fusion.add(scan)) ++without_recipe;
   });
   dds::MapAnswer a;
   a.geometry = fusion.mesh();
