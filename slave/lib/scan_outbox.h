@@ -29,8 +29,8 @@ enum class AckEffect {
 };
 
 struct ResendOptions {
-  std::chrono::steady_clock::duration first_interval = std::chrono::seconds(5);
-  std::chrono::steady_clock::duration max_interval = std::chrono::seconds(60);
+  std::chrono::steady_clock::duration first_interval = std::chrono::seconds(30);
+  std::chrono::steady_clock::duration max_interval = std::chrono::seconds(120);
 };
 
 class ScanOutbox {

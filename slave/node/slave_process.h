@@ -24,9 +24,8 @@ inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::strin
                std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                    std::chrono::duration<double>(s));
          },
-         "send a scan again when unacknowledged for this many seconds (default 5; doubles per "
-         "resend, "
-         "up to 60)")
+         "send a scan again when unacknowledged for this many seconds (default 30; doubles "
+         "per resend, up to 120)")
       ->check(CLI::PositiveNumber);
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
