@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--voxel-size", voxel_size, "map voxel size in metres (default: from range noise)")
       ->check(CLI::PositiveNumber);
+  bool no_registration = false;
+  app.add_flag("--no-registration", no_registration,
+               "fuse every scan at the pose its slave sent (no registration, no pose graph)");
   app.add_flag("--check-config", check_config,
                "load the fleet config and DDS profile, join the domain, print them and exit");
   auto* topic = app.add_flag("--stereo-topic", stereo.topic,
@@ -79,6 +82,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--knowledge", stereo.knowledge_path, "the learned landmark models (YAML)");
   CLI11_PARSE(app, argc, argv);
+  if (no_registration) options.mapping.reset();
 
   try {
     double range_noise = 0.005;
@@ -92,8 +96,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     master::MasterNode node(options);
-    spdlog::info("store {}: {} scans reloaded (voxel size {:.3f} m)", options.store_path,
-                 node.reloaded_scans(), options.voxel_size);
+    spdlog::info("store {}: {} scans reloaded (voxel size {:.3f} m, registration {})",
+                 options.store_path, node.reloaded_scans(), options.voxel_size,
+                 options.mapping ? "on" : "off");
     if (stereo.topic || !stereo.log_path.empty()) {
       auto source = stereo.topic ? master::topic_stereo(node.participant(), stereo.camera_id)
                                  : master::logged_stereo(stereo.log_path, stereo.rate_hz);

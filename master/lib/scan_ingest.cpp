@@ -1,22 +1,149 @@
 #include "scan_ingest.h"
 
+#include <algorithm>
+#include <stdexcept>
 #include <utility>
 
-#include "map/scan_points.h"
+#include "geometry/angles.h"
 
 namespace comap::master {
+
+namespace {
+
+std::unique_lock<std::shared_mutex> take(const ScanIngest::MapLock& lock) {
+  return lock ? lock() : std::unique_lock<std::shared_mutex>();
+}
+
+}  // namespace
 
 ScanIngest::ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map)
     : store_(store), limits_(std::move(limits)), map_(map) {}
 
-void ScanIngest::fuse(const scan::ScanRecord& record) {
-  map_.insert(map::scan_points(record.image), record.T_world_sensor());
+ScanIngest::ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map, Decode decode,
+                       const ScanMapperOptions& mapping)
+    : store_(store),
+      limits_(std::move(limits)),
+      map_(map),
+      decode_(std::move(decode)),
+      mapper_(std::make_unique<ScanMapper>(mapping)) {
+  if (!decode_) throw std::invalid_argument("scan ingest: registration needs a decoder");
+}
+
+ScanIngest::~ScanIngest() = default;
+
+void ScanIngest::count(const scan::ScanRecord& record) {
   ++scans_fused_;
   ++per_robot_[record.robot_id];
   for (const auto& feature : record.features) ++features_[feature.feature_class];
 }
 
-std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
+map::ScanPoints ScanIngest::points_of(PoseGraph::Node node) {
+  const NodeInfo& info = nodes_.at(node);
+  const auto stored = store_.get(info.robot_id, info.seq);
+  if (!stored)
+    throw StoreError("scan store '" + store_.path() + "': scan " + info.robot_id + "#" +
+                     std::to_string(info.seq) + " is mapped but no longer stored");
+  return map::scan_points(decode_(stored->payload).image);
+}
+
+void ScanIngest::note_pose(PoseGraph::Node node, const Eigen::Isometry3d& T_world_sensor_fused) {
+  NodeInfo& info = nodes_.at(node);
+  const Eigen::Isometry3d d = info.T_world_sensor_sent.inverse() * T_world_sensor_fused;
+  info.translation = d.translation().norm();
+  info.rotation_deg = Eigen::AngleAxisd(d.rotation()).angle() / geometry::kDeg;
+}
+
+std::map<std::string, PoseCorrection> ScanIngest::corrections() const {
+  std::map<std::string, PoseCorrection> out;
+  for (const NodeInfo& info : nodes_) {
+    PoseCorrection& c = out[info.robot_id];
+    ++c.scans;
+    c.last_translation = info.translation;
+    c.last_rotation_deg = info.rotation_deg;
+    c.max_translation = std::max(c.max_translation, info.translation);
+    c.max_rotation_deg = std::max(c.max_rotation_deg, info.rotation_deg);
+  }
+  return out;
+}
+
+void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
+  const map::ScanPoints points = map::scan_points(record.image);
+  auto fuse_as_sent = [&] {
+    const auto guard = take(lock);
+    map_.insert(points, record.T_world_sensor());
+    count(record);
+  };
+  if (!mapper_) return fuse_as_sent();
+  // Without the lock: registration, optimization, reading the moved scans back.
+  MappedScan mapped;
+  try {
+    mapped = mapper_->add(record.robot_id, record.seq, points, record.T_world_sensor(),
+                          record.pose_covariance);
+  } catch (const std::invalid_argument&) {
+    // Not mappable (a robot's scan older than its last mapped one): stored, so fused as sent.
+    fuse_as_sent();
+    const auto guard = take(lock);
+    ++mapping_.unmapped;
+    return;
+  }
+  std::vector<map::ScanPoints> moved_points;
+  moved_points.reserve(mapped.moved.size());
+  for (const ScanMove& m : mapped.moved) moved_points.push_back(points_of(m.node));
+  std::vector<StoredPose> poses;
+  {
+    const auto guard = take(lock);
+    nodes_.push_back({record.robot_id, record.seq, record.T_robot_sensor, record.T_world_sensor()});
+    map_.insert(points, mapped.T_world_sensor);
+    note_pose(mapped.node, mapped.T_world_sensor);
+    for (std::size_t k = 0; k < mapped.moved.size(); ++k) {
+      map_.move(moved_points[k], mapped.moved[k].from, mapped.moved[k].to);
+      note_pose(mapped.moved[k].node, mapped.moved[k].to);
+    }
+    count(record);
+    mapping_.registrations_tried += mapped.registrations_tried;
+    mapping_.registrations_applied += mapped.registrations_applied;
+    mapping_.scans_moved += mapped.moved.size();
+    for (const auto& [reason, n] : mapped.refused) mapping_.refused[reason] += n;
+  }
+  auto stored_pose = [&](PoseGraph::Node node, const Eigen::Isometry3d& T_world_sensor) {
+    const NodeInfo& info = nodes_[node];
+    return StoredPose{info.robot_id, info.seq, T_world_sensor * info.T_robot_sensor.inverse()};
+  };
+  poses.push_back(stored_pose(mapped.node, mapped.T_world_sensor));
+  for (const ScanMove& m : mapped.moved) poses.push_back(stored_pose(m.node, m.to));
+  const auto guard = take(lock);  // stats reads the store's counters on this connection
+  store_.put_poses(poses);
+}
+
+std::uint64_t ScanIngest::reload(const Decode& decode) {
+  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> stored_poses;
+  if (mapper_)
+    for (const StoredPose& p : store_.poses()) stored_poses[{p.robot_id, p.seq}] = p.T_world_robot;
+  // Read first, fuse after: fusing reads the store again (moved scans' points).
+  std::vector<scan::ScanRecord> records;
+  store_.for_each([&](const StoredScan& stored) { records.push_back(decode(stored.payload)); });
+  for (const scan::ScanRecord& record : records) {
+    const auto pose = stored_poses.find({record.robot_id, record.seq});
+    if (!mapper_ || pose == stored_poses.end()) {
+      fuse(record, {});
+      continue;
+    }
+    const map::ScanPoints points = map::scan_points(record.image);
+    const Eigen::Isometry3d fused = pose->second * record.T_robot_sensor;
+    const PoseGraph::Node node =
+        mapper_->restore(record.robot_id, record.seq, points, record.T_world_sensor(),
+                         record.pose_covariance, fused);
+    nodes_.push_back({record.robot_id, record.seq, record.T_robot_sensor, record.T_world_sensor()});
+    note_pose(node, fused);
+    map_.insert(points, fused);
+    count(record);
+    ++mapping_.restored;
+  }
+  return records.size();
+}
+
+std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
+                                              const MapLock& lock) {
   std::vector<IngestOutcome> outcomes(batch.size());
   std::vector<StoredScan> to_store;
   std::vector<std::size_t> stored_index;  // batch position of each to_store entry
@@ -39,7 +166,11 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
   }
   // One transaction for the scans and the rejection counters: a failure leaves neither, so
   // the caller's retry of the batch stores and fuses it as if it came for the first time.
-  const std::vector<scan::AckStatus> results = store_.put_batch(to_store, rejected);
+  std::vector<scan::AckStatus> results;
+  {
+    const auto guard = take(lock);
+    results = store_.put_batch(to_store, rejected);
+  }
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::size_t i = stored_index[k];
     if (results[k] == scan::AckStatus::duplicate) {
@@ -47,7 +178,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch) {
       continue;
     }
     outcomes[i].status = scan::AckStatus::stored;
-    fuse(batch[i].record);
+    fuse(batch[i].record, lock);
   }
   return outcomes;
 }

@@ -1,14 +1,29 @@
 #pragma once
-// The master's ingest step (docs/architecture.md data flow): validate -> store durably -> fuse.
-// A batch is stored, with the counts of its rejected scans, in one transaction before anything
-// in it is acknowledged or fused, so an acknowledged scan is always on disk, a scan is fused at
-// most once (the store's key) and a batch that failed to store is retried whole.
+// The master's ingest step (docs/architecture.md data flow): validate -> store durably ->
+// register and optimize (mapping/scan_mapper.h) -> fuse. A batch is stored, with the counts of
+// its rejected scans, in one transaction before anything in it is acknowledged or fused, so an
+// acknowledged scan is always on disk, a scan is fused at most once (the store's key) and a
+// batch that failed to store is retried whole. The pose each scan is fused with is stored
+// too (scan_poses), so a restarted master fuses every scan where it was and answers the same
+// map.
+//
+// Locking: ingest() takes the caller's map lock only to store, to change the map and to
+// update what stats() reads; registration and optimization run without it, so queries are
+// answered while a scan is registered.
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "geometry/pose.h"
+#include "map/scan_points.h"
 #include "map/voxel_map.h"
+#include "mapping/scan_mapper.h"
 #include "scan/ack_status.h"
 #include "scan/scan_record.h"
 #include "scan_store.h"
@@ -29,40 +44,78 @@ struct IngestOutcome {
   std::string detail;
 };
 
+// How far the master moved one robot's scans from the poses its slave sent.
+struct PoseCorrection {
+  std::size_t scans = 0;
+  double last_translation = 0, last_rotation_deg = 0;  // its latest scan
+  double max_translation = 0, max_rotation_deg = 0;    // metres, degrees
+};
+
+// What registration did, for stats.
+struct MappingCounters {
+  std::uint64_t registrations_tried = 0, registrations_applied = 0, scans_moved = 0;
+  std::uint64_t restored = 0;  // scans fused at their stored pose at start
+  std::uint64_t unmapped = 0;  // fused as sent: older than their robot's last mapped scan
+  std::map<std::string, std::uint64_t> refused;  // gate reason -> count
+};
+
 class ScanIngest {
  public:
-  ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map);
+  // Turns a stored payload back into a scan.
+  using Decode = std::function<scan::ScanRecord(const std::vector<std::uint8_t>&)>;
+  // Returns the caller's lock on the map and on what stats() reads, held while it lives.
+  using MapLock = std::function<std::unique_lock<std::shared_mutex>()>;
 
-  // Re-fuses everything already in the store (a restarted master answers the same map).
-  // decode turns a stored payload back into a scan; returns the number of scans fused.
-  template <typename Decode>
-  std::uint64_t reload(Decode&& decode) {
-    std::uint64_t n = 0;
-    store_.for_each([&](const StoredScan& stored) {
-      fuse(decode(stored.payload));
-      ++n;
-    });
-    return n;
-  }
+  // Fuses each scan at the pose its slave sent (no registration).
+  ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map);
+  // Registers each scan to the scans it overlaps and fuses it at its optimized pose.
+  ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map, Decode decode,
+             const ScanMapperOptions& mapping);
+  ~ScanIngest();
+
+  // Re-fuses everything already in the store, each scan at its stored pose (a restarted
+  // master answers the same map); scans without one are mapped as if new. Returns the
+  // number of scans fused. Call before ingest() and before any other thread reads.
+  std::uint64_t reload(const Decode& decode);
 
   // Throws StoreError when the batch could not be stored; then nothing of it was stored,
   // counted, acknowledged or fused and the caller may retry the same batch.
-  std::vector<IngestOutcome> ingest(std::vector<IncomingScan> batch);
+  std::vector<IngestOutcome> ingest(std::vector<IncomingScan> batch, const MapLock& lock = {});
 
+  // Read under the map lock.
   std::uint64_t scans_fused() const { return scans_fused_; }
   const std::map<std::string, std::uint64_t>& scans_per_robot() const { return per_robot_; }
   // The slaves' geometric features (Alg. 1/2) that came with the fused scans, by class.
   const std::map<std::string, std::uint64_t>& features_per_class() const { return features_; }
+  bool registers() const { return mapper_ != nullptr; }
+  const MappingCounters& mapping_counters() const { return mapping_; }
+  std::map<std::string, PoseCorrection> corrections() const;
 
  private:
-  void fuse(const scan::ScanRecord& record);
+  void fuse(const scan::ScanRecord& record, const MapLock& lock);
+  void count(const scan::ScanRecord& record);
+  map::ScanPoints points_of(PoseGraph::Node node);
+  // The correction of one node (fused vs sent), recorded for stats.
+  void note_pose(PoseGraph::Node node, const Eigen::Isometry3d& T_world_sensor_fused);
 
   ScanStore& store_;
   ValidationLimits limits_;
   map::VoxelMap& map_;
+  Decode decode_;
+  std::unique_ptr<ScanMapper> mapper_;
   std::uint64_t scans_fused_ = 0;
   std::map<std::string, std::uint64_t> per_robot_;
   std::map<std::string, std::uint64_t> features_;
+  MappingCounters mapping_;
+  // By node: the robot, the sensor mount, the pose sent, and the correction (m, deg).
+  struct NodeInfo {
+    std::string robot_id;
+    std::uint32_t seq = 0;
+    Eigen::Isometry3d T_robot_sensor = Eigen::Isometry3d::Identity();
+    Eigen::Isometry3d T_world_sensor_sent = Eigen::Isometry3d::Identity();
+    double translation = 0, rotation_deg = 0;
+  };
+  std::vector<NodeInfo> nodes_;
 };
 
 }  // namespace comap::master

@@ -59,7 +59,7 @@ std::string column_text(sqlite3_stmt* s, int i) {
 }  // namespace
 
 struct ScanStore::Statements {
-  Stmt insert, contains, for_each, size, robots, count_rejection, rejections, put_pose, poses;
+  Stmt insert, contains, get, for_each, size, robots, count_rejection, rejections, put_pose, poses;
 };
 
 void ScanStore::fail(const std::string& what) const {
@@ -197,6 +197,8 @@ void ScanStore::prepare_statements() {
           "INSERT INTO scans(robot_id, seq, stamp_ns, payload) VALUES (?1, ?2, ?3, ?4) "
           "ON CONFLICT(robot_id, seq) DO NOTHING");
   prepare(st_->contains, "SELECT 1 FROM scans WHERE robot_id = ?1 AND seq = ?2");
+  prepare(st_->get,
+          "SELECT robot_id, seq, stamp_ns, payload FROM scans WHERE robot_id = ?1 AND seq = ?2");
   prepare(st_->for_each, "SELECT robot_id, seq, stamp_ns, payload FROM scans ORDER BY arrival");
   prepare(st_->size, "SELECT count(*) FROM scans");
   prepare(st_->robots, "SELECT DISTINCT robot_id FROM scans ORDER BY robot_id");
@@ -278,6 +280,33 @@ bool ScanStore::contains(std::string_view robot_id, std::uint32_t seq) {
   return rc == SQLITE_ROW;
 }
 
+namespace {
+
+// A row of (robot_id, seq, stamp_ns, payload).
+void read_scan_row(sqlite3_stmt* stmt, StoredScan& scan) {
+  scan.robot_id = column_text(stmt, 0);
+  scan.seq = static_cast<std::uint32_t>(sqlite3_column_int64(stmt, 1));
+  scan.stamp_ns = sqlite3_column_int64(stmt, 2);
+  const auto* bytes = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt, 3));
+  const auto n = static_cast<std::size_t>(sqlite3_column_bytes(stmt, 3));
+  scan.payload.assign(bytes, bytes + (bytes ? n : 0));
+}
+
+}  // namespace
+
+std::optional<StoredScan> ScanStore::get(std::string_view robot_id, std::uint32_t seq) {
+  Use use(st_->get.get());
+  sqlite3_bind_text(use.stmt, 1, robot_id.data(), static_cast<int>(robot_id.size()), SQLITE_STATIC);
+  sqlite3_bind_int64(use.stmt, 2, static_cast<sqlite3_int64>(seq));
+  const int rc = sqlite3_step(use.stmt);
+  if (rc == SQLITE_DONE) return std::nullopt;
+  if (rc != SQLITE_ROW)
+    fail("read scan (" + std::string(robot_id) + ", " + std::to_string(seq) + ")");
+  StoredScan scan;
+  read_scan_row(use.stmt, scan);
+  return scan;
+}
+
 void ScanStore::for_each(const std::function<void(const StoredScan&)>& visit) {
   Use use(st_->for_each.get());
   StoredScan scan;
@@ -285,12 +314,7 @@ void ScanStore::for_each(const std::function<void(const StoredScan&)>& visit) {
     const int rc = sqlite3_step(use.stmt);
     if (rc == SQLITE_DONE) return;
     if (rc != SQLITE_ROW) fail("read scans in arrival order");
-    scan.robot_id = column_text(use.stmt, 0);
-    scan.seq = static_cast<std::uint32_t>(sqlite3_column_int64(use.stmt, 1));
-    scan.stamp_ns = sqlite3_column_int64(use.stmt, 2);
-    const auto* bytes = static_cast<const std::uint8_t*>(sqlite3_column_blob(use.stmt, 3));
-    const auto n = static_cast<std::size_t>(sqlite3_column_bytes(use.stmt, 3));
-    scan.payload.assign(bytes, bytes + (bytes ? n : 0));
+    read_scan_row(use.stmt, scan);
     visit(scan);
   }
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -68,6 +69,8 @@ class ScanStore {
                                          const std::map<std::string, int>& rejection_counts);
 
   bool contains(std::string_view robot_id, std::uint32_t seq);
+  // One stored scan, or nullopt when it is not stored.
+  std::optional<StoredScan> get(std::string_view robot_id, std::uint32_t seq);
   // Every stored scan in arrival order. The callback may throw; the store stays usable.
   void for_each(const std::function<void(const StoredScan&)>& visit);
   std::uint64_t size();

@@ -34,12 +34,33 @@ nlohmann::json slaves_json(const SlaveRegistry& registry) {
   return out;
 }
 
+// What registration did and how far it moved each robot's scans from the poses sent.
+nlohmann::json registration_json(const ScanIngest& ingest) {
+  if (!ingest.registers()) return {{"enabled", false}};
+  const MappingCounters& m = ingest.mapping_counters();
+  nlohmann::json corrections = nlohmann::json::object();
+  for (const auto& [robot, c] : ingest.corrections())
+    corrections[robot] = {{"scans", c.scans},
+                          {"last_mm", c.last_translation * 1e3},
+                          {"last_deg", c.last_rotation_deg},
+                          {"max_mm", c.max_translation * 1e3},
+                          {"max_deg", c.max_rotation_deg}};
+  return {{"enabled", true},
+          {"tried", m.registrations_tried},
+          {"applied", m.registrations_applied},
+          {"refused", m.refused},
+          {"scans_moved", m.scans_moved},
+          {"restored", m.restored},
+          {"unmapped", m.unmapped},
+          {"corrections", corrections}};
+}
+
 }  // namespace
 
 struct MasterNode::Parts {
   Parts(const dds::Participant& participant, const MasterNodeOptions& o,
         std::function<nlohmann::json()> stats)
-      : state(o.store_path, o.limits, o.voxel_size),
+      : state(o.store_path, o.limits, o.voxel_size, o.mapping, dds::scan_from_cdr),
         ingest(participant, state, o.batch),
         queries(participant, state, std::move(stats), o.max_pending_exports),
         landmark_writer(participant, dds::latched_qos()) {}
@@ -118,6 +139,7 @@ nlohmann::json MasterNode::stats() const {
     // connection under the map lock, which serializes it with the ingest.
     stats = map_stats(s.map, s.ingest.scans_per_robot(), s.store.rejections());
     stats["scan_features_per_class"] = s.ingest.features_per_class();
+    stats["registration"] = registration_json(s.ingest);
   }
   {
     std::lock_guard<std::mutex> lock(s.latency_mutex);

@@ -10,12 +10,14 @@
 #include <atomic>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "dds/participant.h"
 #include "dds/waitset.h"
 #include "landmark_mapper.h"
+#include "mapping/scan_mapper.h"
 #include "scan_validator.h"
 #include "stereo_source.h"
 
@@ -28,6 +30,9 @@ struct MasterNodeOptions {
   double voxel_size = 0.035;            // metres (map::VoxelMap::voxel_size_for(range noise))
   std::size_t batch = 32;               // scans per ingest transaction
   std::size_t max_pending_exports = 2;  // mesh exports waiting beyond the running one
+  // Scan registration and the pose graph (mapping/scan_mapper.h); nullopt: every scan is
+  // fused at the pose its slave sent.
+  std::optional<ScanMapperOptions> mapping = ScanMapperOptions{};
 };
 
 class MasterNode {

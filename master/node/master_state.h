@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <shared_mutex>
 #include <string>
 
@@ -32,10 +33,13 @@ struct MasterCounters {
 };
 
 struct MasterState {
-  MasterState(const std::string& store_path, ValidationLimits limits, double voxel_size)
+  // With `mapping`, every scan is registered and fused at its optimized pose (decode reads a
+  // stored scan back); without it, at the pose its slave sent.
+  MasterState(const std::string& store_path, ValidationLimits limits, double voxel_size,
+              const std::optional<ScanMapperOptions>& mapping, ScanIngest::Decode decode)
       : store(store_path),
         map(voxel_size),
-        ingest(store, limits, map),
+        ingest(make_ingest(store, limits, map, mapping, std::move(decode))),
         slaves(SlaveRegistryOptions{limits.allowed_robots}),
         store_path(store_path) {}
 
@@ -57,6 +61,14 @@ struct MasterState {
 
   MasterCounters counters;
   const std::string store_path;
+
+ private:
+  static ScanIngest make_ingest(ScanStore& store, const ValidationLimits& limits,
+                                map::VoxelMap& map, const std::optional<ScanMapperOptions>& mapping,
+                                ScanIngest::Decode decode) {
+    if (mapping) return ScanIngest(store, limits, map, std::move(decode), *mapping);
+    return ScanIngest(store, limits, map);
+  }
 };
 
 }  // namespace comap::master

@@ -173,11 +173,17 @@ int eval_map(const std::string& map_path, const WorldFlags& f, const std::string
     if (!scenario) throw std::invalid_argument("--store needs --scenario (the true poses)");
     out["trajectory"] = eval_trajectory(store_path, *scenario);
     const auto& t = out["trajectory"];
-    line += "; pose error median/p95/max " + one_decimal(t["translation_mm"]["median"]) + "/" +
-            one_decimal(t["translation_mm"]["p95"]) + "/" +
-            one_decimal(t["translation_mm"]["max"]) + " mm, " +
-            one_decimal(t["rotation_deg"]["median"]) + "/" + one_decimal(t["rotation_deg"]["p95"]) +
-            "/" + one_decimal(t["rotation_deg"]["max"]) + " deg";
+    const auto figures_of = [](const nlohmann::json& e) {
+      return one_decimal(e["translation_mm"]["median"]) + "/" +
+             one_decimal(e["translation_mm"]["p95"]) + "/" +
+             one_decimal(e["translation_mm"]["max"]) + " mm, " +
+             one_decimal(e["rotation_deg"]["median"]) + "/" +
+             one_decimal(e["rotation_deg"]["p95"]) + "/" + one_decimal(e["rotation_deg"]["max"]) +
+             " deg";
+    };
+    // The master's poses, and beside them the poses the slaves sent (their odometry).
+    line += "; pose error median/p95/max " + figures_of(t) +
+            " (as sent: " + figures_of(t["as_sent"]) + ")";
   }
   out["summary"] = line;
   std::cout << out.dump(2) << "\n";

@@ -52,9 +52,9 @@ class EndToEnd : public ::testing::Test {
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
-    const auto [rc, out] = run({bin("comap-sim"), "record", "--scenario",
-                                source_path("sim/scenarios/office.yaml"), "--out", path("logs")},
-                               path("record.log"));
+    const auto [rc, out] = run(
+        {bin("comap-sim"), "record", "--scenario", source_path(scenario_), "--out", path("logs")},
+        path("record.log"));
     ASSERT_EQ(rc, 0) << out;
     for (const auto& entry : json::parse(out)) {
       robots_.push_back(entry["robot"]);
@@ -69,9 +69,12 @@ class EndToEnd : public ::testing::Test {
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  std::unique_ptr<ChildProcess> start_master(const std::string& log_name) {
-    std::vector<std::string> argv = {bin("comap-master"), "--store", path("master.db"), "--fleet",
+  std::unique_ptr<ChildProcess> start_master(const std::string& log_name,
+                                             const std::string& store = "master.db",
+                                             const std::vector<std::string>& flags = {}) {
+    std::vector<std::string> argv = {bin("comap-master"), "--store", path(store), "--fleet",
                                      path("fleet.yaml")};
+    argv.insert(argv.end(), flags.begin(), flags.end());
     for (const auto& f : domain_.flags()) argv.push_back(f);
     return std::make_unique<ChildProcess>(argv, path(log_name));
   }
@@ -125,6 +128,7 @@ class EndToEnd : public ::testing::Test {
     return n;
   }
 
+  std::string scenario_ = "sim/scenarios/office.yaml";  // recorded in SetUp
   fs::path dir_;
   ReservedDomain domain_;
   std::vector<std::string> robots_;
@@ -327,6 +331,61 @@ TEST_F(EndToEnd, UnknownFlagsAndConfigKeysAreErrors) {
     EXPECT_NE(out.find("colour"), std::string::npos) << out;
     EXPECT_NE(out.find(":4"), std::string::npos) << "the line is named: " << out;
   }
+}
+
+// The same three slaves on the scenario whose wheel odometry drifts (2 % of the distance,
+// 1 degree per 10 m and per 90 degrees of turn): the master registers every scan and
+// optimizes the pose graph. The raw odometry (a master with --no-registration) is measured
+// beside it. The goal (pose error median < 2 cm and < 0.2 degrees, p95 < 5 cm and 0.5
+// degrees, completeness >= 0.93) is printed and not yet reached; what is asserted is
+// what registration reaches today: rotation error under a quarter, translation under three
+// quarters of the odometry's, and a map closer to the world.
+class EndToEndDrift : public EndToEnd {
+ protected:
+  EndToEndDrift() { scenario_ = "sim/scenarios/office-drift.yaml"; }
+
+  // Replays every log into a master and scores its map and stored poses (comap-sim eval).
+  json mapped_with(const std::string& store, const std::vector<std::string>& master_flags) {
+    auto master = start_master(store + ".log", store + ".db", master_flags);
+    EXPECT_TRUE(master->wait_for_output("listening on domain", seconds(20))) << master->output();
+    std::vector<std::unique_ptr<ChildProcess>> slaves;
+    for (const auto& r : robots_) slaves.push_back(start_slave(r));
+    wait_for_slaves(slaves);
+    const json stats = query({"stats"});
+    EXPECT_EQ(stats["scans"], total_) << stats.dump();
+    std::cout << store << " registration: " << stats["registration"].dump() << "\n";
+    const json exported = query({"export", "--out", path(store + ".ply")});
+    EXPECT_GT(exported.value("points", 0), 0);
+    const auto [rc, out] =
+        run({bin("comap-sim"), "eval", "--map", path(store + ".ply"), "--scenario",
+             source_path(scenario_), "--store", path(store + ".db")},
+            path(store + "-eval.log"));
+    EXPECT_EQ(rc, 0) << out;
+    master.reset();
+    for (const auto& r : robots_) fs::remove(path(r + ".json"));
+    return rc == 0 ? json::parse(out.substr(out.find('{'))) : json::object();
+  }
+};
+
+TEST_F(EndToEndDrift, ThreeDriftingSlavesAreRegisteredIntoOneMap) {
+  const json raw = mapped_with("raw", {"--no-registration"});
+  const json registered = mapped_with("registered", {});
+  ASSERT_TRUE(raw.contains("trajectory") && registered.contains("trajectory"));
+  std::cout << "raw odometry:  " << raw["summary"].get<std::string>() << "\n"
+            << "registered:    " << registered["summary"].get<std::string>() << "\n"
+            << "goal:          pose error median < 20 mm and < 0.2 deg, p95 < 50 mm and "
+               "0.5 deg, map RMS < "
+            << 1.5 * kRangeNoise * 1e3 << " mm, completeness >= 93 %\n";
+  const json& r = raw["trajectory"];
+  const json& g = registered["trajectory"];
+  EXPECT_EQ(g["scored_optimized"], total_) << "every scan's optimized pose is stored";
+  EXPECT_GT(r["translation_mm"]["median"].get<double>(), 100.0)
+      << "the odometry must drift, or this test proves nothing";
+  EXPECT_LT(g["rotation_deg"]["median"].get<double>(),
+            0.25 * r["rotation_deg"]["median"].get<double>());
+  EXPECT_LT(g["translation_mm"]["median"].get<double>(),
+            0.75 * r["translation_mm"]["median"].get<double>());
+  EXPECT_LT(registered["rms"].get<double>(), raw["rms"].get<double>());
 }
 
 }  // namespace end_to_end_test

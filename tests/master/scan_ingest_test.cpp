@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -174,6 +175,57 @@ TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
   EXPECT_EQ(again.points_inserted(), first.points_inserted());
   // Reloading does not count the rejections again.
   EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
+}
+
+std::vector<Eigen::Vector3f> sorted_points(const map::VoxelMap& map) {
+  auto p = map.points();
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+  });
+  return p;
+}
+
+// With registration, each scan's fused pose is stored; a restarted master fuses every scan
+// at its stored pose (not at the pose its slave sent) and answers the same map.
+TEST_F(ScanIngestTest, WithRegistrationARestartFusesEachScanAtItsStoredPose) {
+  std::vector<scan::ScanRecord> records = {make_record("slave_1", 1), make_record("slave_2", 2),
+                                           make_record("slave_1", 3)};
+  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
+    for (const auto& r : records)
+      if (r.seq == payload.at(0)) return r;
+    throw std::runtime_error("unknown payload");
+  };
+  map::VoxelMap first(0.05);
+  {
+    ScanStore store(path());
+    ScanIngest ingest(store, ValidationLimits{}, first, decode, ScanMapperOptions{});
+    std::vector<IncomingScan> batch;
+    for (const auto& r : records) batch.push_back(incoming(r));
+    ingest.ingest(std::move(batch));
+    EXPECT_EQ(store.poses().size(), 3u);
+    EXPECT_EQ(ingest.corrections().size(), 2u);
+  }
+  {
+    ScanStore store(path());
+    map::VoxelMap again(0.05);
+    ScanIngest ingest(store, ValidationLimits{}, again, decode, ScanMapperOptions{});
+    EXPECT_EQ(ingest.reload(decode), 3u);
+    EXPECT_EQ(ingest.mapping_counters().restored, 3u);
+    EXPECT_EQ(sorted_points(again), sorted_points(first));
+  }
+  // A stored pose 1 m along x for scan 1: the restarted master fuses it there.
+  ScanStore store(path());
+  StoredPose moved{"slave_1", 1, Eigen::Isometry3d(Eigen::Translation3d(1.0, 0, 0))};
+  store.put_poses({moved});
+  map::VoxelMap shifted(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, shifted, decode, ScanMapperOptions{});
+  ingest.reload(decode);
+  map::VoxelMap expected(0.05);
+  for (const auto& r : records)
+    expected.insert(map::scan_points(r.image),
+                    (r.seq == 1 ? moved.T_world_robot : r.T_world_robot) * r.T_robot_sensor);
+  EXPECT_EQ(sorted_points(shifted), sorted_points(expected));
+  EXPECT_NEAR(ingest.corrections().at("slave_1").max_translation, 1.0, 1e-9);
 }
 
 // A feature class that is not UTF-8 is refused at the door: before, the scan was fused and

@@ -9,8 +9,8 @@
 
 namespace comap::master {
 
-ScanMapper::ScanMapper(map::VoxelMap& map, PointsOf points_of, const ScanMapperOptions& options)
-    : map_(map), points_of_(std::move(points_of)), options_(options), graph_(options.graph) {
+ScanMapper::ScanMapper(const ScanMapperOptions& options)
+    : options_(options), graph_(options.graph) {
   if (options.neighbours < 0) throw std::invalid_argument("scan mapper: neighbours < 0");
   if (!(options.overlap_radius > 0) || !(options.overlap_distance > 0) ||
       options.overlap_stride < 1 || !(options.min_overlap >= 0 && options.min_overlap <= 1))
@@ -52,19 +52,39 @@ std::vector<PoseGraph::Node> ScanMapper::overlapping_scans(const map::ScanPoints
   return out;
 }
 
-std::vector<PoseGraph::Node> ScanMapper::fuse_again_moved_scans() {
-  std::vector<PoseGraph::Node> moved;
+std::vector<ScanMove> ScanMapper::moved_scans() {
+  std::vector<ScanMove> moved;
   for (PoseGraph::Node n = 0; n < fused_.size(); ++n) {
     const Eigen::Isometry3d now = graph_.pose(n);
     const Eigen::Isometry3d change = fused_[n].inverse() * now;
     if (change.translation().norm() <= options_.move_translation &&
         Eigen::AngleAxisd(change.rotation()).angle() <= options_.move_rotation)
       continue;
-    map_.move(points_of_(n), fused_[n], now);
+    moved.push_back({n, fused_[n], now});
     fused_[n] = now;
-    moved.push_back(n);
   }
   return moved;
+}
+
+PoseGraph::Node ScanMapper::restore(const std::string& robot_id, std::uint32_t seq,
+                                    const map::ScanPoints& scan,
+                                    const Eigen::Isometry3d& T_world_sensor_estimate,
+                                    const geometry::Matrix6d& covariance,
+                                    const Eigen::Isometry3d& T_world_sensor_fused) {
+  auto target = registration::RegistrationTarget::build(scan.points, options_.target);
+  const PoseGraph::Node node = graph_.add_scan(robot_id, seq, T_world_sensor_estimate, covariance);
+  graph_.set_pose(node, T_world_sensor_fused);
+  graph_.hold(node);
+  targets_.push_back(std::move(target));
+  fused_.push_back(T_world_sensor_fused);
+  return node;
+}
+
+void apply_to_map(const MappedScan& mapped, const map::ScanPoints& scan,
+                  const std::function<map::ScanPoints(PoseGraph::Node)>& points_of,
+                  map::VoxelMap& map) {
+  map.insert(scan, mapped.T_world_sensor);
+  for (const ScanMove& m : mapped.moved) map.move(points_of(m.node), m.from, m.to);
 }
 
 MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
@@ -101,9 +121,8 @@ MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
   }
   out.graph = graph_.optimize();
   out.T_world_sensor = graph_.pose(out.node);
-  map_.insert(scan, out.T_world_sensor);
   fused_.push_back(out.T_world_sensor);
-  out.moved = fuse_again_moved_scans();
+  out.moved = moved_scans();
   return out;
 }
 

@@ -15,9 +15,14 @@
 //     slave's covariance) adds nothing and is counted by reason;
 //  4. each accepted registration becomes a robust factor between the two scans, and the
 //     graph is optimized;
-//  5. the scan is fused at its optimized pose, and every earlier scan whose optimized pose
-//     moved by more than `move_translation` / `move_rotation` since it was fused is moved
-//     in the map (map::VoxelMap::move: only those scans), with its points from `points_of`.
+//  5. the scan is to be fused at its optimized pose, and every earlier scan whose optimized
+//     pose moved by more than `move_translation` / `move_rotation` since it was fused is to
+//     be moved in the map (map::VoxelMap::move: only those scans). The mapper touches no
+//     map: the caller applies MappedScan (apply_to_map), so the long part (registration,
+//     optimization) runs while queries read the map and only the short part needs its lock.
+// A restarted master restores each stored scan at the pose it was fused with (restore):
+// those poses are held fixed (the registrations that led to them are not stored), and new
+// scans register to them and are optimized as before.
 // Graph nodes are sensor poses (T_world_sensor): registration works on sensor points, and the
 // slave's covariance of T_world_robot is used for them (the sensor is rigidly mounted; the
 // lever arm's effect on the covariance is left out).
@@ -62,6 +67,12 @@ struct ScanMapperOptions {
   }();
 };
 
+// An earlier scan to move in the map.
+struct ScanMove {
+  PoseGraph::Node node = 0;
+  Eigen::Isometry3d from = Eigen::Isometry3d::Identity(), to = Eigen::Isometry3d::Identity();
+};
+
 // What became of one scan.
 struct MappedScan {
   PoseGraph::Node node = 0;
@@ -69,20 +80,24 @@ struct MappedScan {
   Eigen::Isometry3d T_world_sensor = Eigen::Isometry3d::Identity();  // after optimization
   int registrations_tried = 0, registrations_applied = 0;
   std::map<std::string, int> refused;  // gate reason name -> count
-  std::vector<PoseGraph::Node> moved;  // earlier scans re-fused at their new pose
+  std::vector<ScanMove> moved;         // earlier scans to re-fuse at their new pose
   PoseGraphSummary graph;
 };
 
 class ScanMapper {
  public:
-  // The points of an earlier scan (by node), for moving it in the map.
-  using PointsOf = std::function<map::ScanPoints(PoseGraph::Node)>;
+  explicit ScanMapper(const ScanMapperOptions& options = {});
 
-  ScanMapper(map::VoxelMap& map, PointsOf points_of, const ScanMapperOptions& options = {});
-
+  // A new scan: registered, optimized; the caller fuses it and moves the moved scans.
   MappedScan add(const std::string& robot_id, std::uint32_t seq, const map::ScanPoints& scan,
                  const Eigen::Isometry3d& T_world_sensor_estimate,
                  const geometry::Matrix6d& covariance);
+  // A scan fused before a restart at T_world_sensor_fused: held there (no registration).
+  PoseGraph::Node restore(const std::string& robot_id, std::uint32_t seq,
+                          const map::ScanPoints& scan,
+                          const Eigen::Isometry3d& T_world_sensor_estimate,
+                          const geometry::Matrix6d& covariance,
+                          const Eigen::Isometry3d& T_world_sensor_fused);
 
   const PoseGraph& graph() const { return graph_; }
   // The pose each scan is fused with right now.
@@ -91,14 +106,18 @@ class ScanMapper {
  private:
   std::vector<PoseGraph::Node> overlapping_scans(const map::ScanPoints& scan,
                                                  PoseGraph::Node node) const;
-  std::vector<PoseGraph::Node> fuse_again_moved_scans();
+  std::vector<ScanMove> moved_scans();
 
-  map::VoxelMap& map_;
-  PointsOf points_of_;
   ScanMapperOptions options_;
   PoseGraph graph_;
   std::vector<registration::RegistrationTarget> targets_;  // by node, sensor frame
   std::vector<Eigen::Isometry3d> fused_;                   // by node
 };
+
+// Applies `mapped` to `map`: `scan` at its pose, each moved scan (points_of(node)) from its
+// old pose to its new one.
+void apply_to_map(const MappedScan& mapped, const map::ScanPoints& scan,
+                  const std::function<map::ScanPoints(PoseGraph::Node)>& points_of,
+                  map::VoxelMap& map);
 
 }  // namespace comap::master

@@ -158,6 +158,9 @@ PoseGraph::Node PoseGraph::add_scan(const std::string& robot_id, std::uint32_t s
     throw std::invalid_argument("pose graph: scan " + robot_id + "#" + std::to_string(seq) +
                                 " has a non-rigid pose or a non-finite covariance");
   Impl& g = *impl_;
+  // Checked before anything changes: a covariance the graph cannot weigh refuses the scan
+  // whole (std::invalid_argument) instead of leaving a node without its factor.
+  square_root_information(floored_covariance(covariance, g.options));
   const auto last = g.last_of_robot.find(robot_id);
   const bool first_of_robot = last == g.last_of_robot.end();
   const Node previous_node = first_of_robot ? 0 : last->second;
@@ -192,7 +195,7 @@ PoseGraph::Node PoseGraph::add_scan(const std::string& robot_id, std::uint32_t s
   ++g.counts.odometry_factors;
   const double trace_before = previous.covariance.topLeftCorner<3, 3>().trace();
   const double trace_now = covariance.topLeftCorner<3, 3>().trace();
-  if (trace_now < g.options.fix_trace_ratio * trace_before) g.anchor(n);
+  if (trace_now <= g.options.fix_trace_ratio * trace_before) g.anchor(n);
   return node;
 }
 
@@ -258,6 +261,12 @@ void PoseGraph::set_pose(Node node, const Eigen::Isometry3d& T_world_robot) {
   if (!geometry::is_rigid(T_world_robot))
     throw std::invalid_argument("pose graph: set_pose with a non-rigid pose");
   set_pose_of(impl_->nodes.at(node), T_world_robot);
+}
+
+void PoseGraph::hold(Node node) {
+  NodeData& n = impl_->nodes.at(node);
+  impl_->problem.SetParameterBlockConstant(n.p);
+  impl_->problem.SetParameterBlockConstant(n.q);
 }
 
 }  // namespace comap::master

@@ -4,7 +4,7 @@
 // Nodes: T_world_robot of each scan, first the slave's estimate (odometry, or a localization
 // fix). Factors (Kuemmerle et al., g2o, 2011; the residual of Ceres' pose_graph_3d example):
 //  - anchor: the first scan of each robot, and every scan whose estimate is a fix (its
-//    covariance shrank, options.fix_trace_ratio), is held to the slave's estimate with the
+//    covariance did not grow, options.fix_trace_ratio), is held to the slave's estimate with the
 //    slave's covariance. Nothing else ties a robot to the world frame.
 //  - odometry: consecutive scans of one robot keep the relative motion between the slave's
 //    estimates, with the covariance the motion added (the difference of the slave's
@@ -73,6 +73,8 @@ class PoseGraph {
   std::size_t size() const;
   // Sets a node's pose (e.g. restored from the store); factors are unchanged.
   void set_pose(Node node, const Eigen::Isometry3d& T_world_robot);
+  // Holds a node's pose fixed from now on (optimize() leaves it where it is).
+  void hold(Node node);
 
  private:
   struct Impl;

@@ -16,8 +16,10 @@ struct PoseGraphOptions {
   double min_translation_sigma = 0.002;  // m
   double min_rotation_sigma = 0.0005;    // rad
   // A slave's estimate counts as a fix (localized, not only integrated) when its covariance's
-  // trace falls below this fraction of the previous scan's: the scan is then anchored too.
-  double fix_trace_ratio = 0.8;
+  // trace is at most this fraction of the previous scan's: the scan is then anchored too.
+  // Integrated odometry only grows its covariance; one that did not grow (1.0) is a
+  // measurement of the absolute pose, as good as the robot's first.
+  double fix_trace_ratio = 1.0;
   // Registration factors are robust: Cauchy loss of this scale in sigmas of the whitened
   // residual (weight 1 / (1 + r^2 / scale^2)): a registration 3 sigma off its prediction keeps
   // half its weight, a false match hundreds of sigmas off none, so it cannot drag the graph.

@@ -76,11 +76,13 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
   const auto scans = office_drift_scans();
   ASSERT_GE(scans.size(), 20u);
   map::VoxelMap map(0.035);
-  ScanMapper mapper(map, [&](PoseGraph::Node n) { return scans.at(n).points; });
+  ScanMapper mapper;
+  const auto points_of = [&](PoseGraph::Node n) { return scans.at(n).points; };
   int applied = 0, tried = 0;
   std::map<std::string, int> refused;
   for (const auto& s : scans) {
     const auto m = mapper.add(s.robot, s.seq, s.points, s.estimate, s.covariance);
+    apply_to_map(m, s.points, points_of, map);
     applied += m.registrations_applied;
     tried += m.registrations_tried;
     for (const auto& [reason, n] : m.refused) refused[reason] += n;
@@ -100,6 +102,21 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
       scans.size(), applied, tried, raw.median_t * 1e3, raw.median_deg, raw.max_t * 1e3,
       raw.max_deg, mapped.median_t * 1e3, mapped.median_deg, mapped.max_t * 1e3, mapped.max_deg);
   EXPECT_GT(raw.median_t, 0.1) << "the odometry must drift, or this test proves nothing";
+  // The map built incrementally (each scan fused, then moved as the graph moved it) is the
+  // map of every scan fused once at its final pose.
+  map::VoxelMap direct(0.035);
+  for (std::size_t i = 0; i < scans.size(); ++i) direct.insert(scans[i].points, optimized[i]);
+  auto sorted_points = [](const map::VoxelMap& m) {
+    auto p = m.points();
+    std::sort(p.begin(), p.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    });
+    return p;
+  };
+  const auto incremental_points = sorted_points(map), direct_points = sorted_points(direct);
+  ASSERT_EQ(incremental_points.size(), direct_points.size());
+  for (std::size_t i = 0; i < direct_points.size(); ++i)
+    ASSERT_LT((incremental_points[i] - direct_points[i]).norm(), 1e-5f) << i;
   EXPECT_LT(mapped.median_deg, 0.25 * raw.median_deg);
   EXPECT_LT(mapped.median_t, 0.75 * raw.median_t);
 }

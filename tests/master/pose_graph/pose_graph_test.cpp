@@ -65,8 +65,13 @@ TEST(PoseGraph, RegistrationsBetweenScansRemoveTheOdometryDrift) {
   // 0.3 degree of yaw error per 2 m step: what the default odometry model allows for (1
   // degree per 10 m and per 90 degrees turned), at its upper end.
   const auto t = square_with_drift(planar(0, 0, 0), 0.3 * kDeg);
-  for (std::size_t i = 0; i < t.truth.size(); ++i)
-    g.add_scan("r", static_cast<std::uint32_t>(i), t.odometry[i], diagonal(0.01, 0.01));
+  // Integrated odometry: the covariance grows with every step (a constant one would say each
+  // estimate is a fix).
+  for (std::size_t i = 0; i < t.truth.size(); ++i) {
+    const double grown = std::sqrt(static_cast<double>(i) + 1.0);
+    g.add_scan("r", static_cast<std::uint32_t>(i), t.odometry[i],
+               diagonal(0.01 * grown, 0.01 * grown));
+  }
   std::mt19937 rng(7);
   std::normal_distribution<double> noise_t(0, 0.003), noise_r(0, 0.05 * kDeg);
   // Every scan registered to the next and the loop closed: the last to the first.
@@ -143,12 +148,15 @@ TEST(PoseGraph, ANewScanStartsFromTheCorrectedTrajectory) {
   EXPECT_LT((g.estimate(n).translation() - Eigen::Vector3d(4, 0, 0)).norm(), 1e-9);
 }
 
-TEST(PoseGraph, AScanWhoseCovarianceShrankIsAFixAndAnchored) {
+TEST(PoseGraph, AScanWhoseCovarianceDidNotGrowIsAFixAndAnchored) {
   PoseGraph g;
   g.add_scan("r", 0, planar(0, 0, 0), diagonal(0.01, 0.01));
-  g.add_scan("r", 1, planar(2, 0, 0), diagonal(0.05, 0.01));
-  g.add_scan("r", 2, planar(4, 0, 0), diagonal(0.01, 0.01));  // localized
+  g.add_scan("r", 1, planar(2, 0, 0), diagonal(0.05, 0.01));  // odometry: grew
+  EXPECT_EQ(g.optimize().anchors, 1u);
+  g.add_scan("r", 2, planar(4, 0, 0), diagonal(0.01, 0.01));  // localized: shrank
   EXPECT_EQ(g.optimize().anchors, 2u);
+  g.add_scan("r", 3, planar(6, 0, 0), diagonal(0.01, 0.01));  // localized again: the same
+  EXPECT_EQ(g.optimize().anchors, 3u);
 }
 
 TEST(PoseGraph, RefusesWhatItCannotUse) {
