@@ -116,9 +116,7 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
 }
 
 std::uint64_t ScanIngest::reload(const Decode& decode) {
-  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> stored_poses;
-  if (mapper_)
-    for (const StoredPose& p : store_.poses()) stored_poses[{p.robot_id, p.seq}] = p.T_world_robot;
+  const ScanStore::PoseMap stored_poses = mapper_ ? store_.pose_map() : ScanStore::PoseMap{};
   // Read first, fuse after: fusing reads the store again (moved scans' points).
   std::vector<scan::ScanRecord> records;
   store_.for_each([&](const StoredScan& stored) { records.push_back(decode(stored.payload)); });

@@ -377,6 +377,12 @@ void ScanStore::put_poses(const std::vector<StoredPose>& poses) {
   });
 }
 
+ScanStore::PoseMap ScanStore::pose_map() {
+  PoseMap out;
+  for (const StoredPose& p : poses()) out[{p.robot_id, p.seq}] = p.T_world_robot;
+  return out;
+}
+
 std::vector<StoredPose> ScanStore::poses() {
   Use use(st_->poses.get());
   std::vector<StoredPose> out;

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "scan/ack_status.h"
@@ -85,6 +86,9 @@ class ScanStore {
   // restarted master answers the same map); poses() returns them all, by robot and seq.
   void put_poses(const std::vector<StoredPose>& poses);
   std::vector<StoredPose> poses();
+  // The same, T_world_robot by (robot id, seq).
+  using PoseMap = std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d>;
+  PoseMap pose_map();
 
   const std::string& path() const { return path_; }
 

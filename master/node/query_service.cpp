@@ -208,8 +208,7 @@ void QueryService::export_meshes() {
 dds::MapAnswer QueryService::mesh_export(ScanStore& store) {
   MeshFusion fusion;
   std::size_t without_recipe = 0;
-  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> fused_poses;
-  for (const StoredPose& p : store.poses()) fused_poses[{p.robot_id, p.seq}] = p.T_world_robot;
+  const ScanStore::PoseMap fused_poses = store.pose_map();
   store.for_each([&](const StoredScan& stored) {
     scan::ScanRecord scan = dds::scan_from_cdr(stored.payload);
     if (const auto it = fused_poses.find({stored.robot_id, stored.seq}); it != fused_poses.end())

@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "support/map_points.h"
+
 namespace comap::scan {
 void PrintTo(AckStatus status, std::ostream* os) { *os << ack_status_name(status); }
 }  // namespace comap::scan
@@ -177,13 +179,7 @@ TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
   EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
 }
 
-std::vector<Eigen::Vector3f> sorted_points(const map::VoxelMap& map) {
-  auto p = map.points();
-  std::sort(p.begin(), p.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
-  return p;
-}
+using testing_support::sorted_points;
 
 // With registration, each scan's fused pose is stored; a restarted master fuses every scan
 // at its stored pose (not at the pose its slave sent) and answers the same map.

@@ -1,5 +1,5 @@
 // The mapping back end on the simulated office with drifting wheel odometry
-// (sim/scenarios/office-drift.yaml): scans of three robots in the order the scenario stamps
+// (sim/scenarios/office.yaml): scans of three robots in the order the scenario stamps
 // them, each registered and optimized as it arrives. Truth used for scoring only: the
 // scenario's true station poses.
 #include "mapping/scan_mapper.h"
@@ -12,6 +12,7 @@
 
 #include "rosi_simulator.h"
 #include "scenario.h"
+#include "support/map_points.h"
 
 namespace comap::master {
 namespace scan_mapper_test {
@@ -27,7 +28,7 @@ struct SimScan {
 
 std::vector<SimScan> office_drift_scans() {
   const auto scenario =
-      sim::load_scenario(std::string(COMAP_SOURCE_ROOT) + "/sim/scenarios/office-drift.yaml");
+      sim::load_scenario(std::string(COMAP_SOURCE_ROOT) + "/sim/scenarios/office.yaml");
   const auto world = sim::load_scenario_world(scenario);
   std::vector<SimScan> scans;
   for (const auto& robot : scenario.robots) {
@@ -106,13 +107,7 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
   // map of every scan fused once at its final pose.
   map::VoxelMap direct(0.035);
   for (std::size_t i = 0; i < scans.size(); ++i) direct.insert(scans[i].points, optimized[i]);
-  auto sorted_points = [](const map::VoxelMap& m) {
-    auto p = m.points();
-    std::sort(p.begin(), p.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
-      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-    });
-    return p;
-  };
+  using testing_support::sorted_points;
   const auto incremental_points = sorted_points(map), direct_points = sorted_points(direct);
   ASSERT_EQ(incremental_points.size(), direct_points.size());
   for (std::size_t i = 0; i < direct_points.size(); ++i)
