@@ -1,8 +1,9 @@
 // comap bench: one JSON document with
 //  - transport: scans/s from a publishing process to a receiving process (no processing),
 //    beside what Cyclone's own ddsperf gives for samples of the same size, same machine;
-//  - ingest: a real comap-master fed unpaced 48,000-point scans (validation, durable store,
-//    fusion, acknowledgement): scans/s and points/s;
+//  - ingest: a real comap-master fed unpaced 48,000-point scans on a growing map (validation,
+//    durable store, registration and pose graph, fusion, acknowledgement): scans/s and
+//    points/s, and the same without registration;
 //  - latency: publish-to-fused p50/p99 at a steady scan rate;
 //  - micro: every Google Benchmark in tests/bench (comap cores beside their PCL peers).
 #include <benchmark/benchmark.h>
@@ -186,13 +187,28 @@ json query_stats(const Setup& s, int domain) {
   return json::parse(out.substr(out.find('{')));
 }
 
+// How the scans of the logs are fed: each pass over them moved kGrowStep metres along x from
+// the last (a new copy of the building, so the map grows and every scan is registered where
+// nothing was before), or the same scans at the same poses again (a warm map that no longer
+// grows).
+constexpr double kGrowStep = 60.0;
+
 MasterRun feed_master(const Setup& s, int domain, const std::vector<dds::ScanSample>& scans,
-                      std::uint32_t count, double rate_hz, std::size_t window) {
+                      std::uint32_t count, double rate_hz, std::size_t window, bool grow,
+                      const std::vector<std::string>& master_flags = {}) {
   const std::string store = s.work + "/bench-" + std::to_string(domain) + ".db";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store + suffix);
-  Child master({s.bin_dir + "/comap-master", "--domain", std::to_string(domain), "--dds-profile",
-                s.profile, "--store", store},
-               s.work + "/master-" + std::to_string(domain) + ".log");
+  std::vector<std::string> argv = {s.bin_dir + "/comap-master",
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--dds-profile",
+                                   s.profile,
+                                   "--store",
+                                   store};
+  argv.insert(argv.end(), master_flags.begin(), master_flags.end());
+  Child master(argv, s.work + "/master-" + std::to_string(domain) + ".log");
+  std::vector<double> x0;  // each scan's x as logged
+  for (const auto& scan : scans) x0.push_back(scan->T_world_robot.translation[0]);
   dds::Participant participant({static_cast<dds_domainid_t>(domain), s.profile});
   dds::Writer<comap_msg_Scan> writer(participant, dds::scan_qos());
   dds::Reader<comap_msg_ScanAck> acks(participant, dds::reliable_qos());
@@ -211,6 +227,8 @@ MasterRun feed_master(const Setup& s, int domain, const std::vector<dds::ScanSam
       comap_msg_Scan& msg = *scans[sent % scans.size()];
       std::snprintf(msg.robot_id, sizeof msg.robot_id, "bench-%u", sent % 3);
       msg.seq = sent;
+      msg.T_world_robot.translation[0] =
+          x0[sent % scans.size()] + (grow ? kGrowStep * (sent / scans.size()) : 0.0);
       for (std::uint32_t i = 0; i < msg.image.ranges_mm._length; ++i)
         points += msg.image.ranges_mm._buffer[i] > 0;
       writer.write(msg);
@@ -329,18 +347,31 @@ int main(int argc, char** argv) {
                              {"ratio_to_ddsperf", ratio},
                              {"target_ratio", 0.5},
                              {"meets_target", ratio >= 0.5}};
-      std::cerr << "[bench] ingest (" << ingest_scans << " scans, unpaced)\n";
-      const MasterRun ingest = feed_master(s, s.domain + 2, scans, ingest_scans, 0, 64);
-      const double sps = ingest.scans / ingest.seconds;
-      result["ingest"] = {{"scans", ingest.scans},
-                          {"seconds", ingest.seconds},
-                          {"scans_per_s", sps},
-                          {"points_per_s", ingest.points / ingest.seconds},
-                          {"latency_under_load", ingest.stats["latency_publish_to_fused"]},
-                          {"target_scans_per_s", 100},
-                          {"meets_target", sps >= 100}};
+      // Distinct scans on a growing map: with registration and the pose graph (the default
+      // master), and without (--no-registration), in the same run.
+      for (const bool registration : {true, false}) {
+        const std::string key = registration ? "ingest" : "ingest_no_registration";
+        std::cerr << "[bench] " << key << " (" << ingest_scans
+                  << " scans, unpaced, the map growing)\n";
+        const MasterRun ingest =
+            feed_master(s, s.domain + (registration ? 2 : 4), scans, ingest_scans, 0, 64, true,
+                        registration ? std::vector<std::string>{}
+                                     : std::vector<std::string>{"--no-registration"});
+        const double sps = ingest.scans / ingest.seconds;
+        const double target = registration ? 60 : 100;
+        result[key] = {{"scans", ingest.scans},
+                       {"seconds", ingest.seconds},
+                       {"scans_per_s", sps},
+                       {"points_per_s", ingest.points / ingest.seconds},
+                       {"voxels", ingest.stats["voxels"]},
+                       {"registration", ingest.stats["registration"]},
+                       {"latency_under_load", ingest.stats["latency_publish_to_fused"]},
+                       {"target_scans_per_s", target},
+                       {"meets_target", sps >= target}};
+      }
       std::cerr << "[bench] latency (" << latency_scans << " scans at " << latency_hz << " Hz)\n";
-      const MasterRun paced = feed_master(s, s.domain + 3, scans, latency_scans, latency_hz, 64);
+      const MasterRun paced =
+          feed_master(s, s.domain + 3, scans, latency_scans, latency_hz, 64, true);
       const json lat = paced.stats["latency_publish_to_fused"];
       result["latency"] = {{"rate_hz", latency_hz},
                            {"scans", paced.scans},
