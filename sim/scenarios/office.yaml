@@ -7,9 +7,11 @@ world: ../worlds/office.yaml
 seed: 20240611
 station_interval: 20.0
 pose_noise: {translation_sigma: 0.0, yaw_sigma_deg: 0.0}
-# The logged pose estimate is the true station pose until the master registers scans; then
-# the drift of sim/scenarios/office-drift.yaml becomes the default.
-odometry: none
+# Each robot drives from station to station (turn, straight segment, turn) and logs the pose
+# its wheels integrated, with the growing covariance (sim/lib/wheel_odometry.h); the truth
+# is unchanged. 1-sigma: 2 % of the distance driven, 1 deg of yaw per 10 m driven and per
+# 90 deg turned. The master registers the scans (office-exact.yaml: the true poses).
+odometry: {translation_per_m: 0.02, yaw_deg_per_10m: 1.0, yaw_deg_per_90deg: 1.0, seed: 20240612}
 
 robots:
   # In each room the stations stand near the four corners, each looking across the room to

@@ -77,9 +77,7 @@ class StationTruth {
 nlohmann::json eval_trajectory(const std::string& store_path, const Scenario& scenario) {
   const StationTruth truth(scenario);
   master::ScanStore store(store_path);
-  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> optimized;
-  for (const master::StoredPose& p : store.poses())
-    optimized[{p.robot_id, p.seq}] = p.T_world_robot;
+  const master::ScanStore::PoseMap optimized = store.pose_map();
   std::vector<PosePair> pairs, as_sent;
   std::map<std::string, std::vector<PosePair>> per_robot;
   nlohmann::json unmatched = nlohmann::json::array();

@@ -128,7 +128,7 @@ class EndToEnd : public ::testing::Test {
     return n;
   }
 
-  std::string scenario_ = "sim/scenarios/office.yaml";  // recorded in SetUp
+  std::string scenario_ = "sim/scenarios/office-exact.yaml";  // recorded in SetUp
   fs::path dir_;
   ReservedDomain domain_;
   std::vector<std::string> robots_;
@@ -172,9 +172,9 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
 
   const json exported = query({"export", "--out", path("map.ply")});
   EXPECT_EQ(exported["points"], stats["voxels"]);
-  const auto [rc, out] = run({bin("comap-sim"), "eval", "--map", path("map.ply"), "--scenario",
-                              source_path("sim/scenarios/office.yaml")},
-                             path("eval.log"));
+  const auto [rc, out] = run(
+      {bin("comap-sim"), "eval", "--map", path("map.ply"), "--scenario", source_path(scenario_)},
+      path("eval.log"));
   ASSERT_EQ(rc, 0) << out;
   const json quality = json::parse(out.substr(out.find('{')));
   std::cout << "map quality: " << quality.dump() << "\n";
@@ -188,7 +188,7 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
     pcl_bridge::write_cloud(path("shifted.ply"), shifted);
     const auto [shifted_rc, shifted_out] =
         run({bin("comap-sim"), "eval", "--map", path("shifted.ply"), "--scenario",
-             source_path("sim/scenarios/office.yaml")},
+             source_path(scenario_)},
             path("shifted-eval.log"));
     ASSERT_EQ(shifted_rc, 0) << shifted_out;
     const json shifted_quality = json::parse(shifted_out.substr(shifted_out.find('{')));
@@ -214,9 +214,9 @@ TEST_F(EndToEnd, ThreeSlavesReplayAndTheFusedMapMatchesTheWorld) {
   EXPECT_GT(fused.triangles.size(), fused.vertices.size());  // about two per vertex
   EXPECT_TRUE(fused.is_consistent());
   EXPECT_EQ(fused.colours.size(), fused.vertices.size());
-  const auto [mesh_rc, mesh_eval] = run({bin("comap-sim"), "eval", "--map", path("mesh.ply"),
-                                         "--scenario", source_path("sim/scenarios/office.yaml")},
-                                        path("mesh-eval.log"));
+  const auto [mesh_rc, mesh_eval] = run(
+      {bin("comap-sim"), "eval", "--map", path("mesh.ply"), "--scenario", source_path(scenario_)},
+      path("mesh-eval.log"));
   ASSERT_EQ(mesh_rc, 0) << mesh_eval;
   const json mesh_quality = json::parse(mesh_eval.substr(mesh_eval.find('{')));
   std::cout << "mesh vertices quality: " << mesh_quality.dump() << "\n";
@@ -342,7 +342,7 @@ TEST_F(EndToEnd, UnknownFlagsAndConfigKeysAreErrors) {
 // quarters of the odometry's, and a map closer to the world.
 class EndToEndDrift : public EndToEnd {
  protected:
-  EndToEndDrift() { scenario_ = "sim/scenarios/office-drift.yaml"; }
+  EndToEndDrift() { scenario_ = "sim/scenarios/office.yaml"; }
 
   // Replays every log into a master and scores its map and stored poses (comap-sim eval).
   json mapped_with(const std::string& store, const std::vector<std::string>& master_flags) {
