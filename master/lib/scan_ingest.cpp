@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "geometry/angles.h"
@@ -169,6 +170,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
     const auto guard = take(lock);
     results = store_.put_batch(to_store, rejected);
   }
+  std::vector<std::size_t> to_fuse;
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::size_t i = stored_index[k];
     if (results[k] == scan::AckStatus::duplicate) {
@@ -176,8 +178,16 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
       continue;
     }
     outcomes[i].status = scan::AckStatus::stored;
-    fuse(batch[i].record, lock);
+    to_fuse.push_back(i);
   }
+  // In the order the scans were taken, not the order the robots' samples interleaved on the
+  // way: the pose graph then sees the same sequence whatever the transport did within a batch
+  // (ties: robot id, then seq, so the order is total).
+  std::stable_sort(to_fuse.begin(), to_fuse.end(), [&](std::size_t a, std::size_t b) {
+    const scan::ScanRecord &ra = batch[a].record, &rb = batch[b].record;
+    return std::tie(ra.stamp, ra.robot_id, ra.seq) < std::tie(rb.stamp, rb.robot_id, rb.seq);
+  });
+  for (const std::size_t i : to_fuse) fuse(batch[i].record, lock);
   return outcomes;
 }
 

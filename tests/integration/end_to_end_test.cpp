@@ -348,9 +348,13 @@ class EndToEndDrift : public EndToEnd {
   json mapped_with(const std::string& store, const std::vector<std::string>& master_flags) {
     auto master = start_master(store + ".log", store + ".db", master_flags);
     EXPECT_TRUE(master->wait_for_output("listening on domain", seconds(20))) << master->output();
-    std::vector<std::unique_ptr<ChildProcess>> slaves;
-    for (const auto& r : robots_) slaves.push_back(start_slave(r));
-    wait_for_slaves(slaves);
+    // One slave after the other: each scan then reaches the pose graph in the same order in
+    // every run, so the figures are reproducible (concurrent slaves: the test above).
+    for (const auto& r : robots_) {
+      std::vector<std::unique_ptr<ChildProcess>> slave;
+      slave.push_back(start_slave(r));
+      wait_for_slaves(slave);
+    }
     const json stats = query({"stats"});
     EXPECT_EQ(stats["scans"], total_) << stats.dump();
     std::cout << store << " registration: " << stats["registration"].dump() << "\n";
