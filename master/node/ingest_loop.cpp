@@ -54,7 +54,9 @@ IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state, 
 
 std::size_t IngestLoop::turn() {
   not_reached_this_turn_.clear();
-  if (!pending_acks_.empty()) write_matched_acks();
+  if (!pending_acks_.empty())
+    pending_acks_.release_matched([this](const dds_guid_t& p) { return reaches(p); },
+                                  [this](const comap_msg_ScanAck& ack) { write_ack(ack); });
   const std::size_t taken = ingest_batch();
   take_status();
   return taken;
@@ -111,21 +113,9 @@ bool IngestLoop::reaches(const dds_guid_t& participant) {
     not_reached_this_turn_.insert(participant);
     return false;
   }
-  if (reached_.size() >= kMaxPendingAcks) reached_.clear();  // participants come and go
+  if (reached_.size() >= kMaxKnownParticipants) reached_.clear();  // participants come and go
   reached_.insert(participant);
   return true;
-}
-
-void IngestLoop::write_matched_acks() {
-  const auto now = Steady::now();
-  for (auto it = pending_acks_.begin(); it != pending_acks_.end();) {
-    if (now < it->deadline && !reaches(it->participant)) {
-      ++it;
-      continue;
-    }
-    write_ack(it->ack);
-    it = pending_acks_.erase(it);
-  }
 }
 
 void IngestLoop::write_ack(const comap_msg_ScanAck& ack) {
@@ -156,11 +146,11 @@ void IngestLoop::acknowledge(const IngestOutcome& o, dds_instance_handle_t write
   if (const auto it = participant_of_writer_.find(writer); it != participant_of_writer_.end()) {
     sender = it->second;
   } else if ((sender = dds::participant_of_writer(scans_.get(), writer))) {
-    if (participant_of_writer_.size() >= kMaxPendingAcks) participant_of_writer_.clear();
+    if (participant_of_writer_.size() >= kMaxKnownParticipants) participant_of_writer_.clear();
     participant_of_writer_[writer] = *sender;
   }
-  if (sender && pending_acks_.size() < kMaxPendingAcks && !reaches(*sender)) {
-    pending_acks_.push_back({ack, *sender, Steady::now() + kMatchWait});
+  if (sender && !pending_acks_.full() && !reaches(*sender)) {
+    pending_acks_.hold(ack, *sender);
     return;
   }
   write_ack(ack);

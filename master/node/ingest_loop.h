@@ -4,14 +4,14 @@
 // acknowledge each on comap/scan_ack, and take the slaves' heartbeats from comap/status.
 // Runs on the node's main thread; queries are answered on another (query_service.h), so a
 // flood of scans never starves them. An ack whose slave's ack reader this writer does not
-// reach yet (discovery is still matching it, dds/matching.h) waits up to kMatchWait for it.
+// reach yet (discovery is still matching it, dds/matching.h) waits up to 5 s for it.
 #include <chrono>
 #include <cstring>
-#include <deque>
 #include <map>
 #include <set>
 
 #include "dds/endpoints.h"
+#include "dds/matching.h"
 #include "master_state.h"
 
 namespace comap::master {
@@ -29,19 +29,12 @@ class IngestLoop {
   void housekeeping();
 
  private:
-  struct PendingAck {
-    comap_msg_ScanAck ack;
-    dds_guid_t participant;
-    std::chrono::steady_clock::time_point deadline;
-  };
-  static constexpr std::chrono::seconds kMatchWait{5};
-  static constexpr std::size_t kMaxPendingAcks = 1024;  // beyond: written at once
+  static constexpr std::size_t kMaxKnownParticipants = 1024;  // caches beyond: cleared
   std::size_t ingest_batch();
   // `writer`: the publication handle of the scan's writer (its sample info).
   void acknowledge(const IngestOutcome& outcome, dds_instance_handle_t writer);
   void write_ack(const comap_msg_ScanAck& ack);
   bool reaches(const dds_guid_t& participant);
-  void write_matched_acks();
   void take_status();
   void log_rejection(const IngestOutcome& outcome);
 
@@ -53,7 +46,8 @@ class IngestLoop {
   std::chrono::steady_clock::time_point last_report_ = std::chrono::steady_clock::now();
   std::uint64_t rejections_logged_ = 0, rejections_unlogged_ = 0;
   std::uint64_t taken_since_trim_ = 0;
-  std::deque<PendingAck> pending_acks_;
+  // Acks whose slave is not reached yet: up to 5 s each, 1024 at most.
+  dds::HeldUntilMatched<comap_msg_ScanAck> pending_acks_{std::chrono::seconds(5), 1024};
   struct GuidLess {
     bool operator()(const dds_guid_t& a, const dds_guid_t& b) const {
       return std::memcmp(a.v, b.v, sizeof a.v) < 0;

@@ -76,14 +76,15 @@ void QueryService::serve() {
     }
     try {
       waitset_.wait(unmatched_.empty() ? 0.5 : 0.05);
-      answer_matched();
+      const auto reaches = [&](const dds_guid_t& p) {
+        return dds::reaches_participant(replies_.get(), p);
+      };
+      unmatched_.release_matched(reaches, [&](const comap_msg_MapRequest& r) { answer(r); });
       requests_.take_each(
           [&](const comap_msg_MapRequest& request, const dds_sample_info_t& info) {
             const auto asker = dds::participant_of_writer(requests_.get(), info.publication_handle);
-            if (asker && unmatched_.size() < kMaxUnmatched &&
-                !dds::reaches_participant(replies_.get(), *asker)) {
-              unmatched_.push_back(
-                  {request, *asker, std::chrono::steady_clock::now() + kMatchWait});
+            if (asker && !unmatched_.full() && !reaches(*asker)) {
+              unmatched_.hold(request, *asker);
               return;
             }
             answer(request);
@@ -94,19 +95,6 @@ void QueryService::serve() {
       // service goes on with the next request.
       spdlog::error("query service: {}", e.what());
     }
-  }
-}
-
-void QueryService::answer_matched() {
-  const auto now = std::chrono::steady_clock::now();
-  for (auto it = unmatched_.begin(); it != unmatched_.end();) {
-    if (now < it->deadline && !dds::reaches_participant(replies_.get(), it->participant)) {
-      ++it;
-      continue;
-    }
-    const comap_msg_MapRequest request = it->request;
-    it = unmatched_.erase(it);
-    answer(request);
   }
 }
 

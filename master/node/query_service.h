@@ -6,7 +6,7 @@
 // the asking client, with a keep-last history per client (dds/qos.h): a client that does not
 // read loses its own replies only, and no write waits for it. A request whose asker's reply
 // reader this writer does not reach yet (discovery is still matching it, dds/matching.h) waits
-// up to kMatchWait for it, so its reply is not written to nobody.
+// up to 5 s for it, so its reply is not written to nobody.
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -17,6 +17,7 @@
 
 #include "dds/endpoints.h"
 #include "dds/map_reply.h"
+#include "dds/matching.h"
 #include "dds/waitset.h"
 #include "master_state.h"
 
@@ -36,16 +37,7 @@ class QueryService {
   struct Pending {
     std::string client_id, request_id;
   };
-  struct Unmatched {
-    comap_msg_MapRequest request;
-    dds_guid_t participant;
-    std::chrono::steady_clock::time_point deadline;
-  };
-  static constexpr std::chrono::seconds kMatchWait{5};
-  static constexpr std::size_t kMaxUnmatched = 64;  // beyond: answered at once
   void serve();
-  // Answers the waiting requests whose asker is now reached (or whose wait is over).
-  void answer_matched();
   void export_meshes();
   void answer(const comap_msg_MapRequest& request);
   dds::MapAnswer answer_now(const comap_msg_MapRequest& request);
@@ -63,7 +55,8 @@ class QueryService {
   std::mutex export_mutex_;
   std::condition_variable export_wake_;
   std::deque<Pending> exports_;
-  std::deque<Unmatched> unmatched_;  // the query thread's own
+  // Requests whose asker is not reached yet: up to 5 s each, 64 at most (the query thread's).
+  dds::HeldUntilMatched<comap_msg_MapRequest> unmatched_{std::chrono::seconds(5), 64};
   bool stopping_ = false;
 };
 
