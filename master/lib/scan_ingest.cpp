@@ -118,15 +118,17 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
 
 std::uint64_t ScanIngest::reload(const Decode& decode) {
   const ScanStore::PoseMap stored_poses = mapper_ ? store_.pose_map() : ScanStore::PoseMap{};
-  // Read first, fuse after: fusing reads the store again (moved scans' points).
-  std::vector<scan::ScanRecord> records;
-  store_.for_each([&](const StoredScan& stored) { records.push_back(decode(stored.payload)); });
-  for (const scan::ScanRecord& record : records) {
+  // One scan at a time, as the store gives them. A scan without a stored pose (the tail of a
+  // batch the master did not finish fusing) is mapped as if new after the others: mapping
+  // reads the store again (moved scans' points) and writes poses, so not inside for_each.
+  std::vector<scan::ScanRecord> unposed;
+  std::uint64_t n = 0;
+  store_.for_each([&](const StoredScan& stored) {
+    ++n;
+    scan::ScanRecord record = decode(stored.payload);
     const auto pose = stored_poses.find({record.robot_id, record.seq});
-    if (!mapper_ || pose == stored_poses.end()) {
-      fuse(record, {});
-      continue;
-    }
+    if (!mapper_) return fuse(record, {});
+    if (pose == stored_poses.end()) return unposed.push_back(std::move(record));
     const map::ScanPoints points = map::scan_points(record.image);
     const Eigen::Isometry3d fused = pose->second * record.T_robot_sensor;
     const PoseGraph::Node node =
@@ -137,8 +139,9 @@ std::uint64_t ScanIngest::reload(const Decode& decode) {
     map_.insert(points, fused);
     count(record);
     ++mapping_.restored;
-  }
-  return records.size();
+  });
+  for (const scan::ScanRecord& record : unposed) fuse(record, {});
+  return n;
 }
 
 std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
