@@ -94,12 +94,9 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
   {
     const auto guard = take(lock);
     nodes_.push_back({record.robot_id, record.seq, record.T_robot_sensor, record.T_world_sensor()});
-    map_.insert(points, mapped.T_world_sensor);
+    apply_to_map(mapped, points, moved_points, map_);
     note_pose(mapped.node, mapped.T_world_sensor);
-    for (std::size_t k = 0; k < mapped.moved.size(); ++k) {
-      map_.move(moved_points[k], mapped.moved[k].from, mapped.moved[k].to);
-      note_pose(mapped.moved[k].node, mapped.moved[k].to);
-    }
+    for (const ScanMove& m : mapped.moved) note_pose(m.node, m.to);
     count(record);
     mapping_.registrations_tried += mapped.registrations_tried;
     mapping_.registrations_applied += mapped.registrations_applied;

@@ -81,10 +81,12 @@ PoseGraph::Node ScanMapper::restore(const std::string& robot_id, std::uint32_t s
 }
 
 void apply_to_map(const MappedScan& mapped, const map::ScanPoints& scan,
-                  const std::function<map::ScanPoints(PoseGraph::Node)>& points_of,
-                  map::VoxelMap& map) {
+                  const std::vector<map::ScanPoints>& moved_points, map::VoxelMap& map) {
+  if (moved_points.size() != mapped.moved.size())
+    throw std::invalid_argument("apply_to_map: one point set per moved scan is needed");
   map.insert(scan, mapped.T_world_sensor);
-  for (const ScanMove& m : mapped.moved) map.move(points_of(m.node), m.from, m.to);
+  for (std::size_t k = 0; k < mapped.moved.size(); ++k)
+    map.move(moved_points[k], mapped.moved[k].from, mapped.moved[k].to);
 }
 
 MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,

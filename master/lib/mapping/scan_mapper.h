@@ -28,7 +28,6 @@
 // lever arm's effect on the covariance is left out).
 #include <Eigen/Geometry>
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -114,10 +113,10 @@ class ScanMapper {
   std::vector<Eigen::Isometry3d> fused_;                   // by node
 };
 
-// Applies `mapped` to `map`: `scan` at its pose, each moved scan (points_of(node)) from its
-// old pose to its new one.
+// Applies `mapped` to `map`: `scan` at its pose, each moved scan (moved_points[k], the points
+// of mapped.moved[k], read by the caller before it locks the map) from its old pose to its
+// new one.
 void apply_to_map(const MappedScan& mapped, const map::ScanPoints& scan,
-                  const std::function<map::ScanPoints(PoseGraph::Node)>& points_of,
-                  map::VoxelMap& map);
+                  const std::vector<map::ScanPoints>& moved_points, map::VoxelMap& map);
 
 }  // namespace comap::master

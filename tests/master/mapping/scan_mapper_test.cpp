@@ -78,12 +78,13 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
   ASSERT_GE(scans.size(), 20u);
   map::VoxelMap map(0.035);
   ScanMapper mapper;
-  const auto points_of = [&](PoseGraph::Node n) { return scans.at(n).points; };
   int applied = 0, tried = 0;
   std::map<std::string, int> refused;
   for (const auto& s : scans) {
     const auto m = mapper.add(s.robot, s.seq, s.points, s.estimate, s.covariance);
-    apply_to_map(m, s.points, points_of, map);
+    std::vector<map::ScanPoints> moved_points;
+    for (const ScanMove& move : m.moved) moved_points.push_back(scans.at(move.node).points);
+    apply_to_map(m, s.points, moved_points, map);
     applied += m.registrations_applied;
     tried += m.registrations_tried;
     for (const auto& [reason, n] : m.refused) refused[reason] += n;
