@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
+#include "registration/correspondence_cache.h"
 #include "registration/voxel_hash.h"
 
 namespace comap::master::registration {
@@ -24,7 +26,8 @@ struct Linearization {
 
 Linearization linearize(const std::vector<Eigen::Vector3f>& source,
                         const RegistrationTarget& target, const Eigen::Isometry3d& T, float d_max,
-                        double kernel_scale, std::vector<float>& distances) {
+                        float margin, double kernel_scale, CorrespondenceCache& cache,
+                        std::vector<float>& distances) {
   Linearization lin;
   const Eigen::Matrix3f R = T.linear().cast<float>();
   const Eigen::Vector3f t = T.translation().cast<float>();
@@ -32,10 +35,10 @@ Linearization linearize(const std::vector<Eigen::Vector3f>& source,
   const auto& points = target.points();
   const auto& normals = target.normals();
   distances.clear();
-  for (const Eigen::Vector3f& p : source) {
-    const Eigen::Vector3f q = R * p + t;
+  for (std::size_t i = 0; i < source.size(); ++i) {
+    const Eigen::Vector3f q = R * source[i] + t;
     float d2;
-    const std::int32_t m = target.nearest(q, d_max, &d2);
+    const std::int32_t m = cache.nearest(target, i, q, d_max, margin, &d2);
     if (m < 0) continue;
     const Eigen::Vector3f& n = normals[m];
     const double r = n.dot(q - points[m]);
@@ -111,24 +114,38 @@ RegistrationResult register_scan(const std::vector<Eigen::Vector3f>& source_poin
                                  const Eigen::Isometry3d& T_initial,
                                  const RegistrationOptions& options) {
   validate(options);
+  return register_scan(PreparedSource::prepare(source_points, options.source_voxel_size), target,
+                       T_initial, options);
+}
+
+RegistrationResult register_scan(const PreparedSource& prepared, const RegistrationTarget& target,
+                                 const Eigen::Isometry3d& T_initial,
+                                 const RegistrationOptions& options) {
+  validate(options);
   if (options.d_max_initial > target.options().search_cell_size)
     throw std::invalid_argument(
         "registration options: d_max_initial exceeds the target's search_cell_size");
+  if (prepared.voxel_size() != options.source_voxel_size)
+    throw std::invalid_argument("registration: the source was prepared with source_voxel_size " +
+                                std::to_string(prepared.voxel_size()) + ", the options say " +
+                                std::to_string(options.source_voxel_size));
   RegistrationResult result;
   result.T_target_source = T_initial;
-  std::vector<Eigen::Vector3f> source;
-  voxel_downsample(source_points, options.source_voxel_size, source);
+  const std::vector<Eigen::Vector3f>& source = prepared.points();
   if (source.empty() || target.empty()) return result;
   std::vector<float> distances;
   distances.reserve(source.size());
+  CorrespondenceCache cache;
+  cache.reset(source.size());
+  auto margin = [&](double d) { return static_cast<float>(options.search_margin * d); };
 
   Eigen::Isometry3d T = T_initial;
   double d_max = options.d_max_initial;
   bool converged = false;
   int iteration = 0;
   while (iteration < options.max_iterations) {
-    Linearization lin = linearize(source, target, T, static_cast<float>(d_max),
-                                  kernel_scale_for(options, d_max), distances);
+    Linearization lin = linearize(source, target, T, static_cast<float>(d_max), margin(d_max),
+                                  kernel_scale_for(options, d_max), cache, distances);
     if (lin.matched < options.min_inliers) break;
     const Vector6d delta = solve_step(lin.H, lin.g);
     T = apply_left(delta, T);
@@ -146,8 +163,8 @@ RegistrationResult register_scan(const std::vector<Eigen::Vector3f>& source_poin
 
   // The solution's own matching pass.
   const double kernel = kernel_scale_for(options, d_max);
-  const Linearization at =
-      linearize(source, target, T, static_cast<float>(d_max), kernel, distances);
+  const Linearization at = linearize(source, target, T, static_cast<float>(d_max), margin(d_max),
+                                     kernel, cache, distances);
   result.T_target_source = T;
   result.iterations = iteration;
   result.d_max = d_max;

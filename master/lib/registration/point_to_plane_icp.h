@@ -30,13 +30,16 @@
 // the same choice. Its non-convexity is tamed by tying k to D_max: wide while the schedule is
 // coarse, narrow (kernel_scale, ~2 sigma of the range noise) at the end.
 //
-// Cost: one nearest-neighbour query and a 6x6 rank-one update per source point per
-// iteration; the only allocations are the downsampled source and the distance buffer, once
+// Cost: a 6x6 rank-one update per matched source point per iteration, and a nearest-neighbour
+// query for the points whose nearest target point may have changed since the last iteration
+// (registration/correspondence_cache.h: in the late iterations, few); the allocations are the
+// downsampled source (none with a PreparedSource), the distance buffer and the cache, once
 // per call.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <vector>
 
+#include "registration/prepared_source.h"
 #include "registration/registration_options.h"
 #include "registration/registration_result.h"
 #include "registration/registration_target.h"
@@ -49,6 +52,12 @@ namespace comap::master::registration {
 // result with converged = false.
 RegistrationResult register_scan(const std::vector<Eigen::Vector3f>& source_points,
                                  const RegistrationTarget& target,
+                                 const Eigen::Isometry3d& T_initial,
+                                 const RegistrationOptions& options = {});
+// The same from a source downsampled once (registration/prepared_source.h), for a scan
+// registered to several targets; its voxel size must be options.source_voxel_size (else
+// std::invalid_argument).
+RegistrationResult register_scan(const PreparedSource& source, const RegistrationTarget& target,
                                  const Eigen::Isometry3d& T_initial,
                                  const RegistrationOptions& options = {});
 

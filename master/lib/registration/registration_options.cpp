@@ -45,6 +45,8 @@ void validate(const RegistrationOptions& o) {
   require(o.max_iterations >= 1, "max_iterations", "must be at least 1");
   require(positive(o.translation_epsilon), "translation_epsilon", "must be finite and > 0");
   require(positive(o.rotation_epsilon), "rotation_epsilon", "must be finite and > 0");
+  require(std::isfinite(o.search_margin) && o.search_margin >= 0.0, "search_margin",
+          "must be finite and >= 0");
   require(o.min_inliers >= 6, "min_inliers", "must be at least 6 (six unknowns)");
   require(positive(o.min_residual_sigma), "min_residual_sigma", "must be finite and > 0");
 }

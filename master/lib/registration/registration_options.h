@@ -50,6 +50,10 @@ struct RegistrationOptions {
   int max_iterations = 60;
   double translation_epsilon = 1e-4;  // m
   double rotation_epsilon = 1e-4;     // rad
+  // Each nearest-neighbour search looks search_margin * D_max beyond D_max, so that a source
+  // point whose answer cannot have changed skips its search in the next iterations
+  // (registration/correspondence_cache.h). Speed only: the answers are the same.
+  double search_margin = 0.25;
   // Fewer matched source points than this at any iteration: not converged.
   int min_inliers = 100;
   // The information matrix divides by sigma^2 with sigma = max(fitness, min_residual_sigma).

@@ -17,7 +17,10 @@
 // nearest() searches the fine level when max_distance <= fine_search_cell_size (exact), else
 // the coarse level (the nearest of its subset): it visits the query's voxel, then only those
 // of the 26 neighbours whose box lies closer than the best distance so far. So the many fine
-// iterations of the schedule touch ~10 points per query, the few coarse ones ~25.
+// iterations of the schedule touch ~10 points per query, the few coarse ones ~25. Each level
+// keeps its points contiguous in its voxels' order and a hash sized for its voxels, so a
+// query reads a few cache lines. nearest_pair() also keeps the second nearest (neighbours
+// pruned against it instead of the nearest): a few more points per query.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -26,6 +29,18 @@
 #include "registration/voxel_hash.h"
 
 namespace comap::master::registration {
+
+// The result of RegistrationTarget::nearest_pair: the nearest target point within the search
+// limit and a bound on every other one, so a caller can tell, after its query moved, whether
+// the answer can have changed (registration/correspondence_cache.h).
+struct NearestPair {
+  std::int32_t index = -1;        // the nearest point within the limit (of the level), or -1
+  float distance_squared = 0.0f;  // to it (when index >= 0)
+  // No other point of the level lies closer than sqrt(other_squared) to the query: the second
+  // nearest's distance, or the limit when nothing else lies within it.
+  float other_squared = 0.0f;
+  int level = 0;  // 0 fine, 1 coarse
+};
 
 class RegistrationTarget {
  public:
@@ -39,6 +54,11 @@ class RegistrationTarget {
   // squared distance, or -1.
   std::int32_t nearest(const Eigen::Vector3f& query, float max_distance,
                        float* distance_squared) const;
+  // The level nearest() would search for max_distance, searched out to max_distance + margin
+  // (clamped to the level's cell), with a bound on the other points (NearestPair).
+  NearestPair nearest_pair(const Eigen::Vector3f& query, float max_distance, float margin) const;
+  // The level a search within max_distance uses (NearestPair::level).
+  int level_for(float max_distance) const { return max_distance <= fine_.hash.cell_size() ? 0 : 1; }
 
   const std::vector<Eigen::Vector3f>& points() const { return points_; }
   const std::vector<Eigen::Vector3f>& normals() const { return normals_; }
@@ -48,14 +68,18 @@ class RegistrationTarget {
 
  private:
   TargetOptions options_;
-  std::vector<Eigen::Vector3f> points_;   // in voxel-hash order
+  std::vector<Eigen::Vector3f> points_;   // in fine voxel-hash order
   std::vector<Eigen::Vector3f> normals_;  // unit, sign arbitrary
   struct Level {
     VoxelHash hash;
-    std::vector<std::uint32_t> index;  // hash order -> position in points_
+    // The level's points in its hash order (the coarse level's own copy; the fine level's are
+    // points_) and their positions in points_ (empty for the fine level: the same order).
+    std::vector<Eigen::Vector3f> points;
+    std::vector<std::uint32_t> index;
   };
-  std::int32_t nearest_in(const Level& level, const Eigen::Vector3f& query, float max_distance,
-                          float* distance_squared) const;
+  template <bool kPair>
+  NearestPair nearest_in(const Level& level, const std::vector<Eigen::Vector3f>& points,
+                         const Eigen::Vector3f& query, float max_distance) const;
   Level fine_, coarse_;
 };
 

@@ -4,7 +4,8 @@
 // found in the 27 voxels around a query; built here as flat arrays instead of a map of
 // vectors). Voxel (i, j, k) = floor(p / cell_size) packs into one 64-bit key (21 bits per
 // axis: +-2^20 voxels); an open-addressing table (power-of-two size, load <= 1/2, linear
-// probing) maps the key to the voxel's range in `order`, the point indices sorted voxel by
+// probing; sized for the voxels once they are known) maps the key to the voxel's range in
+// `order`, the point indices sorted voxel by
 // voxel (a counting sort). Building costs two passes over the points and no per-point
 // allocation; a lookup is one hash and usually one probe.
 #include <Eigen/Core>
@@ -63,12 +64,15 @@ class VoxelHash {
   }
   // Inserts when absent; returns the voxel index.
   std::uint32_t insert(std::uint64_t key);
+  // An empty table for this many entries (load <= 1/2).
+  void allocate(std::size_t entries);
 
   std::vector<Slot> slots_;
   std::size_t mask_ = 0;
   int shift_ = 64;
   std::vector<std::uint32_t> begin_;  // voxel -> first position in order_, plus one end
   std::vector<std::uint32_t> order_;
+  std::vector<std::uint64_t> keys_;            // voxel -> key
   std::vector<std::uint32_t> voxel_of_point_;  // scratch
   float cell_size_ = 1.0f, inverse_cell_size_ = 1.0f;
 };

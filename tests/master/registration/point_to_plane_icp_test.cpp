@@ -111,7 +111,11 @@ TEST(PointToPlaneIcp, EmptyInputsDoNotConverge) {
   std::mt19937 rng(3);
   const RegistrationTarget target =
       RegistrationTarget::build(sample_patches(room_patches(), 20000, 0.01, rng));
-  EXPECT_FALSE(register_scan({}, target, Eigen::Isometry3d::Identity()).converged);
+  EXPECT_FALSE(register_scan(std::vector<Eigen::Vector3f>{}, target, Eigen::Isometry3d::Identity())
+                   .converged);
+  EXPECT_FALSE(register_scan(PreparedSource::prepare({}, RegistrationOptions{}.source_voxel_size),
+                             target, Eigen::Isometry3d::Identity())
+                   .converged);
   const auto source = sample_patches(room_patches(), 5000, 0.01, rng);
   EXPECT_FALSE(
       register_scan(source, RegistrationTarget{}, Eigen::Isometry3d::Identity()).converged);
@@ -126,6 +130,40 @@ TEST(PointToPlaneIcp, RefusesAScheduleWiderThanTheSearch) {
   EXPECT_THROW(register_scan(sample_patches(room_patches(), 1000, 0.01, rng), target,
                              Eigen::Isometry3d::Identity(), options),
                std::invalid_argument);
+}
+
+// A source downsampled once (PreparedSource) registers as the raw points do; one prepared at
+// another voxel size is refused. The search margin changes which searches are skipped, not
+// the answers: without it the result is the same.
+TEST(PointToPlaneIcp, APreparedSourceAndTheSearchMarginLeaveTheResultAsItIs) {
+  std::mt19937 rng(21);
+  const auto patches = room_patches();
+  const RegistrationTarget target =
+      RegistrationTarget::build(sample_patches(patches, 60000, 0.01, rng));
+  const Eigen::Isometry3d T_true = pose_from(0.1, 0.05, -0.02, 0, 1, 3);
+  const auto source = to_source_frame(sample_patches(patches, 20000, 0.01, rng), T_true);
+  const RegistrationOptions options;
+  const RegistrationResult raw = register_scan(source, target, Eigen::Isometry3d::Identity());
+  const PreparedSource prepared = PreparedSource::prepare(source, options.source_voxel_size);
+  EXPECT_LT(prepared.size(), source.size());
+  const RegistrationResult once = register_scan(prepared, target, Eigen::Isometry3d::Identity());
+  EXPECT_TRUE(raw.converged);
+  EXPECT_EQ(raw.iterations, once.iterations);
+  EXPECT_EQ(raw.inliers, once.inliers);
+  EXPECT_TRUE(raw.T_target_source.isApprox(once.T_target_source, 1e-12));
+  RegistrationOptions no_margin;
+  no_margin.search_margin = 0.0;
+  const RegistrationResult plain =
+      register_scan(prepared, target, Eigen::Isometry3d::Identity(), no_margin);
+  EXPECT_EQ(raw.iterations, plain.iterations);
+  EXPECT_EQ(raw.inliers, plain.inliers);
+  EXPECT_LT(translation_error(raw.T_target_source, plain.T_target_source), 1e-6);
+  EXPECT_LT(rotation_error_deg(raw.T_target_source, plain.T_target_source), 1e-5);
+  RegistrationOptions other;
+  other.source_voxel_size = 0.2;
+  EXPECT_THROW(register_scan(prepared, target, Eigen::Isometry3d::Identity(), other),
+               std::invalid_argument);
+  EXPECT_THROW(PreparedSource::prepare(source, -1.0), std::invalid_argument);
 }
 
 }  // namespace point_to_plane_icp_test

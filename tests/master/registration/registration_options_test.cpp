@@ -37,6 +37,7 @@ TEST(RegistrationOptions, EachNonsenseIsRefusedByName) {
       {"rotation_epsilon", [](auto& o) { o.rotation_epsilon = 0; }},
       {"min_inliers", [](auto& o) { o.min_inliers = 3; }},
       {"min_residual_sigma", [](auto& o) { o.min_residual_sigma = 0; }},
+      {"search_margin", [](auto& o) { o.search_margin = -0.5; }},
   };
   for (const auto& [field, spoil] : cases) {
     RegistrationOptions options;
