@@ -263,7 +263,10 @@ json run_micro() {
   reporter.SetOutputStream(&out);
   reporter.SetErrorStream(&err);
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  json doc = json::parse(out.str());
+  // Google Benchmark writes a non-finite value (the coefficient of variation of a counter
+  // that is 0 in every repetition) as a bare NaN or inf, which is not JSON: null instead.
+  static const std::regex non_finite(R"((:\s*)-?(NaN|nan|inf|Infinity)\b)");
+  json doc = json::parse(std::regex_replace(out.str(), non_finite, "$1null"));
   json rows = json::array();
   for (const auto& b : doc["benchmarks"]) {
     json row = {{"name", b["name"]},
