@@ -26,7 +26,10 @@ cv::Mat image_from_wire(const comap_msg_Image& im, const char* which) {
   if (std::string(im.encoding) != "bgr8")
     throw std::invalid_argument(std::string("stereo frame: ") + which + " image encoding '" +
                                 im.encoding + "', expected bgr8");
-  if (im.width == 0 || im.height == 0 || im.data._length != 3u * im.width * im.height)
+  // In 64 bits: 3 x 65535 x 65535 does not fit 32, and a product wrapped to a small length
+  // would let the copy below read gigabytes past the received bytes.
+  const std::uint64_t expected = std::uint64_t{3} * im.width * im.height;
+  if (im.width == 0 || im.height == 0 || im.data._length != expected)
     throw std::invalid_argument(std::string("stereo frame: ") + which + " image holds " +
                                 std::to_string(im.data._length) + " bytes, not 3 x " +
                                 std::to_string(im.width) + " x " + std::to_string(im.height));

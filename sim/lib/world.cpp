@@ -237,8 +237,43 @@ World::World(WorldSpec spec) : spec_(std::move(spec)) {
   add_furniture();
   for (std::size_t i = 0; i < spec_.doors.size(); ++i) add_door(i);
   add_extinguishers();
+  check_extent();
   build_grid();
   check_decals_lie_flat();
+}
+
+void World::check_extent() const {
+  // Beyond this the grid's cell indices (int) and the lattices of the surface samples would
+  // overflow; a building is far smaller.
+  const auto within = [](double v) { return std::isfinite(v) && std::abs(v) <= kMaxExtent; };
+  const auto check = [&](const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double z0, double z1,
+                         const std::string& what) {
+    require(within(lo.x()) && within(lo.y()) && within(hi.x()) && within(hi.y()) && within(z0) &&
+                within(z1),
+            what + " reaches beyond " + std::to_string(static_cast<int>(kMaxExtent)) +
+                " m of the origin");
+  };
+  check(spec_.footprint_min, spec_.footprint_max, spec_.floor.height, spec_.ceiling.height,
+        "the footprint, floor or ceiling");
+  const auto name = [&](const Primitive& p) -> std::string {
+    const auto e = static_cast<std::size_t>(p.element);
+    switch (p.kind) {
+      case SurfaceKind::wall:
+        return "wall '" + spec_.walls[e].name + "'";
+      case SurfaceKind::furniture:
+        return "furniture '" + spec_.furniture[e].name + "'";
+      case SurfaceKind::door_leaf:
+      case SurfaceKind::door_frame:
+      case SurfaceKind::door_handle:
+        return "door '" + spec_.doors[e].name + "'";
+      case SurfaceKind::extinguisher:
+        return "extinguisher '" + spec_.extinguishers[e].name + "'";
+      default:
+        return to_string(p.kind);
+    }
+  };
+  for (const Primitive& p : primitives_)
+    check(p.xy_min, p.xy_max, p.centre.z() - p.half.z(), p.centre.z() + p.half.z(), name(p));
 }
 
 void World::add_walls() {
@@ -361,7 +396,9 @@ void World::add_box(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, 
   p.half = half;
   p.reflectivity = material.reflectivity;
   p.colour = material.colour;
-  // Yaw a multiple of 90 deg: an axis-aligned box with its halves swapped as needed.
+  // Yaw a multiple of 90 deg: an axis-aligned box with its halves swapped as needed. Reduced
+  // to [-pi, pi] first, so any finite yaw counts its quarter turns in range.
+  yaw = std::remainder(yaw, 2 * M_PI);
   const double quarter = yaw / (M_PI / 2);
   const double k = std::round(quarter);
   if (std::abs(quarter - k) < 1e-9) {
@@ -402,7 +439,8 @@ void World::build_grid() {
   }
   // Half-metre cells: a few primitives per cell for office-sized rooms, and a ray of 8 m
   // walks at most ~30 cells.
-  cell_ = 0.5;
+  // Larger cells for a world beyond ~500 m, so the grid stays within 1024 x 1024 cells.
+  cell_ = std::max(0.5, (hi - lo).maxCoeff() / 1024.0);
   grid_min_ = lo - Eigen::Vector2d::Constant(1e-6);
   nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - grid_min_.x()) / cell_ + 1e-9)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - grid_min_.y()) / cell_ + 1e-9)));

@@ -180,8 +180,13 @@ struct SurfacePoint {
 class World {
  public:
   // Throws std::invalid_argument on impossible geometry (non-positive sizes, ceiling not
-  // above floor, empty footprint, a decal not lying flat on a wall or furniture face).
+  // above floor, empty footprint, anything beyond kMaxExtent, a decal not lying flat on a
+  // wall or furniture face).
   explicit World(WorldSpec spec);
+
+  // Metres from the origin that every coordinate of a world stays within (World throws
+  // otherwise, naming what reaches beyond).
+  static constexpr double kMaxExtent = 100'000.0;
 
   const WorldSpec& spec() const { return spec_; }
 
@@ -253,6 +258,8 @@ class World {
   void add_furniture();
   void add_door(std::size_t index);  // leaf, two jambs, head, two handles
   void add_extinguishers();
+  // Every solid, the footprint, floor and ceiling lie within kMaxExtent of the origin.
+  void check_extent() const;
   void build_grid();
   // Each decal lies flat on a wall or furniture face: rays from 5 cm in front of its centre
   // and of its (1 mm inset) corners meet that face square on, with nothing in between.

@@ -290,6 +290,42 @@ TEST_F(RoomRays, SurfaceSamplesSkipBuriedFaces) {
   EXPECT_NEAR(static_cast<double>(leaf), 20.0 * 40.0, 20.0 * 4.0);
 }
 
+// A yaw of 1e30 deg counted its quarter turns as static_cast<long>(1.1e28): undefined
+// behaviour, in practice "axis-aligned, no turn". The yaw is now reduced to one turn first,
+// so the box is the box turned by that remainder.
+TEST(ParseWorld, AHugeYawIsReducedToOneTurnInsteadOfOverflowingTheQuarterCount) {
+  const World world = parse_world(edited("yaw_deg: 30", "yaw_deg: 1e30"), "room.yaml");
+  const double yaw = std::remainder(1e30 * M_PI / 180.0, 2 * M_PI);
+  const Eigen::Vector3d local_y(-std::sin(yaw), std::cos(yaw), 0.0);
+  const Eigen::Vector3d origin = Eigen::Vector3d(2.0, 5.0, 0.25) - 1.0 * local_y;
+  const auto hit = world.raycast(origin, local_y, 20.0);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SurfaceKind::furniture);
+  EXPECT_NEAR(hit->distance, 0.8, 1e-9);
+  EXPECT_TRUE(hit->normal.isApprox(-local_y, 1e-9));
+}
+
+// Coordinates far from the origin made the grid's cell counts overflow int (undefined
+// behaviour) or ask for billions of cells; now an error naming the element.
+TEST(ParseWorld, ACoordinateBeyondTheWorldExtentIsAnErrorNamingTheElement) {
+  EXPECT_THAT(error_of(edited("from: [-0.1, -0.1], to: [10.1, -0.1]",
+                              "from: [-0.1, -0.1], to: [1e12, -0.1]")),
+              HasSubstr("bad.yaml: world: wall 'south' reaches beyond 100000 m"));
+  EXPECT_THAT(error_of(edited("max: [10, 6]", "max: [1e300, 6]")),
+              HasSubstr("the footprint, floor or ceiling reaches beyond"));
+  EXPECT_THAT(error_of(edited("base: [5.0, 1.0, 0.2]", "base: [5.0, 1.0, -1e9]")),
+              HasSubstr("extinguisher 'ext' reaches beyond"));
+}
+
+// A 90 km square world asked for 180000 x 180000 half-metre cells (bad_alloc); the grid's
+// cells now grow with the world so it stays within 1024 x 1024.
+TEST(ParseWorld, AWorldOfTensOfKilometresBuildsABoundedGrid) {
+  const World world = parse_world(edited("max: [10, 6]", "max: [90000, 90000]"), "room.yaml");
+  const auto hit = world.raycast({5.0, 1.5, 1.5}, {1.0, 0.0, 0.0}, 20.0);
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->distance, 5.0, 1e-9);  // the east wall's inner face at x = 10
+}
+
 TEST(World, RejectsImpossibleGeometry) {
   WorldSpec spec;
   spec.footprint_max = {1, 1};

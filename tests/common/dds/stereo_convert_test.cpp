@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <vector>
+
 namespace comap::dds {
 namespace stereo_convert_test {
 
@@ -56,6 +59,28 @@ TEST(StereoConvert, AFrameThatIsNoUsableStereoPairIsRefusedNamingWhy) {
   refused([](comap_msg_StereoFrame& m) { m.fx = 0; }, "camera model");
   refused([](comap_msg_StereoFrame& m) { m.baseline = std::nan(""); }, "camera model");
   refused([](comap_msg_StereoFrame& m) { m.T_world_left.rotation_xyzw[3] = 2; }, "rigid");
+}
+
+// 3 x 41887 x 34179 is 2^32 + 23: in 32-bit arithmetic the size check compared 23 bytes
+// with 23 and copied 4.3 GB out of a 23-byte buffer.
+TEST(StereoConvert, AnImageWhoseByteCountWrapsIn32BitsIsRefused) {
+  const camera::StereoFrame f = a_frame();
+  const WireStereoFrame wire(f, "master");
+  comap_msg_StereoFrame msg = wire.msg();
+  std::vector<std::uint8_t> bytes(23, 7);
+  for (comap_msg_Image* im : {&msg.left, &msg.right}) {
+    im->width = 41887;
+    im->height = 34179;
+    im->data._buffer = bytes.data();
+    im->data._length = im->data._maximum = 23;
+  }
+  try {
+    from_wire(msg);
+    ADD_FAILURE() << "accepted a 41887 x 34179 image of 23 bytes";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("23 bytes, not 3 x 41887 x 34179"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace stereo_convert_test
