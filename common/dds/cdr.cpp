@@ -49,6 +49,9 @@ SamplePtr decode_cdr(const std::uint8_t* data, std::size_t size,
                    std::to_string(data[1]) + " (expected plain CDR)");
   }
   if (size - 4 > UINT32_MAX) throw CdrError("CDR buffer too large");
+  // Nothing after the header is no sample of any type (and an empty body has no data pointer
+  // to hand to the normalizer).
+  if (size == 4) throw CdrError("CDR buffer of 4 bytes holds only the header");
   // Normalization validates every length against the buffer and the IDL bounds and swaps
   // byte order in place, so it needs a private copy.
   std::vector<char> body(data + 4, data + size);

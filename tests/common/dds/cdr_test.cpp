@@ -6,6 +6,7 @@
 
 #include "common/dds/test_scans.h"
 #include "dds/scan_convert.h"
+#include "stereo.h"
 
 namespace comap::dds {
 namespace cdr_test {
@@ -51,6 +52,20 @@ TEST(Cdr, TruncatedOrForeignBytesAreRejectedWithAReason) {
     FAIL() << "accepted a foreign encapsulation";
   } catch (const CdrError& e) {
     EXPECT_NE(std::string(e.what()).find("encapsulation"), std::string::npos);
+  }
+}
+
+// Four bytes (a header and nothing else) handed the normalizer the null data() of an empty
+// vector, which its declaration forbids (undefined behaviour, found by fuzz_scan_cdr).
+TEST(Cdr, AHeaderWithNoBodyIsRejectedNamingIt) {
+  for (const auto* desc : {&comap_msg_Scan_desc, &comap_msg_StereoFrame_desc}) {
+    const std::uint8_t header[4] = {0x00, 0x01, 0x00, 0x00};
+    try {
+      decode_cdr(header, sizeof header, desc);
+      ADD_FAILURE() << "accepted a header without a body as " << desc->m_typename;
+    } catch (const CdrError& e) {
+      EXPECT_NE(std::string(e.what()).find("only the header"), std::string::npos) << e.what();
+    }
   }
 }
 
