@@ -33,7 +33,7 @@ function(comap_test_binary name folder)
   endif()
 endfunction()
 
-comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds)
+comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_dds comap_config)
 comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common comap_common_pcl)
 comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_slave comap_common)
 comap_test_binary(comap_slave_tests slave comap_slave_node comap_sim comap_common)

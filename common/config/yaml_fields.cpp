@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 namespace comap::config {
@@ -117,6 +118,9 @@ double as_number(const Fields& f, const YAML::Node& value, const char* key) {
     f.fail(value, std::string("key '") + key + "' must be a number, got '" + value.Scalar() + "'");
   }
   if (!std::isfinite(x)) f.fail(value, std::string("key '") + key + "' must be finite");
+  // Many options are floats: a double beyond float's range would become Inf there.
+  if (std::abs(x) > std::numeric_limits<float>::max())
+    f.fail(value, std::string("key '") + key + "' is out of range");
   return x;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // A domain participant on a domain id, configured either by a Cyclone XML profile given on
-// the command line (--dds-profile) or, as Cyclone users expect, by CYCLONEDDS_URI.
+// the command line (--dds-profile) or, as Cyclone users expect, by CYCLONEDDS_URI, plus the
+// interface and peers from COMAP_DDS_INTERFACE and COMAP_DDS_PEERS (dds/cyclone_config.h).
 #include <dds/dds.h>
 
 #include <string>
@@ -20,7 +21,7 @@ class Participant {
   dds_entity_t get() const { return participant_.get(); }
 
  private:
-  Entity domain_;  // only set when the profile is explicit
+  Entity domain_;  // only set when there is a configuration to give (cyclone_config)
   Entity participant_;
 };
 

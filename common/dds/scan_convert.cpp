@@ -139,7 +139,9 @@ scan::ScanRecord from_wire(const comap_msg_Scan& msg) {
     f.confidence = w.confidence;
     record.features.push_back(f);
   }
-  if (msg.mesh.edge_factor > 0) {
+  // All zero is "no mesh". Anything else is a recipe, for validation to accept or reject: a
+  // NaN or negative edge factor must not pass as "no mesh", nor a NaN beside a zero one.
+  if (msg.mesh.edge_factor != 0 || msg.mesh.range_noise != 0 || msg.mesh.noise_factor != 0) {
     range::TriangulationOptions recipe;
     recipe.edge_factor = msg.mesh.edge_factor;
     recipe.range_noise = msg.mesh.range_noise;

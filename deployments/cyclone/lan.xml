@@ -1,13 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- A robot LAN with multicast: SPDP discovery by multicast on the interface Cyclone picks
-     (override with COMAP_DDS_INTERFACE, e.g. wlan0), large socket buffers for ~150 KB
-     scans, Ethernet-sized fragments. -->
+<!-- A robot LAN with multicast: SPDP discovery by multicast on the interface Cyclone picks,
+     large socket buffers for ~150 KB scans, Ethernet-sized fragments.
+     comap processes take COMAP_DDS_INTERFACE (e.g. wlan0) to choose the interface and
+     COMAP_DDS_PEERS to add unicast peers (common/dds/cyclone_config.h); this file has no
+     <Interfaces> element so that those can be added to it. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
-      <Interfaces>
-        <NetworkInterface name="${COMAP_DDS_INTERFACE:-}" autodetermine="${COMAP_DDS_AUTODETERMINE:-true}"/>
-      </Interfaces>
       <AllowMulticast>default</AllowMulticast>
       <MaxMessageSize>65500B</MaxMessageSize>
     </General>

@@ -1,13 +1,12 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Networks without multicast (many Wi-Fi access points, VPNs): unicast discovery to a
-     list of peers. Set COMAP_DDS_PEER_1.. COMAP_DDS_PEER_3 to the hosts of the master and
-     slaves (a host may list itself); unset ones default to this host. -->
+     list of peers. comap processes take the peers from COMAP_DDS_PEERS, any number,
+     separated by spaces or commas (COMAP_DDS_PEERS="10.0.0.1 10.0.0.2 robot3"; a host may
+     list itself), and the interface from COMAP_DDS_INTERFACE (common/dds/cyclone_config.h).
+     This host itself is always a peer, so processes on one host find each other. -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain id="any">
     <General>
-      <Interfaces>
-        <NetworkInterface name="${COMAP_DDS_INTERFACE:-}" autodetermine="${COMAP_DDS_AUTODETERMINE:-true}" multicast="false"/>
-      </Interfaces>
       <AllowMulticast>false</AllowMulticast>
       <MaxMessageSize>65500B</MaxMessageSize>
     </General>
@@ -15,9 +14,7 @@
       <ParticipantIndex>auto</ParticipantIndex>
       <MaxAutoParticipantIndex>60</MaxAutoParticipantIndex>
       <Peers>
-        <Peer address="${COMAP_DDS_PEER_1:-127.0.0.1}"/>
-        <Peer address="${COMAP_DDS_PEER_2:-127.0.0.1}"/>
-        <Peer address="${COMAP_DDS_PEER_3:-127.0.0.1}"/>
+        <Peer address="127.0.0.1"/>
       </Peers>
     </Discovery>
     <Internal>

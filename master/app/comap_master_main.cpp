@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "dds/cli_checks.h"
 #include "dds/cli_options.h"
 #include "dds/large_samples.h"
 #include "dds/shutdown.h"
@@ -15,6 +16,7 @@
 #include "map/voxel_map.h"
 #include "master_node.h"
 #include "process/data_files.h"
+#include "text/printable.h"
 
 namespace {
 
@@ -45,7 +47,7 @@ master::ValidationLimits limits_of(const std::string& fleet_path, double* range_
   const auto fleet = master::load_fleet_config(fleet_path);
   for (const auto& robot : fleet.robots) limits.allowed_robots.insert(robot.id);
   *range_noise = fleet.range_noise;
-  spdlog::info("fleet '{}': {} robots", fleet.name, fleet.robots.size());
+  spdlog::info("fleet '{}': {} robots", text::escape_for_display(fleet.name), fleet.robots.size());
   return limits;
 }
 
@@ -65,7 +67,7 @@ int main(int argc, char** argv) {
   app.add_option("--fleet", fleet_path, "fleet config: the robots allowed to send scans")
       ->check(CLI::ExistingFile);
   app.add_option("--voxel-size", voxel_size, "map voxel size in metres (default: from range noise)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   bool no_registration = false;
   app.add_flag("--no-registration", no_registration,
                "fuse every scan at the pose its slave sent (no registration, no pose graph)");
@@ -79,9 +81,18 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile)
       ->excludes(topic);
   app.add_option("--stereo-rate", stereo.rate_hz, "frames per second of --stereo-log (0: unpaced)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_non_negative());
   app.add_option("--knowledge", stereo.knowledge_path, "the learned landmark models (YAML)");
+  double slave_expiry_s = 300;
+  app.add_option("--slave-expiry", slave_expiry_s,
+                 "seconds after its last heartbeat a slave is dropped from stats")
+      ->check(cli::finite_positive());
+  app.add_option("--max-slaves", options.slaves.max_slaves,
+                 "slaves kept in stats beside the fleet's robots (every slave without --fleet)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 20));
   CLI11_PARSE(app, argc, argv);
+  options.slaves.expiry = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(slave_expiry_s));
   if (no_registration) options.mapping.reset();
 
   try {
@@ -113,7 +124,7 @@ int main(int argc, char** argv) {
     spdlog::info("shutting down: {} scans fused, {} voxels", stats.value("scans", 0),
                  stats.value("voxels", 0));
   } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
+    spdlog::error("{}", text::escape_for_display(e.what()));
     return 1;
   }
   return 0;

@@ -7,9 +7,11 @@
 
 #include "cloud/cloud_io.h"
 #include "dds/bounded_string.h"
+#include "dds/cli_checks.h"
 #include "dds/cli_options.h"
 #include "dds/map_client.h"
 #include "mesh/mesh_io.h"
+#include "text/printable.h"
 
 namespace {
 
@@ -57,7 +59,7 @@ int main(int argc, char** argv) {
   double timeout = 30;
   dds::add_domain_options(app, domain);
   app.add_option("--timeout", timeout, "seconds to wait for the master")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   std::string out;
   std::vector<double> lo, hi;
   auto* stats =
@@ -77,7 +79,7 @@ int main(int argc, char** argv) {
   landmarks->add_option("--class", landmark_class, "only this class (door, fire_extinguisher)");
   landmarks->add_option("--near", near, "X Y Z: only landmarks within --radius of this point")
       ->expected(3);
-  landmarks->add_option("--radius", radius, "metres, with --near")->check(CLI::PositiveNumber);
+  landmarks->add_option("--radius", radius, "metres, with --near")->check(cli::finite_positive());
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -113,7 +115,7 @@ int main(int argc, char** argv) {
               << "\n";
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "comap-query: %s\n", e.what());
+    std::fprintf(stderr, "comap-query: %s\n", text::escape_for_display(e.what()).c_str());
     return 1;
   }
 }

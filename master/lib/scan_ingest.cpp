@@ -152,7 +152,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
     const auto& record = batch[i].record;
     outcomes[i].robot_id = record.robot_id;
     outcomes[i].seq = record.seq;
-    if (const auto rejection = validate_scan(record, limits_)) {
+    if (const auto rejection = validate_scan(record, limits_, batch[i].received)) {
       outcomes[i].status = scan::AckStatus::rejected;
       outcomes[i].reason = std::string(reject_reason_name(rejection->reason));
       outcomes[i].detail = rejection->detail;

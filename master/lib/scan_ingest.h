@@ -34,6 +34,7 @@ namespace comap::master {
 struct IncomingScan {
   scan::ScanRecord record;
   std::vector<std::uint8_t> payload;  // what gets stored (the scan's CDR bytes)
+  std::optional<Stamp> received;      // the master's clock when it arrived (stamp check)
 };
 
 struct IngestOutcome {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdarg>
+#include <cstdint>
 #include <cstdio>
 #include <utility>
 
@@ -54,7 +55,7 @@ const std::vector<RejectReason>& reject_reasons() {
       RejectReason::non_rigid_pose, RejectReason::pose_out_of_bounds,
       RejectReason::bad_covariance, RejectReason::range_out_of_bounds,
       RejectReason::empty_scan,     RejectReason::bad_mesh_recipe,
-      RejectReason::bad_text,
+      RejectReason::bad_text,       RejectReason::bad_stamp,
   };
   return all;
 }
@@ -83,6 +84,8 @@ std::string_view reject_reason_name(RejectReason reason) {
       return "bad_mesh_recipe";
     case RejectReason::bad_text:
       return "bad_text";
+    case RejectReason::bad_stamp:
+      return "bad_stamp";
   }
   return "unknown";
 }
@@ -270,10 +273,27 @@ Verdict check_text(const scan::ScanRecord& scan, const ValidationLimits&) {
   return std::nullopt;
 }
 
+// The stamp, last (a check added after the others): not before the epoch, not further ahead
+// of `now` than the limit.
+Verdict check_stamp(const scan::ScanRecord& scan, const ValidationLimits& limits,
+                    std::optional<Stamp> now) {
+  const std::int64_t stamp = to_nanoseconds(scan.stamp);
+  if (stamp < 0)
+    return reject(R::bad_stamp, format("stamp = %lld ns is before the Unix epoch",
+                                       static_cast<long long>(stamp)));
+  if (now && scan.stamp > *now && scan.stamp - *now > limits.max_stamp_ahead)
+    return reject(R::bad_stamp,
+                  format("stamp is %.3f s ahead of the master's clock (limit %.3f s)",
+                         std::chrono::duration<double>(scan.stamp - *now).count(),
+                         std::chrono::duration<double>(limits.max_stamp_ahead).count()));
+  return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
-                                           const ValidationLimits& limits) {
+                                           const ValidationLimits& limits,
+                                           std::optional<Stamp> now) {
   using Check = Verdict (*)(const scan::ScanRecord&, const ValidationLimits&);
   // The order is the contract: cheapest and most fundamental first, text last.
   static constexpr Check kChecks[] = {check_identity,    check_sizes,      check_pose_values,
@@ -281,7 +301,7 @@ std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
                                       check_mesh_recipe, check_ranges,     check_text};
   for (const Check check : kChecks)
     if (auto rejection = check(scan, limits)) return rejection;
-  return std::nullopt;
+  return check_stamp(scan, limits, now);
 }
 
 }  // namespace comap::master

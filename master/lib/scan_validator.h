@@ -2,6 +2,7 @@
 // Every scan that reaches the master passes here before it is stored, registered or fused.
 // A bad scan yields a ScanRejection (a stable reason for counters, a detail for the log naming
 // the first offending element), never an exception or a crash.
+#include <chrono>
 #include <cstddef>
 #include <optional>
 #include <set>
@@ -11,6 +12,7 @@
 
 #include "scan/robot_id.h"
 #include "scan/scan_record.h"
+#include "time/stamp.h"
 
 namespace comap::master {
 
@@ -26,6 +28,7 @@ enum class RejectReason {
   empty_scan,           // no valid return at all
   bad_mesh_recipe,      // triangulation parameters that are non-finite or out of range
   bad_text,             // a text field (a feature class) not printable UTF-8
+  bad_stamp,            // before the Unix epoch, or ahead of the master's clock
 };
 
 // The stable snake_case name ("bad_size", ...): counter keys and log fields.
@@ -52,12 +55,20 @@ struct ValidationLimits {
   double max_sensor_offset = 10.0;              // metres, |T_robot_sensor.translation()|
   double rigid_tolerance = 1e-5;                // for geometry::is_rigid (poses cross the wire)
   double covariance_symmetry_tolerance = 1e-9;  // relative to the largest entry
+  // How far a stamp may be ahead of the master's clock (robots' clocks differ a little).
+  // Stamps are when a scan was measured and a replayed log is old, so there is no limit on
+  // age; only a stamp before the Unix epoch is refused. A stamp far ahead would put the scan
+  // after every later scan of its robot in the pose graph (stamp order).
+  std::chrono::nanoseconds max_stamp_ahead = std::chrono::minutes(5);
 };
 
 // Nothing when the scan may be used, else the first problem found. Checks run cheapest and
 // most fundamental first (identity, sizes, then values); values in one linear pass. Text is
-// checked last, and shown escaped (text::escape_for_display) in every detail.
+// checked next, and shown escaped (text::escape_for_display) in every detail; the stamp
+// last, against `now` (the master's clock when the scan arrived; without it only the epoch
+// bound is checked).
 std::optional<ScanRejection> validate_scan(const scan::ScanRecord& scan,
-                                           const ValidationLimits& limits = {});
+                                           const ValidationLimits& limits = {},
+                                           std::optional<Stamp> now = std::nullopt);
 
 }  // namespace comap::master

@@ -1,8 +1,13 @@
 #pragma once
 // What the master knows of its slaves from their heartbeats (comap/status), for stats and,
 // later, task allocation. Anyone on the domain can publish a heartbeat, so the table is
-// bounded: only well-formed robot ids (and, with a fleet, only the fleet's robots) are kept,
-// at most max_slaves of them, and a slave not heard from for `expiry` is dropped.
+// bounded and every id dropped or refused is counted:
+// - an id that is not well formed, or (with a fleet) not one of the fleet's robots, is refused;
+// - a slave not heard from for `expiry` is dropped (expired) by prune();
+// - the fleet's robots are always kept; the other ids (every id when there is no fleet) are at
+//   most max_slaves: a new one beyond that evicts the one heard from least recently, so a
+//   flood of made-up ids can churn the table but neither grow it nor lock a real slave out
+//   for longer than its next heartbeat.
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -25,9 +30,12 @@ struct SlaveHeartbeat {
 };
 
 struct SlaveRegistryOptions {
-  std::set<std::string> allowed_robots;  // empty: any well-formed id
-  std::size_t max_slaves = 256;
+  std::set<std::string> allowed_robots;  // the fleet; empty: any well-formed id
+  std::size_t max_slaves = 256;          // ids outside the fleet (every id without a fleet)
   std::chrono::steady_clock::duration expiry = std::chrono::seconds(300);
+
+  // Throws std::invalid_argument naming the option: max_slaves >= 1, expiry > 0.
+  void validate() const;
 };
 
 class SlaveRegistry {
@@ -36,7 +44,7 @@ class SlaveRegistry {
   explicit SlaveRegistry(SlaveRegistryOptions options = {});
 
   // Keeps the heartbeat, received at `now`; false (and nothing kept) for an id that is not
-  // well formed or not in the fleet, or a new slave when the table is full.
+  // well formed or not in the fleet.
   bool update(const SlaveHeartbeat& heartbeat, Time now);
   // Drops the slaves silent for longer than the expiry; returns how many.
   std::size_t prune(Time now);
@@ -46,12 +54,25 @@ class SlaveRegistry {
     Time received;
   };
   const std::map<std::string, Entry>& slaves() const { return slaves_; }
-  std::uint64_t refused() const { return refused_; }
+
+  struct Counters {
+    std::uint64_t refused = 0;  // malformed or not in the fleet
+    std::uint64_t expired = 0;  // dropped by prune()
+    std::uint64_t evicted = 0;  // dropped to make room for a newer id outside the fleet
+  };
+  const Counters& counters() const { return counters_; }
+  std::uint64_t refused() const { return counters_.refused; }
 
  private:
+  bool in_fleet(const std::string& id) const { return options_.allowed_robots.count(id) > 0; }
+  // Makes room for one more id outside the fleet: expired slaves first, else the one heard
+  // from least recently.
+  void make_room(Time now);
+
   SlaveRegistryOptions options_;
   std::map<std::string, Entry> slaves_;
-  std::uint64_t refused_ = 0;
+  std::size_t outside_fleet_ = 0;  // entries of slaves_ not in allowed_robots
+  Counters counters_;
 };
 
 }  // namespace comap::master

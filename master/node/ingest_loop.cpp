@@ -66,11 +66,13 @@ std::size_t IngestLoop::ingest_batch() {
   std::vector<IncomingScan> batch;
   std::vector<std::int64_t> published_ns;
   std::vector<dds_instance_handle_t> writers;
+  const Stamp received = comap::now();
   scans_.take_each(
       [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
         IncomingScan in;
         in.record = dds::from_wire(msg);
         in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
+        in.received = received;
         batch.push_back(std::move(in));
         published_ns.push_back(info.source_timestamp);
         writers.push_back(info.publication_handle);
@@ -90,7 +92,7 @@ std::size_t IngestLoop::ingest_batch() {
     } catch (const StoreError& e) {
       // Nothing was stored or acknowledged; slaves keep the scans until acknowledged.
       spdlog::error("storing {} scans failed (attempt {} of {}): {}", batch.size(), attempt,
-                    kStoreAttempts, e.what());
+                    kStoreAttempts, text::escape_for_display(e.what()));
       if (attempt == kStoreAttempts) throw;
       std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
     }

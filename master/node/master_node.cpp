@@ -10,6 +10,7 @@
 #include "map_report.h"
 #include "master_state.h"
 #include "query_service.h"
+#include "text/printable.h"
 
 namespace comap::master {
 
@@ -55,12 +56,19 @@ nlohmann::json registration_json(const ScanIngest& ingest) {
           {"corrections", corrections}};
 }
 
+SlaveRegistryOptions slave_options(const MasterNodeOptions& o) {
+  SlaveRegistryOptions slaves = o.slaves;
+  slaves.allowed_robots = o.limits.allowed_robots;
+  return slaves;
+}
+
 }  // namespace
 
 struct MasterNode::Parts {
   Parts(const dds::Participant& participant, const MasterNodeOptions& o,
         std::function<nlohmann::json()> stats)
-      : state(o.store_path, o.limits, o.voxel_size, o.mapping, dds::scan_from_cdr),
+      : state(o.store_path, o.limits, o.voxel_size, o.mapping, dds::scan_from_cdr,
+              slave_options(o)),
         ingest(participant, state, o.batch),
         queries(participant, state, std::move(stats), o.max_pending_exports),
         landmark_writer(participant, dds::latched_qos()) {}
@@ -106,7 +114,7 @@ void MasterNode::map_landmarks() {
     }
     spdlog::info("stereo: {} frames, {}", frames, s.landmarks->stats().dump());
   } catch (const std::exception& e) {
-    spdlog::error("stereo landmark mapping stopped: {}", e.what());
+    spdlog::error("stereo landmark mapping stopped: {}", text::escape_for_display(e.what()));
   }
 }
 
@@ -148,7 +156,10 @@ nlohmann::json MasterNode::stats() const {
   {
     std::lock_guard<std::mutex> lock(s.slaves_mutex);
     stats["slaves"] = slaves_json(s.slaves);
-    stats["heartbeats_refused"] = s.slaves.refused();
+    const SlaveRegistry::Counters& c = s.slaves.counters();
+    stats["heartbeats_refused"] = c.refused;
+    stats["slaves_expired"] = c.expired;
+    stats["slaves_evicted"] = c.evicted;
   }
   stats["store"] = s.store_path;
   stats["landmarks"] = s.landmarks ? s.landmarks->stats() : nlohmann::json(nullptr);

@@ -19,6 +19,7 @@
 #include "landmark_mapper.h"
 #include "mapping/scan_mapper.h"
 #include "scan_validator.h"
+#include "slave_registry.h"
 #include "stereo_source.h"
 
 namespace comap::master {
@@ -33,6 +34,8 @@ struct MasterNodeOptions {
   // Scan registration and the pose graph (mapping/scan_mapper.h); nullopt: every scan is
   // fused at the pose its slave sent.
   std::optional<ScanMapperOptions> mapping = ScanMapperOptions{};
+  // The heartbeat table (slave_registry.h); its fleet is always limits.allowed_robots.
+  SlaveRegistryOptions slaves;
 };
 
 class MasterNode {

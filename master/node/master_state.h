@@ -36,11 +36,12 @@ struct MasterState {
   // With `mapping`, every scan is registered and fused at its optimized pose (decode reads a
   // stored scan back); without it, at the pose its slave sent.
   MasterState(const std::string& store_path, ValidationLimits limits, double voxel_size,
-              const std::optional<ScanMapperOptions>& mapping, ScanIngest::Decode decode)
+              const std::optional<ScanMapperOptions>& mapping, ScanIngest::Decode decode,
+              SlaveRegistryOptions slave_options)
       : store(store_path),
         map(voxel_size),
         ingest(make_ingest(store, limits, map, mapping, std::move(decode))),
-        slaves(SlaveRegistryOptions{limits.allowed_robots}),
+        slaves(std::move(slave_options)),
         store_path(store_path) {}
 
   // The ingest thread's connection (stats also reads its rejection counters, under map_mutex);

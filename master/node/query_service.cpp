@@ -93,7 +93,7 @@ void QueryService::serve() {
     } catch (const std::exception& e) {
       // A DDS failure of one turn (e.g. a reply that could not be written) is logged; the
       // service goes on with the next request.
-      spdlog::error("query service: {}", e.what());
+      spdlog::error("query service: {}", text::escape_for_display(e.what()));
     }
   }
 }
@@ -120,7 +120,7 @@ void QueryService::answer(const comap_msg_MapRequest& request) {
   } catch (const std::exception& e) {
     ++state_.counters.requests_failed;
     spdlog::warn("request {} of {} failed: {}", text::escape_for_display(id),
-                 text::escape_for_display(client), e.what());
+                 text::escape_for_display(client), text::escape_for_display(e.what()));
     answer = dds::MapAnswer::error(e.what());
   }
   reply(client, id, answer);
@@ -181,7 +181,7 @@ void QueryService::export_meshes() {
     } catch (const std::exception& e) {
       ++state_.counters.requests_failed;
       spdlog::error("mesh export for {} failed: {}", text::escape_for_display(job.client_id),
-                    e.what());
+                    text::escape_for_display(e.what()));
       answer = dds::MapAnswer::error(std::string("mesh export failed: ") + e.what());
     }
     reply(job.client_id, job.request_id, answer);

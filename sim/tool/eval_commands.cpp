@@ -11,6 +11,7 @@
 
 #include "cloud/cloud_io.h"
 #include "commands.h"
+#include "dds/cli_checks.h"
 #include "dds/scan_convert.h"
 #include "eval_landmarks_command.h"
 #include "landmark_evaluation.h"
@@ -257,13 +258,13 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   add_world_flags(elm, *lf, "scenario YAML (its world)");
   elm->add_option("--gate", *gate, "metres: a truth matches a landmark this close")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
 
   auto xf = std::make_shared<ExtractorFlags>();
   auto* evl = app.add_subcommand(
       "eval-landmarks", "the master's landmark extractor on rendered frames: precision, recall");
   evl->add_option("--frames", xf->frames, "frames (half day, half night)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   evl->add_option("--seed", xf->seed, "poses and noise");
   evl->add_option("--scenario", xf->scenario, "scenario whose world is rendered")
       ->check(CLI::ExistingFile);
@@ -276,7 +277,7 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
   auto* lrn = app.add_subcommand("learn", "learn the landmark models from labelled sim frames");
   lrn->add_option("--scenario", nf->scenario, "scenario whose world is rendered")
       ->check(CLI::ExistingFile);
-  lrn->add_option("--frames", nf->frames, "labelled frames")->check(CLI::PositiveNumber);
+  lrn->add_option("--frames", nf->frames, "labelled frames")->check(cli::finite_positive());
   lrn->add_option("--out", nf->out, "knowledge file to write (YAML)");
 
   return {

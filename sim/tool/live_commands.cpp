@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "commands.h"
+#include "dds/cli_checks.h"
 #include "dds/cli_options.h"
 #include "dds/endpoints.h"
 #include "dds/shutdown.h"
@@ -100,13 +101,13 @@ std::vector<Command> add_live_commands(CLI::App& app) {
       ->required()
       ->check(CLI::ExistingFile);
   cam->add_option("--frames", cf->frames, "frames (half day, half night)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   cam->add_option("--seed", cf->seed, "survey poses and sensor noise");
   cam->add_option("--rate", cf->rate_hz, "frames per second (default: as fast as they render)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_non_negative());
   cam->add_option("--camera-id", cf->camera_id, "the camera's id on comap/stereo");
   cam->add_option("--wait", cf->wait_s, "seconds to wait for the master's reader")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   return {{sl, [sf] { return simulated_slave(*sf); }}, {cam, [cf] { return stereo_camera(*cf); }}};
 }
 

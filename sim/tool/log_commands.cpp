@@ -6,6 +6,7 @@
 
 #include "commands.h"
 #include "dds/cdr_log.h"
+#include "dds/cli_checks.h"
 #include "dds/scan_log.h"
 #include "dds/stereo_convert.h"
 #include "feature_model.h"
@@ -167,7 +168,7 @@ std::vector<Command> add_log_commands(CLI::App& app) {
       ->check(CLI::ExistingFile);
   rst->add_option("--out", sf->out, "output MCAP file");
   rst->add_option("--frames", sf->frames, "stereo pairs (half day, half night)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   rst->add_option("--seed", sf->seed, "survey poses and sensor noise");
 
   auto log_path = std::make_shared<std::string>();

@@ -7,6 +7,7 @@
 
 #include "dds/bounded_string.h"
 #include "dds/endpoints.h"
+#include "text/printable.h"
 
 namespace comap::slave {
 
@@ -160,7 +161,7 @@ void SlaveNode::take_acks() {
     in_flight_.erase(ack.seq);
     if (status == scan::AckStatus::rejected)
       spdlog::warn("{}: scan {} rejected by the master: {}", options_.robot_id, ack.seq,
-                   ack.reason);
+                   text::escape_for_display(ack.reason));
     // Acknowledged: release it from the writer's transient-local history.
     comap_msg_Scan key{};
     dds::copy_bounded(key.robot_id, options_.robot_id);

@@ -4,6 +4,7 @@
 // same shutdown on SIGINT/SIGTERM, the same report and exit status.
 #include <CLI/CLI.hpp>
 
+#include "dds/cli_checks.h"
 #include "dds/cli_options.h"
 #include "dds/shutdown.h"
 #include "slave_node.h"
@@ -14,9 +15,9 @@ inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::strin
   dds::add_domain_options(app, options.domain);
   app.add_option("--id", options.robot_id, "robot id")->required();
   app.add_option("--rate", options.rate_hz, "scans per second (default: unpaced)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_non_negative());
   app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   app.add_option_function<double>(
          "--resend-after",
          [&options](double s) {
@@ -26,12 +27,12 @@ inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::strin
          },
          "send a scan again when unacknowledged for this many seconds (default 30; doubles "
          "per resend, up to 120)")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   app.add_flag("--exit-when-done", options.exit_when_done,
                "exit once every scan is acknowledged (default: keep sending status until SIGINT)");
   app.add_option("--mesh-edge-factor", options.triangulation.edge_factor,
                  "triangulation: allowed stretch of the point spacing (see row_triangulation.h)")
-      ->check(CLI::Range(1.0, 50.0));
+      ->check(cli::finite_range(1.0, 50.0));
   app.add_option("--report", report_path, "write a JSON summary of the acknowledgements here");
 }
 

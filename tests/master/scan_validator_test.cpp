@@ -8,6 +8,9 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <string>
+
+#include "dds/scan_convert.h"
 
 namespace comap::master {
 namespace scan_validator_test {
@@ -59,7 +62,7 @@ TEST(ScanValidator, ReasonNamesAreStableSnakeCaseAndComplete) {
   const std::vector<std::string_view> expected = {
       "unknown_robot",  "oversized",          "bad_size",       "non_finite",
       "non_rigid_pose", "pose_out_of_bounds", "bad_covariance", "range_out_of_bounds",
-      "empty_scan",     "bad_mesh_recipe",    "bad_text"};
+      "empty_scan",     "bad_mesh_recipe",    "bad_text",       "bad_stamp"};
   EXPECT_EQ(reject_reason_names(), expected);
   ASSERT_EQ(reject_reasons().size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i)
@@ -184,6 +187,14 @@ std::vector<Corruption> corruptions() {
       Corruption{"feature_class_with_newline",
                  [](S& s, L&) { s.features[0].feature_class = "door\n[info] forged"; },
                  RR::bad_text, "features[0].feature_class 'door\\x0A[info] forged'"},
+      Corruption{"stamp_before_epoch", [](S& s, L&) { s.stamp = from_nanoseconds(-1); },
+                 RR::bad_stamp, "before the Unix epoch"},
+      Corruption{"mesh_edge_factor_negative",
+                 [](S& s, L&) {
+                   s.mesh_recipe = comap::range::TriangulationOptions{};
+                   s.mesh_recipe->edge_factor = -3.0f;
+                 },
+                 RR::bad_mesh_recipe, "edge_factor -3"},
       Corruption{"no_return",
                  [](S& s, L&) { std::fill(s.image.ranges.begin(), s.image.ranges.end(), 0.0f); },
                  RR::empty_scan, "48000"},
@@ -210,6 +221,101 @@ TEST(ScanValidator, NamesTheFirstOffendingRange) {
   ASSERT_TRUE(rejection);
   EXPECT_EQ(rejection->reason, RejectReason::range_out_of_bounds);
   EXPECT_NE(rejection->detail.find("range[500]"), std::string::npos);
+}
+
+TEST(ScanValidator, RejectsAStampAheadOfTheMastersClockOnly) {
+  const auto scan = valid_scan();
+  const Stamp now = scan.stamp;
+  const auto limits = limits_with_fleet();
+  // Old stamps (a replayed log) and a clock a little ahead pass.
+  EXPECT_FALSE(validate_scan(scan, limits, now + std::chrono::hours(24 * 365)));
+  EXPECT_FALSE(validate_scan(scan, limits, now - limits.max_stamp_ahead));
+  // Further ahead than the limit is refused, with how far.
+  const auto rejection =
+      validate_scan(scan, limits, now - limits.max_stamp_ahead - std::chrono::seconds(1));
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->reason, RejectReason::bad_stamp);
+  EXPECT_NE(rejection->detail.find("301.000 s ahead"), std::string::npos) << rejection->detail;
+  // Without a clock only the epoch bound applies.
+  EXPECT_FALSE(validate_scan(scan, limits));
+}
+
+// Every float of comap_msg_Scan (idl/scan.idl, idl/common.idl) set to NaN, +Inf and -Inf on
+// the wire: the scan the master decodes from it is rejected as non_finite, none passes.
+// (Ranges travel as uint16 millimetres and cannot be non-finite.)
+TEST(ScanValidator, EveryFloatOfTheWireScanIsChecked) {
+  auto base = valid_scan();
+  base.mesh_recipe = comap::range::TriangulationOptions{};
+  base.mesh_recipe->range_noise = 0.005f;
+  ASSERT_FALSE(validate_scan(dds::from_wire(dds::WireScan(base).msg()), limits_with_fleet()));
+  using M = comap_msg_Scan;
+  struct Field {
+    std::string name;
+    std::function<void(M&, double)> set;
+  };
+  std::vector<Field> fields;
+  for (int i = 0; i < 3; ++i) {
+    fields.push_back({"T_world_robot.translation[" + std::to_string(i) + "]",
+                      [i](M& m, double v) { m.T_world_robot.translation[i] = v; }});
+    fields.push_back({"T_robot_sensor.translation[" + std::to_string(i) + "]",
+                      [i](M& m, double v) { m.T_robot_sensor.translation[i] = v; }});
+  }
+  for (int i = 0; i < 4; ++i) {
+    fields.push_back({"T_world_robot.rotation_xyzw[" + std::to_string(i) + "]",
+                      [i](M& m, double v) { m.T_world_robot.rotation_xyzw[i] = v; }});
+    fields.push_back({"T_robot_sensor.rotation_xyzw[" + std::to_string(i) + "]",
+                      [i](M& m, double v) { m.T_robot_sensor.rotation_xyzw[i] = v; }});
+  }
+  for (int i = 0; i < 36; ++i)
+    fields.push_back({"pose_covariance[" + std::to_string(i) + "]",
+                      [i](M& m, double v) { m.pose_covariance[i] = v; }});
+  fields.push_back({"image.beam_angles[7]", [](M& m, double v) {
+                      m.image.beam_angles._buffer[7] = static_cast<float>(v);
+                    }});
+  fields.push_back({"image.row_angles[3]",
+                    [](M& m, double v) { m.image.row_angles._buffer[3] = static_cast<float>(v); }});
+  const auto feature = [](M& m) -> comap_msg_Feature& { return m.features._buffer[0]; };
+  for (int i = 0; i < 3; ++i) {
+    fields.push_back({"features[0].centre[" + std::to_string(i) + "]",
+                      [=](M& m, double v) { feature(m).centre[i] = v; }});
+    fields.push_back({"features[0].normal[" + std::to_string(i) + "]",
+                      [=](M& m, double v) { feature(m).normal[i] = v; }});
+  }
+  for (int i = 0; i < 12; ++i)
+    fields.push_back({"features[0].corners[" + std::to_string(i) + "]",
+                      [=](M& m, double v) { feature(m).corners[i] = v; }});
+  for (int i = 0; i < 2; ++i)
+    fields.push_back({"features[0].size[" + std::to_string(i) + "]",
+                      [=](M& m, double v) { feature(m).size[i] = v; }});
+  fields.push_back({"features[0].confidence",
+                    [=](M& m, double v) { feature(m).confidence = static_cast<float>(v); }});
+  fields.push_back(
+      {"mesh.edge_factor", [](M& m, double v) { m.mesh.edge_factor = static_cast<float>(v); }});
+  fields.push_back(
+      {"mesh.range_noise", [](M& m, double v) { m.mesh.range_noise = static_cast<float>(v); }});
+  fields.push_back(
+      {"mesh.noise_factor", [](M& m, double v) { m.mesh.noise_factor = static_cast<float>(v); }});
+  const double kDoubleNan = std::numeric_limits<double>::quiet_NaN();
+  const double kDoubleInf = std::numeric_limits<double>::infinity();
+  for (const Field& field : fields) {
+    for (const double bad : {kDoubleNan, kDoubleInf, -kDoubleInf}) {
+      dds::WireScan wire(base);
+      field.set(wire.msg(), bad);
+      const auto rejection = validate_scan(dds::from_wire(wire.msg()), limits_with_fleet());
+      ASSERT_TRUE(rejection) << field.name << " = " << bad << " passed";
+      EXPECT_EQ(rejection->reason, RejectReason::non_finite)
+          << field.name << " = " << bad << ": " << rejection->detail;
+    }
+  }
+  // A scan without a mesh sends an all-zero recipe; a NaN beside a zero edge factor is not
+  // taken for "no mesh".
+  auto no_mesh = valid_scan();
+  dds::WireScan wire(no_mesh);
+  ASSERT_FALSE(validate_scan(dds::from_wire(wire.msg()), limits_with_fleet()));
+  wire.msg().mesh.noise_factor = kNan;
+  const auto rejection = validate_scan(dds::from_wire(wire.msg()), limits_with_fleet());
+  ASSERT_TRUE(rejection);
+  EXPECT_EQ(rejection->reason, RejectReason::non_finite) << rejection->detail;
 }
 
 TEST(ScanValidator, IsALinearPass) {
