@@ -159,7 +159,8 @@ class Hostility : public ::testing::Test {
 
 // Disabled: the test process itself aborts with a heap corruption ("double free or corruption")
 // in a later json::parse; the cause is not found yet. Run with --gtest_also_run_disabled_tests.
-TEST_F(Hostility, DISABLED_EveryHostileMessageIsRejectedWhileANormalSlaveIsServedAndQueriesAnswered) {
+TEST_F(Hostility,
+       DISABLED_EveryHostileMessageIsRejectedWhileANormalSlaveIsServedAndQueriesAnswered) {
   ChildProcess master(with_domain({bin("comap-master"), "--store", path("m.db"), "--fleet",
                                    path("fleet.yaml"), "--no-registration"}),
                       path("master.log"));
