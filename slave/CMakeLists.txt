@@ -1,9 +1,9 @@
-# The slave: its cores (texture, features, 3DTK import, outbox; slave/lib), its DDS node
-# (slave/node) and comap-slave (slave/app). None of them links the simulator.
+# The slave: its cores (texture, features, 3DTK import, the outbox and its SQLite store;
+# slave/lib), its DDS node (slave/node) and comap-slave (slave/app). None of them links the simulator.
 file(GLOB_RECURSE COMAP_SLAVE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp)
 add_library(comap_slave STATIC ${COMAP_SLAVE_SOURCES})
 target_include_directories(comap_slave PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/lib)
-target_link_libraries(comap_slave PUBLIC comap_common comap_config ${OpenCV_LIBS})
+target_link_libraries(comap_slave PUBLIC comap_common comap_config SQLite::SQLite3 ${OpenCV_LIBS})
 
 file(GLOB COMAP_SLAVE_NODE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/node/*.cpp)
 add_library(comap_slave_node STATIC ${COMAP_SLAVE_NODE_SOURCES})

@@ -37,7 +37,7 @@ comap_test_binary(comap_common_tests common comap_common comap_common_pcl comap_
 comap_test_binary(comap_sim_tests sim comap_sim_harness comap_sim comap_common comap_common_pcl)
 comap_test_binary(comap_master_tests master comap_master_node comap_sim_harness comap_slave comap_common)
 comap_test_binary(comap_slave_tests slave comap_slave_node comap_sim comap_common)
-comap_test_binary(comap_integration_tests integration SERIAL "Robustness.AFlood*" comap_dds comap_common comap_common_pcl
+comap_test_binary(comap_integration_tests integration SERIAL "Robustness.AFlood*" comap_master comap_dds comap_common comap_common_pcl
   nlohmann_json::nlohmann_json)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/comap_bench_main.cpp)

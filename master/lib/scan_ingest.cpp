@@ -110,7 +110,15 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
   poses.push_back(stored_pose(mapped.node, mapped.T_world_sensor));
   for (const ScanMove& m : mapped.moved) poses.push_back(stored_pose(m.node, m.to));
   const auto guard = take(lock);  // stats reads the store's counters on this connection
-  store_.put_poses(poses);
+  // A pose that cannot be stored now (a full disk) is written with the next scan's: the scans
+  // are stored and fused already, and failing here would leave the rest of the batch stored
+  // but never fused. Only a restart reads the poses, and it maps a scan without one again.
+  unsaved_poses_.insert(unsaved_poses_.end(), poses.begin(), poses.end());
+  try {
+    store_.put_poses(unsaved_poses_);
+    unsaved_poses_.clear();
+  } catch (const StoreError&) {
+  }
 }
 
 std::uint64_t ScanIngest::reload(const Decode& decode) {

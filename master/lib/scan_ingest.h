@@ -5,7 +5,7 @@
 // acknowledged scan is always on disk, a scan is fused at most once (the store's key) and a
 // batch that failed to store is retried whole. The pose each scan is fused with is stored
 // too (scan_poses), so a restarted master fuses every scan where it was and answers the same
-// map.
+// map; a pose the store refuses is kept and written with the next one.
 //
 // Locking: ingest() takes the caller's map lock only to store, to change the map and to
 // update what stats() reads; registration and optimization run without it, so queries are
@@ -88,6 +88,8 @@ class ScanIngest {
   // The slaves' geometric features (Alg. 1/2) that came with the fused scans, by class.
   const std::map<std::string, std::uint64_t>& features_per_class() const { return features_; }
   bool registers() const { return mapper_ != nullptr; }
+  // Fused poses the store refused so far (a full disk); written with the next scan's.
+  std::size_t poses_unsaved() const { return unsaved_poses_.size(); }
   const MappingCounters& mapping_counters() const { return mapping_; }
   std::map<std::string, PoseCorrection> corrections() const;
 
@@ -116,6 +118,7 @@ class ScanIngest {
     double translation = 0, rotation_deg = 0;
   };
   std::vector<NodeInfo> nodes_;
+  std::vector<StoredPose> unsaved_poses_;
 };
 
 }  // namespace comap::master

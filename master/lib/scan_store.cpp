@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <cerrno>
 #include <utility>
 
 namespace comap::master {
@@ -62,9 +63,33 @@ struct ScanStore::Statements {
   Stmt insert, contains, get, for_each, size, robots, count_rejection, rejections, put_pose, poses;
 };
 
+// SQLite reports a full disk as SQLITE_FULL and a read-only file as SQLITE_READONLY; a failed
+// write or sync of the journal may instead come as an I/O error whose errno tells the same.
+StoreError::Cause ScanStore::cause_of_last_error() const {
+  if (!db_) return StoreError::Cause::other;
+  const int code = sqlite3_extended_errcode(db_) & 0xff;
+  if (code == SQLITE_FULL) return StoreError::Cause::full;
+  if (code == SQLITE_READONLY) return StoreError::Cause::read_only;
+  if (code == SQLITE_IOERR || code == SQLITE_CANTOPEN) {
+    switch (sqlite3_system_errno(db_)) {
+      case ENOSPC:
+      case EDQUOT:
+        return StoreError::Cause::full;
+      case EROFS:
+      case EACCES:
+      case EPERM:
+        return StoreError::Cause::read_only;
+      default:
+        break;
+    }
+  }
+  return StoreError::Cause::other;
+}
+
 void ScanStore::fail(const std::string& what) const {
-  throw StoreError("scan store '" + path_ + "': " + what + ": " +
-                   (db_ ? sqlite3_errmsg(db_) : "out of memory"));
+  throw StoreError(
+      "scan store '" + path_ + "': " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "out of memory"),
+      cause_of_last_error());
 }
 
 void ScanStore::exec(const char* sql, const char* what) {
@@ -72,7 +97,7 @@ void ScanStore::exec(const char* sql, const char* what) {
   if (sqlite3_exec(db_, sql, nullptr, nullptr, &message) != SQLITE_OK) {
     const std::string text = message ? message : sqlite3_errmsg(db_);
     sqlite3_free(message);
-    throw StoreError("scan store '" + path_ + "': " + what + ": " + text);
+    throw StoreError("scan store '" + path_ + "': " + what + ": " + text, cause_of_last_error());
   }
 }
 

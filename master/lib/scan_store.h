@@ -25,11 +25,32 @@ struct sqlite3_stmt;
 
 namespace comap::master {
 
-// What was attempted on which store, and SQLite's own message.
+// What was attempted on which store, and SQLite's own message. `cause` tells a full disk (or
+// quota) and a read-only file or file system from other failures: both pass when the
+// condition does (space is freed, the file system is writable again), and the same write then
+// succeeds on the same connection, so the master holds what it could not store and tries again.
 class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  enum class Cause { other, full, read_only };
+  explicit StoreError(const std::string& what, Cause cause = Cause::other)
+      : std::runtime_error(what), cause_(cause) {}
+  Cause cause() const { return cause_; }
+
+ private:
+  Cause cause_;
 };
+
+constexpr std::string_view store_error_cause_name(StoreError::Cause cause) {
+  switch (cause) {
+    case StoreError::Cause::full:
+      return "full";
+    case StoreError::Cause::read_only:
+      return "read-only";
+    case StoreError::Cause::other:
+      break;
+  }
+  return "failing";
+}
 
 // The pose the master's pose graph gave a stored scan (its robot pose in the world).
 struct StoredPose {
@@ -55,6 +76,9 @@ class ScanStore {
   ScanStore& operator=(ScanStore&&) noexcept;
   ScanStore(const ScanStore&) = delete;
   ScanStore& operator=(const ScanStore&) = delete;
+
+  // Every write either completes or leaves the store as it was and throws StoreError (its
+  // cause says whether the disk was full or the file read-only); the store stays usable.
 
   // Stores one scan in its own transaction; durable when this returns stored (duplicate:
   // already stored, left as it was).
@@ -105,6 +129,7 @@ class ScanStore {
   void prepare_statements();
   void exec(const char* sql, const char* what);
   [[noreturn]] void fail(const std::string& what) const;
+  StoreError::Cause cause_of_last_error() const;
   scan::AckStatus insert(const StoredScan& scan);
   void add_rejections(std::string_view reason, int n);
 

@@ -21,7 +21,15 @@ using Steady = std::chrono::steady_clock;
 // report period, the rest only counted in the report line.
 constexpr std::uint64_t kRejectionsLoggedPerPeriod = 20;
 constexpr auto kReportPeriod = std::chrono::seconds(5);
-constexpr int kStoreAttempts = 5;
+constexpr auto kFirstStoreRetry = std::chrono::milliseconds(200);
+constexpr auto kMaxStoreRetry = std::chrono::seconds(2);
+// While a held batch waits for its retry, a turn sleeps at most this long (the waitset would
+// wake it at once: the reader still holds the scans not taken).
+constexpr auto kHeldTurnSleep = std::chrono::milliseconds(100);
+
+double seconds_since(Steady::time_point t) {
+  return std::chrono::duration<double>(Steady::now() - t).count();
+}
 
 SlaveState state_of(comap_msg_SlaveState s) {
   switch (s) {
@@ -63,47 +71,80 @@ std::size_t IngestLoop::turn() {
 }
 
 std::size_t IngestLoop::ingest_batch() {
-  std::vector<IncomingScan> batch;
-  std::vector<std::int64_t> published_ns;
-  std::vector<dds_instance_handle_t> writers;
+  if (held_) {
+    const auto now = Steady::now();
+    if (now < retry_at_) {
+      std::this_thread::sleep_for(std::min<Steady::duration>(retry_at_ - now, kHeldTurnSleep));
+      return 0;
+    }
+    Batch batch = std::move(*held_);
+    held_.reset();
+    return store_and_acknowledge(batch) ? batch.scans.size() : 0;
+  }
+  Batch batch;
   scans_.take_each(
       [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
         IncomingScan in;
         in.record = dds::from_wire(msg);
         in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
-        batch.push_back(std::move(in));
-        published_ns.push_back(info.source_timestamp);
-        writers.push_back(info.publication_handle);
+        batch.scans.push_back(std::move(in));
+        batch.published_ns.push_back(info.source_timestamp);
+        batch.writers.push_back(info.publication_handle);
       },
       batch_);
-  if (batch.empty()) return 0;
-  state_.counters.scans_taken += batch.size();
-  taken_since_trim_ += batch.size();
+  if (batch.scans.empty()) return 0;
+  state_.counters.scans_taken += batch.scans.size();
+  taken_since_trim_ += batch.scans.size();
+  return store_and_acknowledge(batch) ? batch.scans.size() : 0;
+}
+
+bool IngestLoop::store_and_acknowledge(Batch& batch) {
   std::vector<IngestOutcome> outcomes;
-  for (int attempt = 1;; ++attempt) {
-    try {
-      // The map lock only around storing and changing the map: queries are answered while a
-      // scan is registered.
-      outcomes = state_.ingest.ingest(  // a copy: a failed attempt can be retried
-          batch, [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
-      break;
-    } catch (const StoreError& e) {
-      // Nothing was stored or acknowledged; slaves keep the scans until acknowledged.
-      spdlog::error("storing {} scans failed (attempt {} of {}): {}", batch.size(), attempt,
-                    kStoreAttempts, e.what());
-      if (attempt == kStoreAttempts) throw;
-      std::this_thread::sleep_for(std::chrono::milliseconds(200 * attempt));
+  try {
+    // The map lock only around storing and changing the map: queries are answered while a
+    // scan is registered.
+    outcomes = state_.ingest.ingest(  // a copy: a refused batch is tried again
+        batch.scans, [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
+  } catch (const StoreError& e) {
+    // Nothing of the batch was stored, counted, fused or acknowledged; its slaves keep the
+    // scans in their outboxes until it is.
+    const auto now = Steady::now();
+    ++state_.counters.store_failures;
+    ++failed_attempts_;
+    store_error_ = e.what();
+    if (!state_.counters.store_refusing) {
+      state_.counters.store_refusing = true;
+      refusing_since_ = now;
+      retry_wait_ = kFirstStoreRetry;
+      spdlog::error(
+          "scan store {}: {} scans held unacknowledged, stored again every {} s at most "
+          "until it accepts them (queries are still answered): {}",
+          store_error_cause_name(e.cause()), batch.scans.size(),
+          std::chrono::duration<double>(kMaxStoreRetry).count(), e.what());
+    } else {
+      retry_wait_ = std::min<Steady::duration>(retry_wait_ * 2, kMaxStoreRetry);
     }
+    retry_at_ = now + retry_wait_;
+    held_ = std::move(batch);
+    return false;
+  }
+  if (state_.counters.store_refusing) {
+    spdlog::info(
+        "scan store accepts writes again after {:.1f} s and {} refused attempts: {} "
+        "held scans stored",
+        seconds_since(refusing_since_), failed_attempts_, batch.scans.size());
+    state_.counters.store_refusing = false;
+    failed_attempts_ = 0;
   }
   const std::int64_t fused_ns = wall_ns();
   {
     std::lock_guard<std::mutex> lock(state_.latency_mutex);
     for (std::size_t i = 0; i < outcomes.size(); ++i)
       if (outcomes[i].status == scan::AckStatus::stored)
-        state_.latency.add((fused_ns - published_ns[i]) * 1e-9);
+        state_.latency.add((fused_ns - batch.published_ns[i]) * 1e-9);
   }
-  for (std::size_t i = 0; i < outcomes.size(); ++i) acknowledge(outcomes[i], writers[i]);
-  return batch.size();
+  for (std::size_t i = 0; i < outcomes.size(); ++i) acknowledge(outcomes[i], batch.writers[i]);
+  return true;
 }
 
 bool IngestLoop::reaches(const dds_guid_t& participant) {
@@ -204,6 +245,11 @@ void IngestLoop::housekeeping() {
       rejections_unlogged_ ? fmt::format(" ({} not logged one by one)", rejections_unlogged_)
                            : std::string());
   rejections_logged_ = rejections_unlogged_ = 0;
+  if (held_)
+    spdlog::warn(
+        "scan store still refusing writes after {:.0f} s ({} attempts); {} scans held "
+        "unacknowledged, no new scans taken: {}",
+        seconds_since(refusing_since_), failed_attempts_, held_->scans.size(), store_error_);
   // After a burst of large samples the heap keeps its peak (the allocator is tuned to reuse
   // scan buffers, dds/large_samples.h); once the burst is over, hand the free pages back.
   if (taken_since_trim_ > static_cast<std::uint64_t>(dds::kScanReaderSamples)) {

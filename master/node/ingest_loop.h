@@ -5,10 +5,20 @@
 // Runs on the node's main thread; queries are answered on another (query_service.h), so a
 // flood of scans never starves them. An ack whose slave's ack reader this writer does not
 // reach yet (discovery is still matching it, dds/matching.h) waits up to 5 s for it.
+//
+// A scan is acknowledged only after its batch is committed (and synced) in the store. A batch
+// the store refuses (a full disk, a read-only file: StoreError) is held unacknowledged and
+// stored again every 0.2 s, doubling to 2 s, until it succeeds; meanwhile no new scans are
+// taken (the bounded reader pushes back on the slaves, which keep their scans in their
+// outboxes), heartbeats are still taken, queries are still answered, and the log says why
+// every report period. The master never exits over it.
 #include <chrono>
 #include <cstring>
 #include <map>
+#include <optional>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "dds/endpoints.h"
 #include "dds/matching.h"
@@ -30,7 +40,14 @@ class IngestLoop {
 
  private:
   static constexpr std::size_t kMaxKnownParticipants = 1024;  // caches beyond: cleared
+  struct Batch {
+    std::vector<IncomingScan> scans;
+    std::vector<std::int64_t> published_ns;      // source timestamps
+    std::vector<dds_instance_handle_t> writers;  // publication handles
+  };
   std::size_t ingest_batch();
+  // Stores, fuses and acknowledges the batch; false when the store refused it (then held_).
+  bool store_and_acknowledge(Batch& batch);
   // `writer`: the publication handle of the scan's writer (its sample info).
   void acknowledge(const IngestOutcome& outcome, dds_instance_handle_t writer);
   void write_ack(const comap_msg_ScanAck& ack);
@@ -56,6 +73,12 @@ class IngestLoop {
   std::set<dds_guid_t, GuidLess> reached_;  // participants whose ack reader is matched
   std::set<dds_guid_t, GuidLess> not_reached_this_turn_;  // asked once per turn only
   std::map<dds_instance_handle_t, dds_guid_t> participant_of_writer_;
+  // The batch the store refused, and when to try it again.
+  std::optional<Batch> held_;
+  std::chrono::steady_clock::time_point retry_at_, refusing_since_;
+  std::chrono::steady_clock::duration retry_wait_{};
+  std::uint64_t failed_attempts_ = 0;  // since the store last accepted a batch
+  std::string store_error_;            // the last refusal's message
 };
 
 }  // namespace comap::master

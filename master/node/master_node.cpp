@@ -52,6 +52,7 @@ nlohmann::json registration_json(const ScanIngest& ingest) {
           {"scans_moved", m.scans_moved},
           {"restored", m.restored},
           {"unmapped", m.unmapped},
+          {"poses_unsaved", ingest.poses_unsaved()},
           {"corrections", corrections}};
 }
 
@@ -161,7 +162,9 @@ nlohmann::json MasterNode::stats() const {
                    {"replies_timed_out", c.replies_timed_out.load()},
                    {"exports_refused", c.exports_refused.load()},
                    {"landmark_writes_timed_out", c.landmark_writes_timed_out.load()},
-                   {"heartbeats", c.heartbeats.load()}};
+                   {"heartbeats", c.heartbeats.load()},
+                   {"store_failures", c.store_failures.load()},
+                   {"store_writable", !c.store_refusing.load()}};
   return stats;
 }
 

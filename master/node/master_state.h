@@ -30,6 +30,8 @@ struct MasterCounters {
   std::atomic<std::uint64_t> exports_refused{0};  // the export queue was full
   std::atomic<std::uint64_t> landmark_writes_timed_out{0};
   std::atomic<std::uint64_t> heartbeats{0};
+  std::atomic<std::uint64_t> store_failures{0};  // batches the store refused (full, read-only)
+  std::atomic<bool> store_refusing{false};       // a refused batch is held right now
 };
 
 struct MasterState {

@@ -1,6 +1,6 @@
-// comap-slave: publishes the scans of one robot, replayed from an MCAP log, keeps each until
-// the master acknowledges it, and sends a status heartbeat. Flags and wiring only; the node
-// is slave/node/slave_node.h. (The simulated scanner is comap-sim slave.)
+// comap-slave: publishes the scans of one robot, replayed from an MCAP log, keeps each in its
+// durable outbox (--outbox) until the master acknowledges it, and sends a status heartbeat. Flags
+// and wiring only; the node is slave/node/slave_node.h. (The simulated scanner is comap-sim slave.)
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>

@@ -4,9 +4,26 @@
 
 namespace comap::slave {
 
-void ScanOutbox::published(std::uint32_t seq, Clock::time_point now) {
+void ScanOutbox::queued(std::uint32_t seq, bool restored) {
   if (done_.count(seq)) return;
-  if (pending_.emplace(seq, Pending{now, resend_.first_interval}).second) ++published_;
+  if (!pending_.emplace(seq, Pending{next_order_, false, {}, resend_.first_interval}).second)
+    return;
+  ++next_order_;
+  if (restored) ++restored_;
+}
+
+void ScanOutbox::sent(std::uint32_t seq, Clock::time_point now) {
+  const auto it = pending_.find(seq);
+  if (it == pending_.end()) return;  // acknowledged meanwhile
+  Pending& p = it->second;
+  if (p.ever_sent) {
+    p.interval = std::min(p.interval * 2, resend_.max_interval);
+    ++resends_;
+  } else {
+    p.ever_sent = true;
+    ++published_;
+  }
+  p.last_sent = now;
 }
 
 AckEffect ScanOutbox::acknowledge(std::uint32_t seq, scan::AckStatus status) {
@@ -20,7 +37,7 @@ AckEffect ScanOutbox::acknowledge(std::uint32_t seq, scan::AckStatus status) {
     case scan::AckStatus::stored:
       ++stored_;
       break;
-    // The master already held it (stored before a restart, or the ack was lost).
+    // The master already held it (stored before a restart of either side, or the ack was lost).
     case scan::AckStatus::duplicate:
       ++duplicates_;
       break;
@@ -31,19 +48,15 @@ AckEffect ScanOutbox::acknowledge(std::uint32_t seq, scan::AckStatus status) {
   return AckEffect::completed;
 }
 
-std::vector<std::uint32_t> ScanOutbox::due_for_resend(Clock::time_point now) const {
-  std::vector<std::uint32_t> due;
+std::vector<std::uint32_t> ScanOutbox::due(Clock::time_point now) const {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> due;
   for (const auto& [seq, p] : pending_)
-    if (now - p.last_sent >= p.interval) due.push_back(seq);
-  return due;
-}
-
-void ScanOutbox::resent(std::uint32_t seq, Clock::time_point now) {
-  const auto it = pending_.find(seq);
-  if (it == pending_.end()) return;
-  it->second.last_sent = now;
-  it->second.interval = std::min(it->second.interval * 2, resend_.max_interval);
-  ++resends_;
+    if (!p.ever_sent || now - p.last_sent >= p.interval) due.emplace_back(p.order, seq);
+  std::sort(due.begin(), due.end());
+  std::vector<std::uint32_t> out;
+  out.reserve(due.size());
+  for (const auto& [order, seq] : due) out.push_back(seq);
+  return out;
 }
 
 }  // namespace comap::slave

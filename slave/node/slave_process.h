@@ -13,6 +13,11 @@ namespace comap::slave {
 inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::string& report_path) {
   dds::add_domain_options(app, options.domain);
   app.add_option("--id", options.robot_id, "robot id")->required();
+  app.add_option("--outbox", options.outbox_path,
+                 "durable outbox (SQLite file): each scan is kept here from before it is sent "
+                 "until the master acknowledges it, and what a stopped or killed slave left "
+                 "pending is sent first when it starts again with the same file (default: "
+                 "comap-outbox-<id>.db in the working directory)");
   app.add_option("--rate", options.rate_hz, "scans per second (default: unpaced)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")

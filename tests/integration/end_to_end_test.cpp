@@ -85,6 +85,8 @@ class EndToEnd : public ::testing::Test {
                                      robot,
                                      "--replay",
                                      path("logs/" + robot + ".mcap"),
+                                     "--outbox",
+                                     path(robot + ".outbox"),
                                      "--exit-when-done",
                                      "--report",
                                      path(robot + ".json")};
@@ -300,7 +302,9 @@ TEST_F(EndToEnd, CorruptOrTruncatedLogIsNamedWithItsOffsetAndReplayFails) {
     f.write(junk, sizeof junk);
   }
   for (const std::string name : {"truncated.mcap", "corrupt.mcap"}) {
-    std::vector<std::string> argv = {bin("comap-slave"), "--id", "rosi-1", "--replay", path(name)};
+    std::vector<std::string> argv = {
+        bin("comap-slave"),    "--id", "rosi-1", "--replay", path(name), "--outbox",
+        path(name + ".outbox")};
     for (const auto& f : domain_.flags()) argv.push_back(f);
     const auto [rc, out] = run(argv, path(name + ".log"));
     EXPECT_NE(rc, 0) << out;

@@ -60,10 +60,10 @@ class Robustness : public ::testing::Test {
   }
   // The slave's exit status once every scan of its log is acknowledged.
   int replay(const std::string& robot, const std::string& log) {
-    const auto [rc, out] =
-        run(with_domain({bin("comap-slave"), "--id", robot, "--replay", source_path(log),
-                         "--exit-when-done", "--report", path(robot + ".json")}),
-            path(robot + ".log"), seconds(90));
+    const auto [rc, out] = run(with_domain({bin("comap-slave"), "--id", robot, "--replay",
+                                            source_path(log), "--outbox", path(robot + ".outbox"),
+                                            "--exit-when-done", "--report", path(robot + ".json")}),
+                               path(robot + ".log"), seconds(90));
     EXPECT_EQ(rc, 0) << out << "\n--- master ---\n" << (master_ ? master_->output() : "(none)");
     return rc;
   }
@@ -169,11 +169,11 @@ TEST_F(Robustness, ALostAcknowledgementIsHealedByTheSlavesResend) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   });
-  const auto [rc, out] =
-      run(with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
-                       source_path("sim/logs/rosi-1.mcap"), "--exit-when-done", "--resend-after",
-                       "0.5", "--report", path("rosi-1.json")}),
-          path("rosi-1.log"), seconds(60));
+  const auto [rc, out] = run(
+      with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
+                   source_path("sim/logs/rosi-1.mcap"), "--outbox", path("rosi-1.outbox"),
+                   "--exit-when-done", "--resend-after", "0.5", "--report", path("rosi-1.json")}),
+      path("rosi-1.log"), seconds(60));
   done = true;
   fake_master.join();
   ASSERT_EQ(rc, 0) << out;
@@ -251,9 +251,10 @@ TEST_F(Robustness, OneSigintEndsEveryBackgroundStartedProcessCleanly) {
       with_domain({bin("comap-master"), "--store", path("m.db"), "--fleet", path("fleet.yaml")}),
       path("master.log"), background);
   ASSERT_TRUE(master.wait_for_output("listening on domain", seconds(20))) << master.output();
-  ChildProcess slave(with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
-                                  source_path("sim/logs/rosi-1.mcap")}),
-                     path("slave.log"), background);
+  ChildProcess slave(
+      with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
+                   source_path("sim/logs/rosi-1.mcap"), "--outbox", path("rosi-1.outbox")}),
+      path("slave.log"), background);
   ASSERT_TRUE(slave.wait_for_output("8/8 scans acknowledged", seconds(30))) << slave.output();
   ChildProcess camera(with_domain({bin("comap-sim"), "stereo-camera", "--scenario",
                                    source_path("sim/scenarios/office.yaml"), "--wait", "60"}),

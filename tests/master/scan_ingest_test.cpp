@@ -272,5 +272,40 @@ TEST_F(ScanIngestTest, AFailureToCountRejectionsStoresNothingAndTheRetryFusesOnc
   EXPECT_EQ(store.rejections(), (std::map<std::string, std::uint64_t>{{"non_finite", 1}}));
 }
 
+// A fused pose the store refuses (a trigger here; a full disk in the field) fails neither the
+// batch nor the rest of its fusion: before, the first refusal threw out of ingest() with the
+// batch stored, so its retry found the scans already stored and the rest of the batch was never
+// fused (until a restart). The poses are written with the next scan's once the store takes them.
+TEST_F(ScanIngestTest, APoseTheStoreRefusesLeavesTheBatchFusedAndIsWrittenWithTheNext) {
+  const std::vector<scan::ScanRecord> records = {
+      make_record("slave_1", 1), make_record("slave_2", 2), make_record("slave_1", 3),
+      make_record("slave_2", 4)};
+  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
+    for (const auto& r : records)
+      if (r.seq == payload.at(0)) return r;
+    throw std::runtime_error("unknown payload");
+  };
+  ScanStore store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, ValidationLimits{}, map, decode, ScanMapperOptions{});
+  exec_on_second_connection(
+      "CREATE TRIGGER fail_pose BEFORE INSERT ON scan_poses "
+      "BEGIN SELECT RAISE(ABORT, 'injected'); END;");
+  const auto outcomes =
+      ingest.ingest({incoming(records[0]), incoming(records[1]), incoming(records[2])});
+  EXPECT_EQ(statuses(outcomes), std::vector<AckStatus>(3, AckStatus::stored));
+  EXPECT_EQ(ingest.scans_fused(), 3u);
+  EXPECT_EQ(store.size(), 3u);
+  EXPECT_TRUE(store.poses().empty());
+  EXPECT_GE(ingest.poses_unsaved(), 3u);
+
+  exec_on_second_connection("DROP TRIGGER fail_pose;");
+  EXPECT_EQ(statuses(ingest.ingest({incoming(records[3])})),
+            std::vector<AckStatus>{AckStatus::stored});
+  EXPECT_EQ(ingest.scans_fused(), 4u);
+  EXPECT_EQ(ingest.poses_unsaved(), 0u);
+  EXPECT_EQ(store.poses().size(), 4u);
+}
+
 }  // namespace scan_ingest_test
 }  // namespace comap::master

@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
+#include <sys/mount.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -150,6 +154,54 @@ TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
   EXPECT_EQ(results,
             (std::vector<scan::AckStatus>{scan::AckStatus::stored, scan::AckStatus::stored}));
   EXPECT_EQ(reopened.size(), 3u);
+}
+
+// The store on a small tmpfs that a ballast file fills to the last byte (a real full disk:
+// SQLite gets ENOSPC). A batch is refused whole, its cause says "full", and the same
+// connection stores the same batch once the ballast is gone.
+TEST_F(ScanStoreTest, AFullDiskRefusesABatchWholeAndTheSameStoreTakesItOnceSpaceReturns) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
+  const fs::path disk = dir_ / "disk";
+  fs::create_directories(disk);
+  if (mount("tmpfs", disk.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, "size=4m") != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs at " << disk << ": " << std::strerror(errno);
+  struct Unmount {
+    std::string at;
+    ~Unmount() { umount2(at.c_str(), MNT_DETACH); }
+  } unmount{disk.string()};
+  const std::string file = (disk / "scans.db").string();
+  std::vector<StoredScan> batch;
+  for (std::uint32_t seq = 1; seq <= 4; ++seq) batch.push_back(make_scan("r1", seq, 200'000));
+  {
+    ScanStore store(file);
+    ASSERT_EQ(store.put(make_scan("r1", 0, 100'000)), scan::AckStatus::stored);
+    {
+      std::FILE* f = std::fopen((disk / "ballast").c_str(), "wb");
+      ASSERT_NE(f, nullptr);
+      std::setvbuf(f, nullptr, _IONBF, 0);
+      const std::vector<char> chunk(64 * 1024, 'b');
+      for (std::size_t n = chunk.size(); n >= 1; n /= 2)
+        while (std::fwrite(chunk.data(), 1, n, f) == n) {
+        }
+      std::fclose(f);
+    }
+    try {
+      store.put_batch(batch, {{"bad_size", 2}});
+      FAIL() << "a batch stored on a full disk";
+    } catch (const StoreError& e) {
+      EXPECT_EQ(e.cause(), StoreError::Cause::full) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(store.size(), 1u);
+    EXPECT_TRUE(store.rejections().empty());
+    fs::remove(disk / "ballast");
+    EXPECT_EQ(store.put_batch(batch, {{"bad_size", 2}}),
+              std::vector<scan::AckStatus>(4, scan::AckStatus::stored));
+  }
+  ScanStore reopened(file);
+  ASSERT_EQ(reopened.size(), 5u);
+  EXPECT_EQ(reopened.rejections()["bad_size"], 2u);
+  for (const StoredScan& scan : batch) expect_same(*reopened.get("r1", scan.seq), scan);
 }
 
 TEST_F(ScanStoreTest, ABatchCountsItsRejectionsInItsOwnTransaction) {

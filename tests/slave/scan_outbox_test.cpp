@@ -5,9 +5,13 @@
 namespace comap::slave {
 namespace scan_outbox_test {
 
+using std::chrono::seconds;
+using Seqs = std::vector<std::uint32_t>;
+const auto t0 = ScanOutbox::Clock::time_point{} + seconds(100);
+
 TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
   ScanOutbox outbox;
-  for (std::uint32_t seq = 0; seq < 5; ++seq) outbox.published(seq);
+  for (std::uint32_t seq = 0; seq < 5; ++seq) outbox.queued(seq);
   EXPECT_EQ(outbox.pending(), 5u);
   EXPECT_EQ(outbox.acknowledge(2, scan::AckStatus::stored), AckEffect::completed);
   EXPECT_EQ(outbox.acknowledge(2, scan::AckStatus::duplicate), AckEffect::repeated);
@@ -18,46 +22,65 @@ TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
   EXPECT_EQ(outbox.stored(), 1u);
   EXPECT_EQ(outbox.rejected(), 1u);
   EXPECT_EQ(outbox.duplicates(), 1u);
+  EXPECT_EQ(outbox.acknowledged(), 3u);
   EXPECT_EQ(outbox.repeated_acks(), 1u);
 }
 
-TEST(ScanOutbox, RepublishingAnAcknowledgedScanDoesNotMakeItPendingAgain) {
+TEST(ScanOutbox, QueueingAnAcknowledgedScanAgainDoesNotMakeItPendingAgain) {
   ScanOutbox outbox;
-  outbox.published(1);
+  outbox.queued(1);
+  outbox.sent(1, t0);
   outbox.acknowledge(1, scan::AckStatus::stored);
-  outbox.published(1);
+  outbox.queued(1);
   EXPECT_EQ(outbox.pending(), 0u);
+  EXPECT_TRUE(outbox.knows(1));
+  EXPECT_FALSE(outbox.holds(1));
   EXPECT_EQ(outbox.published_count(), 1u);
 }
 
-using std::chrono::seconds;
+TEST(ScanOutbox, AQueuedScanIsDueUntilItIsSentAndRestoredOnesComeFirst) {
+  ScanOutbox outbox;
+  outbox.queued(7, true);  // left pending by an earlier run
+  outbox.queued(8, true);
+  outbox.queued(0);  // the source starts again at 0
+  outbox.queued(7);  // already pending: keeps its place
+  EXPECT_EQ(outbox.due(t0), (Seqs{7, 8, 0}));
+  EXPECT_EQ(outbox.restored(), 2u);
+  // A send that timed out is not recorded: the scan stays due.
+  outbox.sent(7, t0);
+  EXPECT_EQ(outbox.due(t0 + seconds(1)), (Seqs{8, 0}));
+  EXPECT_EQ(outbox.published_count(), 1u);
+  EXPECT_EQ(outbox.resends(), 0u);
+}
 
 TEST(ScanOutbox, AScanUnacknowledgedForItsIntervalIsDueAgainWithTheIntervalDoubled) {
   ScanOutbox outbox({seconds(5), seconds(12)});
-  const auto t0 = ScanOutbox::Clock::time_point{} + seconds(100);
-  outbox.published(1, t0);
-  outbox.published(2, t0 + seconds(2));
-  EXPECT_TRUE(outbox.due_for_resend(t0 + seconds(4)).empty());
-  EXPECT_EQ(outbox.due_for_resend(t0 + seconds(5)), std::vector<std::uint32_t>{1});
-  outbox.resent(1, t0 + seconds(5));
-  EXPECT_EQ(outbox.due_for_resend(t0 + seconds(7)), std::vector<std::uint32_t>{2});
-  outbox.resent(2, t0 + seconds(7));
+  outbox.queued(1);
+  outbox.queued(2);
+  outbox.sent(1, t0);
+  outbox.sent(2, t0 + seconds(2));
+  EXPECT_TRUE(outbox.due(t0 + seconds(4)).empty());
+  EXPECT_EQ(outbox.due(t0 + seconds(5)), Seqs{1});
+  outbox.sent(1, t0 + seconds(5));
+  EXPECT_EQ(outbox.due(t0 + seconds(7)), Seqs{2});
+  outbox.sent(2, t0 + seconds(7));
   // Scan 1 now waits 10 s, then 12 s (the cap) rather than 20 s.
-  EXPECT_TRUE(outbox.due_for_resend(t0 + seconds(14)).empty());
-  EXPECT_EQ(outbox.due_for_resend(t0 + seconds(15)), std::vector<std::uint32_t>{1});
-  outbox.resent(1, t0 + seconds(15));
-  EXPECT_EQ(outbox.due_for_resend(t0 + seconds(26)), std::vector<std::uint32_t>{2});  // since 17 s
-  EXPECT_EQ(outbox.due_for_resend(t0 + seconds(27)), (std::vector<std::uint32_t>{1, 2}));
+  EXPECT_TRUE(outbox.due(t0 + seconds(14)).empty());
+  EXPECT_EQ(outbox.due(t0 + seconds(15)), Seqs{1});
+  outbox.sent(1, t0 + seconds(15));
+  EXPECT_EQ(outbox.due(t0 + seconds(26)), Seqs{2});  // since 17 s
+  EXPECT_EQ(outbox.due(t0 + seconds(27)), (Seqs{1, 2}));
   EXPECT_EQ(outbox.resends(), 3u);
+  EXPECT_EQ(outbox.published_count(), 2u);
 }
 
 TEST(ScanOutbox, AnAcknowledgedScanIsNeverDue) {
   ScanOutbox outbox;
-  const auto t0 = ScanOutbox::Clock::time_point{};
-  outbox.published(1, t0);
+  outbox.queued(1);
+  outbox.sent(1, t0);
   outbox.acknowledge(1, scan::AckStatus::duplicate);
-  EXPECT_TRUE(outbox.due_for_resend(t0 + seconds(3600)).empty());
-  outbox.resent(1, t0 + seconds(3600));  // a late resend of a completed scan changes nothing
+  EXPECT_TRUE(outbox.due(t0 + seconds(3600)).empty());
+  outbox.sent(1, t0 + seconds(3600));  // a late resend of a completed scan changes nothing
   EXPECT_EQ(outbox.resends(), 0u);
 }
 

@@ -1,0 +1,340 @@
+// What a failure of a robot, of the base station's disk or of the network must not cost: a
+// scan. Real processes over Cyclone DDS on loopback (the shipped logs: rosi-1 has 8 scans,
+// rosi-2 7). After each fault the master's store holds every scan of the logs exactly once,
+// the map counted every valid return once, and where the master fuses as sent
+// (--no-registration, so the map does not depend on the order scans arrived in) the map is
+// the one fusing each scan once without any fault gives: the same voxels, points and bounds.
+// (The master killed mid-replay is end_to_end_test.cpp's MasterKilledMidReplay...)
+#include <errno.h>
+#include <gtest/gtest.h>
+#include <sys/mount.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "dds/scan_convert.h"
+#include "dds/scan_log.h"
+#include "integration/process.h"
+#include "map/scan_points.h"
+#include "map/voxel_map.h"
+#include "scan_store.h"
+
+namespace comap::testing_support {
+namespace faults_test {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using std::chrono::milliseconds;
+using std::chrono::seconds;
+using Steady = std::chrono::steady_clock;
+
+constexpr double kVoxelSize = 0.035;  // given to every master here and to the reference map
+const std::map<std::string, std::string> kLogs = {{"rosi-1", "sim/logs/rosi-1.mcap"},
+                                                  {"rosi-2", "sim/logs/rosi-2.mcap"}};
+
+// What the master must end with when every scan of `robots` arrived once: the scans, and the
+// map fusing each once at the pose its slave sent (what --no-registration builds).
+struct FaultFree {
+  std::set<std::pair<std::string, std::uint32_t>> scans;
+  std::uint64_t points = 0;
+  std::size_t voxels = 0;
+  Eigen::AlignedBox3f bounds;
+};
+
+FaultFree fault_free(const std::vector<std::string>& robots) {
+  FaultFree out;
+  map::VoxelMap map(kVoxelSize);
+  for (const auto& robot : robots) {
+    dds::ScanLogReader reader(source_path(kLogs.at(robot)));
+    while (auto sample = reader.next()) {
+      scan::ScanRecord record = dds::from_wire(*sample);
+      out.scans.insert({robot, record.seq});
+      map.insert(map::scan_points(record.image), record.T_world_sensor());
+    }
+  }
+  out.points = map.points_inserted();
+  out.voxels = map.size();
+  out.bounds = map.bounds();
+  return out;
+}
+
+class Faults : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(::testing::TempDir()) /
+           ("comap-faults-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    std::ofstream(path("fleet.yaml")) << "fleet: t\nrobots:\n  - id: rosi-1\n  - id: rosi-2\n";
+  }
+  void TearDown() override {
+    if (!mounted_.empty()) umount2(mounted_.c_str(), MNT_DETACH);
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+
+  // The domain flags, with the test's lossy Cyclone profile when `lossy`.
+  std::vector<std::string> with_domain(std::vector<std::string> argv, bool lossy = false) const {
+    argv.insert(argv.end(), {"--domain", std::to_string(domain_.id()), "--dds-profile",
+                             lossy ? source_path("tests/integration/lossy-loopback.xml")
+                                   : source_path("deployments/cyclone/loopback.xml")});
+    return argv;
+  }
+  std::unique_ptr<ChildProcess> start_master(const std::string& store,
+                                             std::vector<std::string> flags = {},
+                                             bool lossy = false) {
+    std::vector<std::string> argv = {
+        bin("comap-master"),       "--store", store, "--fleet", path("fleet.yaml"), "--voxel-size",
+        std::to_string(kVoxelSize)};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    auto master = std::make_unique<ChildProcess>(
+        with_domain(argv, lossy), path("master-" + std::to_string(++masters_) + ".log"));
+    EXPECT_TRUE(master->wait_for_output("listening on domain", seconds(20))) << master->output();
+    return master;
+  }
+  // A slave replaying `robot`'s log with its outbox in the test directory; its report is
+  // <robot>-<run>.json, its log <robot>-<run>.log.
+  std::unique_ptr<ChildProcess> start_slave(const std::string& robot, const std::string& run,
+                                            std::vector<std::string> flags = {},
+                                            bool lossy = false) {
+    std::vector<std::string> argv = {bin("comap-slave"),
+                                     "--id",
+                                     robot,
+                                     "--replay",
+                                     source_path(kLogs.at(robot)),
+                                     "--outbox",
+                                     path(robot + ".outbox"),
+                                     "--report",
+                                     path(robot + "-" + run + ".json")};
+    argv.insert(argv.end(), flags.begin(), flags.end());
+    return std::make_unique<ChildProcess>(with_domain(argv, lossy),
+                                          path(robot + "-" + run + ".log"));
+  }
+  json report(const std::string& robot, const std::string& run) {
+    std::ifstream in(path(robot + "-" + run + ".json"));
+    return in ? json::parse(in) : json(nullptr);
+  }
+  // comap-query stats (the test's own participant is lossless), null when it failed.
+  json stats() {
+    std::vector<std::string> argv = with_domain({bin("comap-query")});
+    argv.insert(argv.end(), {"--timeout", "10", "stats"});
+    const auto [rc, out] = run(argv, path("query.log"));
+    if (rc != 0) return json(nullptr);
+    return json::parse(out.substr(out.find('{')));
+  }
+  // The slave's exit status once done (-1: it did not finish in time).
+  static int finish(ChildProcess& p, seconds timeout = seconds(90)) {
+    const auto rc = p.wait_for(timeout);
+    return rc ? *rc : -1;
+  }
+
+  // The master's store holds each scan of `expected` exactly once and nothing else.
+  void expect_store_holds_each_once(const std::string& store, const FaultFree& expected) {
+    ASSERT_TRUE(fs::exists(store)) << store;
+    master::ScanStore s(store);
+    std::map<std::pair<std::string, std::uint32_t>, int> copies;
+    s.for_each([&](const master::StoredScan& scan) { ++copies[{scan.robot_id, scan.seq}]; });
+    for (const auto& key : expected.scans)
+      EXPECT_EQ(copies[key], 1) << key.first << "#" << key.second << " in the store";
+    EXPECT_EQ(copies.size(), expected.scans.size());
+    EXPECT_EQ(s.size(), expected.scans.size());
+  }
+  // The live map counted every valid return once; with `same_map`, it is the fault-free map.
+  void expect_map(const json& stats, const FaultFree& expected, bool same_map) {
+    ASSERT_FALSE(stats.is_null());
+    EXPECT_EQ(stats["scans"], expected.scans.size()) << stats.dump();
+    EXPECT_EQ(stats["points"].get<std::uint64_t>(), expected.points) << "a scan fused twice or not";
+    if (!same_map) return;
+    EXPECT_EQ(stats["voxels"].get<std::size_t>(), expected.voxels);
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_NEAR(stats["bounds"]["min"][i].get<double>(), expected.bounds.min()[i], 1e-5);
+      EXPECT_NEAR(stats["bounds"]["max"][i].get<double>(), expected.bounds.max()[i], 1e-5);
+    }
+  }
+
+  ReservedDomain domain_;
+  fs::path dir_;
+  std::string mounted_;  // a file system this test mounted
+  int masters_ = 0;
+};
+
+// The robot dies (kill -9) after taking all its scans, before any master is up: they are in
+// its outbox only. Restarted with the same outbox, it sends them first, and the replay, which
+// gives the same scans again, adds nothing.
+TEST_F(Faults, ASlaveKilledBeforeAnyMasterCameSendsItsOutboxWhenRestarted) {
+  const FaultFree expected = fault_free({"rosi-1"});
+  auto first = start_slave("rosi-1", "1");
+  ASSERT_TRUE(first->wait_for_output("scans are taken; 8 pending", seconds(20))) << first->output();
+  first->signal(SIGKILL);
+  ASSERT_EQ(first->wait_for(seconds(10)), std::optional<int>(128 + SIGKILL));
+
+  auto master = start_master(path("m.db"), {"--no-registration"});
+  auto second = start_slave("rosi-1", "2", {"--exit-when-done"});
+  ASSERT_EQ(finish(*second), 0) << second->output() << "\n--- master ---\n" << master->output();
+  const json r = report("rosi-1", "2");
+  std::printf("[ measured ] restarted slave: %s\n", r.dump().c_str());
+  EXPECT_EQ(r["restored"], 8) << r;
+  EXPECT_EQ(r["published"], 8) << r;
+  EXPECT_EQ(r["stored"], 8) << r;
+  EXPECT_EQ(r["already_stored"], 0) << r;
+  EXPECT_EQ(r["pending"], 0) << r;
+  EXPECT_NE(second->output().find("8 scans pending from an earlier run"), std::string::npos)
+      << second->output();
+  expect_map(stats(), expected, true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(path("m.db"), expected);
+}
+
+// The robot dies (kill -9) mid-replay while another keeps sending. Restarted with the same
+// outbox, it sends what it left pending first; the replay gives the acknowledged scans again
+// and the master answers "already stored".
+TEST_F(Faults, ASlaveKilledMidRunAndRestartedLosesNoScanAndStoresNoneTwice) {
+  const FaultFree expected = fault_free({"rosi-1", "rosi-2"});
+  auto master = start_master(path("m.db"), {"--no-registration"});
+  auto other = start_slave("rosi-2", "1", {"--exit-when-done", "--rate", "3"});
+  auto first = start_slave("rosi-1", "1", {"--exit-when-done", "--rate", "4"});
+  int stored_before = 0;
+  for (const auto deadline = Steady::now() + seconds(60); Steady::now() < deadline;) {
+    const json s = stats();
+    stored_before = s.is_null() ? 0 : s["scans_per_robot"].value("rosi-1", 0);
+    if (stored_before >= 3) break;
+    std::this_thread::sleep_for(milliseconds(50));
+  }
+  first->signal(SIGKILL);
+  ASSERT_EQ(first->wait_for(seconds(10)), std::optional<int>(128 + SIGKILL));
+  ASSERT_GE(stored_before, 3) << first->output();
+  ASSERT_LT(stored_before, 8) << "the replay finished before it could be killed";
+
+  auto second = start_slave("rosi-1", "2", {"--exit-when-done"});
+  ASSERT_EQ(finish(*second), 0) << second->output() << "\n--- master ---\n" << master->output();
+  ASSERT_EQ(finish(*other), 0) << other->output();
+  const json r = report("rosi-1", "2");
+  std::printf("[ measured ] killed after %d of 8 scans stored; restarted slave: %s\n",
+              stored_before, r.dump().c_str());
+  // Every scan of the log answered in the second run: the ones left pending (restored) and
+  // the ones the replay gave again, of which at least those stored before the kill were
+  // already stored.
+  EXPECT_EQ(r["stored"].get<int>() + r["already_stored"].get<int>(), 8) << r;
+  EXPECT_GE(r["already_stored"].get<int>(), stored_before) << r;
+  EXPECT_EQ(r["pending"], 0) << r;
+  EXPECT_EQ(r["rejected"], 0) << r;
+  EXPECT_EQ(report("rosi-2", "1")["stored"], 7);
+  expect_map(stats(), expected, true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(path("m.db"), expected);
+}
+
+// The master's store on a small file system (tmpfs) that a ballast file then fills: SQLite
+// gets ENOSPC and reports SQLITE_FULL, as on a full disk. The master stops acknowledging, says
+// why, keeps answering queries, and stores everything once the ballast is deleted. Registration
+// is on (the default): the master's pose writes meet the full disk too.
+TEST_F(Faults, AFullMasterStoreHoldsTheAcknowledgementsNotTheQueriesAndResumesWhenSpaceReturns) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs for the store needs root";
+  const std::string disk = path("disk");
+  fs::create_directories(disk);
+  if (mount("tmpfs", disk.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, "size=24m,mode=0755") != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs at " << disk << ": " << std::strerror(errno);
+  mounted_ = disk;
+  const FaultFree expected = fault_free({"rosi-1", "rosi-2"});
+  const std::string store = disk + "/m.db";
+  auto master = start_master(store);
+  {
+    auto slave = start_slave("rosi-1", "1", {"--exit-when-done"});
+    ASSERT_EQ(finish(*slave), 0) << slave->output() << "\n--- master ---\n" << master->output();
+  }
+  // Fill the file system to the last byte.
+  std::uint64_t ballast_bytes = 0;
+  {
+    std::FILE* f = std::fopen((disk + "/ballast").c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    std::setvbuf(f, nullptr, _IONBF, 0);
+    const std::vector<char> chunk(64 * 1024, 'b');
+    for (std::size_t n = chunk.size(); n >= 1; n /= 2)
+      while (std::fwrite(chunk.data(), 1, n, f) == n) ballast_bytes += n;
+    std::fclose(f);
+  }
+  std::printf("[ measured ] ballast of %.1f MiB fills the store's file system\n",
+              ballast_bytes / 1048576.0);
+
+  auto slave = start_slave("rosi-2", "1", {"--exit-when-done"});
+  ASSERT_TRUE(master->wait_for_output("scan store full", seconds(30)))
+      << master->output() << "\n--- slave ---\n"
+      << slave->output();
+  // Refusing for a while: queries answered, nothing more stored, nothing acknowledged.
+  for (int i = 0; i < 3; ++i) {
+    const json s = stats();
+    ASSERT_FALSE(s.is_null()) << "stats unanswered while the store is full\n" << master->output();
+    EXPECT_EQ(s["scans"], 8) << s.dump();
+    EXPECT_EQ(s["node"]["store_writable"], false) << s["node"].dump();
+    EXPECT_GT(s["node"]["store_failures"].get<int>(), 0) << s["node"].dump();
+    std::this_thread::sleep_for(milliseconds(500));
+  }
+  EXPECT_TRUE(slave->running()) << slave->output();
+  EXPECT_TRUE(master->running()) << master->output();
+
+  fs::remove(disk + "/ballast");
+  ASSERT_EQ(finish(*slave), 0) << slave->output() << "\n--- master ---\n" << master->output();
+  EXPECT_NE(master->output().find("scan store accepts writes again"), std::string::npos)
+      << master->output();
+  const json r = report("rosi-2", "1");
+  std::printf("[ measured ] slave across the full store: %s\n", r.dump().c_str());
+  EXPECT_EQ(r["stored"].get<int>() + r["already_stored"].get<int>(), 7) << r;
+  EXPECT_EQ(r["pending"], 0) << r;
+  const json s = stats();
+  expect_map(s, expected, false);
+  EXPECT_EQ(s["node"]["store_writable"], true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(store, expected);
+}
+
+// 5 % of every datagram of the master and the slaves dropped (tests/integration/
+// lossy-loopback.xml), scans in ~15 datagrams each: Cyclone repairs what reliability covers,
+// the slaves' resend timer (2 s here) what it does not (an ack written before its reader
+// matched).
+TEST_F(Faults, FivePercentPacketLossLosesNoScanAndStoresNoneTwice) {
+  const FaultFree expected = fault_free({"rosi-1", "rosi-2"});
+  auto master = start_master(path("m.db"), {"--no-registration"}, true);
+  std::vector<std::unique_ptr<ChildProcess>> slaves;
+  for (const std::string robot : {"rosi-1", "rosi-2"})
+    slaves.push_back(start_slave(robot, "1", {"--exit-when-done", "--resend-after", "2"}, true));
+  std::uint64_t repaired = 0, resends = 0, already = 0;
+  for (std::size_t i = 0; i < slaves.size(); ++i) {
+    const std::string robot = i == 0 ? "rosi-1" : "rosi-2";
+    ASSERT_EQ(finish(*slaves[i]), 0) << slaves[i]->output() << "\n--- master ---\n"
+                                     << master->output();
+    const json r = report(robot, "1");
+    std::printf("[ measured ] 5%% loss, %s: %s\n", robot.c_str(), r.dump().c_str());
+    EXPECT_EQ(r["stored"].get<std::size_t>() + r["already_stored"].get<std::size_t>(),
+              robot == "rosi-1" ? 8u : 7u)
+        << r;
+    EXPECT_EQ(r["pending"], 0) << r;
+    repaired += r["retransmitted_bytes"].get<std::uint64_t>();
+    resends += r["resends"].get<std::uint64_t>();
+    already += r["already_stored"].get<std::uint64_t>();
+  }
+  std::printf(
+      "[ measured ] 5%% loss: %llu bytes repaired by Cyclone, %llu scans resent, %llu "
+      "answered already stored\n",
+      static_cast<unsigned long long>(repaired), static_cast<unsigned long long>(resends),
+      static_cast<unsigned long long>(already));
+  // The loss was in effect: some of the scans' datagrams had to be sent again.
+  EXPECT_GT(repaired, 0u);
+  expect_map(stats(), expected, true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(path("m.db"), expected);
+}
+
+}  // namespace faults_test
+}  // namespace comap::testing_support
