@@ -20,5 +20,6 @@ add_executable(comap-sim ${COMAP_SIM_TOOL_SOURCES})
 target_link_libraries(comap-sim PRIVATE comap_sim_harness comap_dds comap_common_pcl
   CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 
-comap_ship_data(sim/scenarios/office.yaml sim/scenarios/office-exact.yaml sim/worlds/office.yaml)
+comap_ship_data(sim/scenarios/office.yaml sim/scenarios/office-exact.yaml sim/worlds/office.yaml
+  sim/worlds/office-open.yaml sim/worlds/corridor-12.yaml)
 install(TARGETS comap-sim RUNTIME DESTINATION bin)

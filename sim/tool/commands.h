@@ -18,6 +18,8 @@ std::vector<Command> add_log_commands(CLI::App& app);
 std::vector<Command> add_live_commands(CLI::App& app);
 // eval, eval-landmark-map, eval-landmarks, learn: the robots' results against the truth.
 std::vector<Command> add_eval_commands(CLI::App& app);
+// explore, explore-bench: the cooperation loop in simulated time, scored against the world.
+std::vector<Command> add_explore_commands(CLI::App& app);
 
 // Logs and the simulated stereo stream carry stamps from a fixed epoch, so a re-recorded log
 // is byte-identical.

@@ -1,0 +1,256 @@
+#include "exploration_run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include "geometry/pose.h"
+#include "random.h"
+#include "rosi_simulator.h"
+
+namespace comap::sim {
+
+namespace ex = master::exploration;
+
+void ExplorationRunOptions::validate() const {
+  const auto fail = [](const char* what) {
+    throw std::invalid_argument(std::string("explore: ") + what);
+  };
+  if (slaves < 1 || slaves > 64) fail("slaves must be 1..64");
+  if (!(dt > 0.0)) fail("dt must be > 0");
+  if (!(scan_seconds >= 0.0)) fail("scan_seconds must be >= 0");
+  if (!(heartbeat_seconds > 0.0)) fail("heartbeat_seconds must be > 0");
+  if (!(max_seconds > 0.0)) fail("max_seconds must be > 0");
+  if (!(start_spacing > 0.0)) fail("start_spacing must be > 0");
+  if (!(area_margin >= 0.0)) fail("area_margin must be >= 0");
+  drive.validate();
+  follower.validate();
+}
+
+ex::ExplorationOptions planner_options_for(const World& world, const ExplorationRunOptions& o) {
+  ex::ExplorationOptions p = o.planner;
+  const auto& lo = world.spec().footprint_min;
+  const auto& hi = world.spec().footprint_max;
+  p.grid.origin = lo - Eigen::Vector2d::Constant(o.area_margin);
+  p.grid.width = hi.x() - lo.x() + 2 * o.area_margin;
+  p.grid.height = hi.y() - lo.y() + 2 * o.area_margin;
+  p.grid.floor_z = world.spec().floor.height;
+  p.grid.max_range = o.model.max_range;
+  p.candidates.fan_degrees = o.model.fan_degrees;
+  p.allocation.speed = o.follower.max_speed;
+  p.allocation.scan_seconds = o.scan_seconds;
+  p.traversability.robot_radius = std::max(p.traversability.robot_radius, o.drive.robot_radius);
+  return p;
+}
+
+namespace exploration_run_detail {
+
+// The slave's drive as the follower sees it: estimate and blocked from the simulated base;
+// the command is applied when the simulator advances.
+class SimDrive : public slave::Drive {
+ public:
+  explicit SimDrive(SimulatedDrive& base) : base_(base) {}
+  geometry::Pose2 estimate() const override { return base_.estimate(); }
+  void command(const slave::DriveCommand& c) override { command_ = c; }
+  bool blocked() const override { return base_.blocked(); }
+  const slave::DriveCommand& last() const { return command_; }
+  void clear() { command_ = {}; }
+
+ private:
+  SimulatedDrive& base_;
+  slave::DriveCommand command_;
+};
+
+enum class Phase { waiting, driving, scanning, silent };
+
+struct Slave {
+  std::string id;
+  SimulatedDrive base;
+  SimDrive drive;
+  slave::PathFollower follower;
+  Phase phase = Phase::waiting;
+  std::uint64_t task = 0;
+  double scan_end = 0.0;
+  int scans = 0;
+
+  Slave(std::string name, const World& w, const geometry::Pose2& start,
+        const SimulatedDriveOptions& d, const slave::FollowerOptions& f, std::uint64_t seed)
+      : id(std::move(name)), base(w, start, d, seed), drive(base), follower(f) {}
+};
+
+Eigen::Isometry3d pose3(const geometry::Pose2& p, double floor) {
+  return geometry::planar_pose(p.x, p.y, floor, p.yaw);
+}
+
+}  // namespace exploration_run_detail
+
+ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& coverage,
+                                     const ExplorationRunOptions& o) {
+  using namespace exploration_run_detail;
+  o.validate();
+  coverage.reset_covered();
+  const double floor = world.spec().floor.height;
+  std::vector<std::string> ids;
+  std::vector<std::unique_ptr<Slave>> slaves;
+  for (int i = 0; i < o.slaves; ++i) {
+    ids.push_back("rosi-" + std::to_string(i + 1));
+    geometry::Pose2 s = o.start;
+    s.x -= i * o.start_spacing * std::cos(o.start.yaw);
+    s.y -= i * o.start_spacing * std::sin(o.start.yaw);
+    if (i > 0) {  // behind the first one; if that is a wall, ahead of it
+      geometry::Pose2 ahead = o.start;
+      ahead.x += i * o.start_spacing * std::cos(o.start.yaw);
+      ahead.y += i * o.start_spacing * std::sin(o.start.yaw);
+      if (body_collides(world, s.x, s.y, o.drive.robot_radius, o.drive.body_min_z,
+                        o.drive.body_max_z))
+        s = ahead;
+    }
+    if (body_collides(world, s.x, s.y, o.drive.robot_radius, o.drive.body_min_z,
+                      o.drive.body_max_z))
+      throw std::invalid_argument("explore: the start of " + ids.back() + " is inside a solid");
+    slaves.push_back(std::make_unique<Slave>(ids.back(), world, s, o.drive, o.follower,
+                                             derive_seed(o.seed, stable_hash(ids.back()))));
+  }
+  ex::ExplorationPlanner planner(planner_options_for(world, o), ids);
+  ExplorationRunResult result;
+  result.reference_samples = coverage.num_reference();
+  result.robots.resize(slaves.size());
+  for (std::size_t i = 0; i < slaves.size(); ++i) result.robots[i].id = ids[i];
+
+  const auto deliver = [&](const std::vector<ex::Task>& issued) {
+    for (const auto& t : issued) {
+      Slave& s = *slaves[t.robot];
+      if (s.phase == Phase::silent) continue;  // lost on the way: it never hears of it
+      s.task = t.id;
+      s.follower.start(t.waypoints, t.target.yaw);
+      s.phase = Phase::driving;
+      ++result.robots[t.robot].tasks;
+    }
+    // A driving slave whose task was withdrawn stops and waits.
+    for (std::size_t i = 0; i < slaves.size(); ++i) {
+      Slave& s = *slaves[i];
+      const auto& held = planner.task(static_cast<int>(i));
+      if (s.phase == Phase::driving && (!held || held->id != s.task)) {
+        s.follower.stop();
+        s.drive.clear();
+        s.phase = Phase::waiting;
+      }
+    }
+  };
+  const auto plan = [&](double now) {
+    deliver(planner.plan(now));
+    ++result.overlap_checks;
+    // The run's own check of the invariant, on what the slaves hold.
+    for (std::size_t a = 0; a < slaves.size(); ++a)
+      for (std::size_t b = a + 1; b < slaves.size(); ++b) {
+        const auto& ta = planner.task(static_cast<int>(a));
+        const auto& tb = planner.task(static_cast<int>(b));
+        if (ta && tb &&
+            ex::targets_overlap(ta->target, tb->target, o.planner.allocation.min_separation))
+          throw std::logic_error("explore: overlapping targets held by " + ids[a] + " and " +
+                                 ids[b]);
+      }
+  };
+
+  double t = 0.0, next_heartbeat = 0.0, last_plan = 0.0;
+  for (std::size_t i = 0; i < slaves.size(); ++i)
+    planner.report_pose(static_cast<int>(i), slaves[i]->base.estimate(), t);
+  plan(t);
+  const int steps = static_cast<int>(std::ceil(o.max_seconds / o.dt));
+  for (int step = 0; step <= steps; ++step) {
+    t = step * o.dt;
+    bool replan = false;
+    for (std::size_t i = 0; i < slaves.size(); ++i) {
+      Slave& s = *slaves[i];
+      const int r = static_cast<int>(i);
+      if (o.silent_slave == r && t >= o.silent_at && s.phase != Phase::silent) {
+        s.phase = Phase::silent;
+        s.follower.stop();
+      }
+      switch (s.phase) {
+        case Phase::silent:
+          break;
+        case Phase::driving: {
+          const auto state = s.follower.step(s.drive, o.dt);
+          if (state == slave::FollowState::arrived) {
+            s.phase = Phase::scanning;
+            s.scan_end = t + o.scan_seconds;
+            planner.report_scanning(r, t);
+          } else if (state == slave::FollowState::failed) {
+            planner.report_failure(r, s.task, t);
+            ++result.robots[i].failures;
+            s.phase = Phase::waiting;
+            replan = true;
+          }
+          s.base.advance(s.drive.last().v, s.drive.last().w, o.dt);
+          break;
+        }
+        case Phase::scanning:
+          if (t + 1e-9 >= s.scan_end) {
+            const Eigen::Isometry3d T_true = pose3(s.base.truth(), floor) * o.T_robot_sensor;
+            const Eigen::Isometry3d T_est = pose3(s.base.estimate(), floor) * o.T_robot_sensor;
+            const auto image = simulate_scan(world, o.model, T_true, ScanNoise{},
+                                             derive_seed(o.seed, 1000003ULL * (i + 1) + s.scans));
+            const auto local = range::to_points(image);
+            std::vector<Eigen::Vector3f> truth_pts(local.size()), est_pts(local.size());
+            for (std::size_t k = 0; k < local.size(); ++k) {
+              const Eigen::Vector3d p = local[k].cast<double>();
+              truth_pts[k] = (T_true * p).cast<float>();
+              est_pts[k] = (T_est * p).cast<float>();
+            }
+            coverage.cover(truth_pts);
+            planner.add_scan(r, s.base.estimate(), T_est.translation(), est_pts, t);
+            ++s.scans;
+            ++result.scans;
+            result.curve.push_back({t, coverage.completeness()});
+            const double c = coverage.completeness();
+            if (result.time_to_90 < 0 && c >= 0.90) result.time_to_90 = t;
+            if (result.time_to_95 < 0 && c >= 0.95) result.time_to_95 = t;
+            s.phase = Phase::waiting;
+            replan = true;
+          }
+          break;
+        case Phase::waiting:
+          result.robots[i].idle_seconds += o.dt;
+          break;
+      }
+    }
+    if (t >= next_heartbeat) {
+      next_heartbeat += o.heartbeat_seconds;
+      for (std::size_t i = 0; i < slaves.size(); ++i)
+        if (slaves[i]->phase != Phase::silent)
+          planner.report_pose(static_cast<int>(i), slaves[i]->base.estimate(), t);
+    }
+    const auto expired = planner.expire(t);
+    result.timeouts += static_cast<int>(expired.size());
+    if (!expired.empty()) replan = true;
+    bool someone_waits = false;
+    for (const auto& s : slaves) someone_waits |= s->phase == Phase::waiting;
+    if (someone_waits && t - last_plan >= o.replan_idle_seconds) replan = true;
+    if (replan) {
+      plan(t);
+      last_plan = t;
+    }
+    bool all_quiet = true;
+    for (const auto& s : slaves)
+      all_quiet &= s->phase == Phase::waiting || s->phase == Phase::silent;
+    if (all_quiet && planner.finished()) {
+      result.finished = true;
+      break;
+    }
+  }
+  result.end_time = t;
+  result.completeness = coverage.completeness();
+  // Idle time after the end is not idle time: the run ended for everyone.
+  for (std::size_t i = 0; i < slaves.size(); ++i) {
+    result.robots[i].path_length = slaves[i]->base.distance();
+    result.robots[i].scans = slaves[i]->scans;
+    const auto& a = slaves[i]->base.truth();
+    const auto& b = slaves[i]->base.estimate();
+    result.robots[i].final_drift = std::hypot(a.x - b.x, a.y - b.y);
+  }
+  return result;
+}
+
+}  // namespace comap::sim
