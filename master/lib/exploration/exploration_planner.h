@@ -40,12 +40,12 @@ struct ExplorationOptions {
   CandidateOptions candidates;
   AllocationOptions allocation;
   Allocator allocator = Allocator::coordinated;
-  double waypoint_spacing = 0.5;   // metres between waypoints of a task's path
-  double timeout_factor = 3.0;     // deadline: factor x expected drive time + scan + slack
-  double timeout_slack = 20.0;     // seconds
-  int max_target_failures = 2;     // an area that failed this often is given up
-  double failure_radius = 0.6;     // metres: failures within it count for the same area
-  double footprint_radius = 0.35;  // metres of floor taken as free around a reported pose
+  double waypoint_spacing = 0.5;  // metres between waypoints of a task's path
+  double timeout_factor = 3.0;    // deadline: factor x expected drive time + scan + slack
+  double timeout_slack = 20.0;    // seconds
+  int max_target_failures = 2;    // an area that failed this often is given up
+  double failure_radius = 0.6;    // metres: failures within it count for the same area
+  double footprint_radius = 0.4;  // metres of floor taken as free around a reported pose
 
   void validate() const;
 };

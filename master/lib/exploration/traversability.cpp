@@ -36,7 +36,7 @@ CostGrid traversability(const OccupancyGrid& grid, const TraversabilityOptions& 
     for (int ix = 0; ix < nx; ++ix) {
       // The distance from the cell centre to the nearest non-free cell's nearest edge.
       const double d = (dist.at<float>(iy, ix) - 0.5) * res;
-      if (grid.state(ix, iy) != CellState::free || d < options.robot_radius) continue;
+      if (grid.state(ix, iy) != CellState::free || d < options.robot_radius - 1e-6) continue;
       const double closeness = std::clamp((options.comfort_radius - d) / span, 0.0, 1.0);
       out.cost[iy * nx + ix] = static_cast<float>(1.0 + options.wall_penalty * closeness);
     }

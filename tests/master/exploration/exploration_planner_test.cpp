@@ -117,10 +117,11 @@ TEST(ExplorationPlanner, HeldTargetsNeverOverlapAcrossReplans) {
   for (int k = 0; k < 5; ++k) {
     p.plan(k);  // throws std::logic_error on overlap
     for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b)
-        if (p.task(a) && p.task(b))
-          EXPECT_FALSE(
-              targets_overlap(p.task(a)->target, p.task(b)->target, o.allocation.min_separation));
+      for (int b = a + 1; b < 4; ++b) {
+        if (!p.task(a) || !p.task(b)) continue;
+        EXPECT_FALSE(
+            targets_overlap(p.task(a)->target, p.task(b)->target, o.allocation.min_separation));
+      }
   }
 }
 
