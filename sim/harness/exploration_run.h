@@ -32,7 +32,7 @@ struct ExplorationRunOptions {
   master::exploration::Allocator allocator = master::exploration::Allocator::coordinated;
   std::uint64_t seed = 1;
   geometry::Pose2 start{1.0, 5.0, 0.0};  // the first slave; the others behind it along yaw
-  double start_spacing = 0.8;            // metres between the slaves' start positions
+  double start_spacing = 1.0;            // metres between the slaves' start positions
   double dt = 0.1;                       // control step, seconds
   double scan_seconds = 6.0;             // a RoSi half turn
   double heartbeat_seconds = 1.0;

@@ -49,6 +49,7 @@ void PathFollower::start(std::vector<Eigen::Vector2d> waypoints, double target_y
   waypoints_ = std::move(waypoints);
   target_yaw_ = target_yaw;
   next_ = 0;
+  at_goal_ = false;
   state_ = FollowState::driving;
   best_distance_ = std::numeric_limits<double>::infinity();
   since_progress_ = 0.0;
@@ -90,9 +91,9 @@ FollowState PathFollower::step(Drive& drive, double dt) {
   }
   const bool last = next_ + 1 >= waypoints_.size();
   const double distance = waypoints_.empty() ? 0.0 : (waypoints_[next_] - at).norm();
-  if (waypoints_.empty() || (last && distance < options_.goal_tolerance)) {
-    // At the goal: turn to the target yaw.
-    next_ = waypoints_.size();
+  if (waypoints_.empty() || at_goal_ || (last && distance < options_.goal_tolerance)) {
+    // At the goal (once reached, it stays reached): turn to the target yaw.
+    at_goal_ = true;
     const double e = geometry::wrap_angle(target_yaw_ - p.yaw);
     if (std::abs(e) < options_.yaw_tolerance && std::abs(last_.w) < 0.2) {
       send(drive, {}, dt);

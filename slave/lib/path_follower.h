@@ -61,6 +61,7 @@ class PathFollower {
   std::vector<Eigen::Vector2d> waypoints_;
   double target_yaw_ = 0.0;
   std::size_t next_ = 0;
+  bool at_goal_ = false;
   FollowState state_ = FollowState::idle;
   DriveCommand last_;
   double best_distance_ = 0.0, since_progress_ = 0.0;

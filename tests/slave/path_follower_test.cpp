@@ -68,7 +68,7 @@ TEST(PathFollower, TurnsOnTheSpotTowardsAWaypointBehindIt) {
   PathFollower f;
   FakeDrive d;
   d.pose = {0.0, 0.0, 0.0};
-  f.start({{-2.0, 0.0}}, 0.0);
+  f.start(std::vector<Eigen::Vector2d>{Eigen::Vector2d(-2.0, 0.0)}, 0.0);
   for (int k = 0; k < 5; ++k) {
     f.step(d, 0.1);
     EXPECT_EQ(d.last.v, 0.0);
@@ -82,7 +82,7 @@ TEST(PathFollower, ReportsFailureWhenTheDriveIsBlocked) {
   PathFollower f;
   FakeDrive d;
   d.wall_x = 1.0;
-  f.start({{3.0, 0.0}}, 0.0);
+  f.start(std::vector<Eigen::Vector2d>{Eigen::Vector2d(3.0, 0.0)}, 0.0);
   EXPECT_EQ(run(f, d, 60.0), FollowState::failed);
   EXPECT_LE(d.pose.x, 1.0);
   EXPECT_EQ(d.last.v, 0.0);
@@ -93,7 +93,7 @@ TEST(PathFollower, ReportsFailureWithoutProgress) {
   o.stall_seconds = 3.0;
   PathFollower f(o);
   FakeDrive d;
-  f.start({{3.0, 0.0}}, 0.0);
+  f.start(std::vector<Eigen::Vector2d>{Eigen::Vector2d(3.0, 0.0)}, 0.0);
   // The wheels spin, the robot does not move (its estimate never changes).
   FollowState s = FollowState::driving;
   for (int k = 0; k < 100 && s == FollowState::driving; ++k) s = f.step(d, 0.1);

@@ -37,8 +37,8 @@ const char* to_string(Allocator allocator);
 Allocator parse_allocator(const std::string& text);
 
 struct AllocationOptions {
-  double min_separation = 0.75;  // metres between any two held targets
-  double speed = 0.5;            // m/s, to turn path cost into time
+  double min_separation = 0.6;  // metres between any two held targets (2 bodies + 0.1)
+  double speed = 0.5;           // m/s, to turn path cost into time
   double scan_seconds = 6.0;
   double cell_area = 0.01;  // m^2 (resolution^2)
   int min_gain_cells = 60;  // a target must still reveal this many cells

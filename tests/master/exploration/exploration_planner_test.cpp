@@ -131,7 +131,7 @@ TEST(ExplorationPlanner, RobotsInUnseenSpaceFirstScanWhereTheyStandLookingDiffer
   o.grid.height = 20.0;
   ExplorationPlanner p(o, {"a", "b"});
   p.report_pose(0, {5.0, 5.0, 0.0}, 0.0);
-  p.report_pose(1, {5.8, 5.0, 0.0}, 0.0);
+  p.report_pose(1, {6.0, 5.0, 0.0}, 0.0);
   const auto tasks = p.plan(0.0);
   ASSERT_EQ(tasks.size(), 2u);
   for (const auto& t : tasks) EXPECT_LT(t.path_length, 0.2) << t.robot;
