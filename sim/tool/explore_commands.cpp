@@ -113,6 +113,9 @@ struct CommonFlags {
   std::vector<double> start{1.0, 5.0, 0.0};
   double max_seconds = 3600.0;
   double drift_scale = 1.0;
+  int min_gain_cells = 60;
+  double gain_range = 6.0;
+  double keep_bonus = 1.25;
   SurveyFlags survey;
 };
 
@@ -129,6 +132,14 @@ void add_common(CLI::App* app, CommonFlags& f, bool single) {
       ->check(CLI::PositiveNumber);
   app->add_option("--drift-scale", f.drift_scale, "scales every odometry error (0: exact)")
       ->check(CLI::NonNegativeNumber);
+  app->add_option("--min-gain-cells", f.min_gain_cells,
+                  "a scan must be expected to see this many unknown 0.1 m cells")
+      ->check(CLI::Range(1, 100000));
+  app->add_option("--gain-range", f.gain_range, "metres a scan is expected to see")
+      ->check(CLI::PositiveNumber);
+  app->add_option("--keep-bonus", f.keep_bonus,
+                  "coordinated: a slave's own target bids this much higher")
+      ->check(CLI::Range(1.0, 10.0));
   app->add_option("--survey-spacing", f.survey.spacing, "reference survey lattice, metres")
       ->check(CLI::PositiveNumber);
   app->add_option("--survey-headings", f.survey.headings, "reference survey headings")
@@ -143,6 +154,10 @@ ExplorationRunOptions run_options(const CommonFlags& f) {
   o.start = {f.start[0], f.start[1], f.start[2] * geometry::kDeg};
   o.max_seconds = f.max_seconds;
   o.drive.drift_scale = f.drift_scale;
+  o.planner.candidates.min_gain_cells = f.min_gain_cells;
+  o.planner.allocation.min_gain_cells = f.min_gain_cells;
+  o.planner.candidates.gain_range = f.gain_range;
+  o.planner.allocation.keep_bonus = f.keep_bonus;
   return o;
 }
 
