@@ -88,6 +88,8 @@ class ScanIngest {
   // The slaves' geometric features (Alg. 1/2) that came with the fused scans, by class.
   const std::map<std::string, std::uint64_t>& features_per_class() const { return features_; }
   bool registers() const { return mapper_ != nullptr; }
+  // The mapping back end (nullptr without registration), for evaluation.
+  const ScanMapper* mapper() const { return mapper_.get(); }
   const MappingCounters& mapping_counters() const { return mapping_; }
   std::map<std::string, PoseCorrection> corrections() const;
 

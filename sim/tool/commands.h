@@ -16,7 +16,7 @@ struct Command {
 std::vector<Command> add_log_commands(CLI::App& app);
 // slave, stereo-camera: the simulated sensors as live participants of a DDS domain.
 std::vector<Command> add_live_commands(CLI::App& app);
-// eval, eval-landmark-map, eval-landmarks, learn: the robots' results against the truth.
+// eval, map-logs, eval-landmark-map, eval-landmarks, learn: the robots' results against the truth.
 std::vector<Command> add_eval_commands(CLI::App& app);
 
 // Logs and the simulated stereo stream carry stamps from a fixed epoch, so a re-recorded log

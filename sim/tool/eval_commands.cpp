@@ -1,5 +1,5 @@
-// comap-sim eval | eval-landmark-map | eval-landmarks | learn: what the robots made, against
-// the simulated world's truth (each says which truth it used).
+// comap-sim eval | map-logs | eval-landmark-map | eval-landmarks | learn: what the robots made,
+// against the simulated world's truth (each says which truth it used).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +16,9 @@
 #include "landmark_evaluation.h"
 #include "landmark_map_eval.h"
 #include "landmarks/landmark_knowledge_io.h"
+#include "map/voxel_map.h"
 #include "map_eval.h"
+#include "offline_mapping.h"
 #include "pose_error.h"
 #include "process/data_files.h"
 #include "scan_store.h"
@@ -132,7 +134,8 @@ std::string one_decimal(double v) {
 
 // Truth: the world's surfaces; with a scenario, completeness counts only what its stations
 // could see, and with a store, the scans' poses are scored against the stations' true poses.
-int eval_map(const std::string& map_path, const WorldFlags& f, const std::string& store_path) {
+nlohmann::json evaluate_map_file(const std::string& map_path, const WorldFlags& f,
+                                 const std::string& store_path) {
   const auto points = pcl_bridge::read_cloud(map_path);
   std::vector<Eigen::Isometry3d> stations;
   range::RosiModel model;
@@ -184,6 +187,97 @@ int eval_map(const std::string& map_path, const WorldFlags& f, const std::string
             " (as sent: " + figures_of(t["as_sent"]) + ")";
   }
   out["summary"] = line;
+  return out;
+}
+
+int eval_map(const std::string& map_path, const WorldFlags& f, const std::string& store_path) {
+  std::cout << evaluate_map_file(map_path, f, store_path).dump(2) << "\n";
+  return 0;
+}
+
+struct MapLogsFlags {
+  WorldFlags world;
+  std::vector<std::string> logs;
+  std::string out;
+  double voxel_size = 0.0, range_noise = 0.005;
+  bool no_registration = false;
+  // Overrides of the master's mapping options (ScanMapperOptions), for experiments.
+  master::ScanMapperOptions mapper;
+};
+
+// The master's mapping of recorded logs without DDS (sim/harness/offline_mapping.h), then the
+// evaluation of eval --store: the map and the stored poses against the scenario's truth. The
+// mapping reads only the logs; the truth enters in the evaluation alone.
+int map_logs_command(const MapLogsFlags& f) {
+  if (f.world.scenario.empty()) throw std::invalid_argument("map-logs needs --scenario");
+  std::optional<master::ScanMapperOptions> mapping;
+  if (!f.no_registration) mapping = f.mapper;
+  const double voxel_size =
+      f.voxel_size > 0 ? f.voxel_size : map::VoxelMap::voxel_size_for(f.range_noise);
+  const std::string store_path = f.out + ".db", map_path = f.out + ".ply";
+  const OfflineMappingResult mapped = map_logs(f.logs, store_path, voxel_size, mapping);
+  pcl_bridge::write_cloud(map_path, mapped.map_points);
+  nlohmann::json out = evaluate_map_file(map_path, f.world, store_path);
+  // Per scan and per registration against the truth: where the error comes from.
+  const Scenario scenario = load_scenario(f.world.scenario);
+  std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d> sensor_truth;
+  for (const auto& robot : scenario.robots)
+    for (const auto& station : robot_stations(scenario, robot))
+      sensor_truth[{robot.id, static_cast<std::uint32_t>(station.index)}] =
+          station.T_world_robot * robot.T_robot_sensor;
+  nlohmann::json links = nlohmann::json::array();
+  std::vector<double> link_t, link_r;
+  for (const auto& l : mapped.links) {
+    const auto a = sensor_truth.find({l.robot_a, l.seq_a});
+    const auto b = sensor_truth.find({l.robot_b, l.seq_b});
+    if (a == sensor_truth.end() || b == sensor_truth.end()) continue;
+    const Eigen::Isometry3d e = (a->second.inverse() * b->second).inverse() * l.T_a_b;
+    const double et = e.translation().norm() * 1e3,
+                 er = Eigen::AngleAxisd(e.rotation()).angle() * 180.0 / M_PI;
+    if (l.active) {
+      link_t.push_back(et);
+      link_r.push_back(er);
+    }
+    links.push_back(l.robot_a + "#" + std::to_string(l.seq_a) + " <- " + l.robot_b + "#" +
+                    std::to_string(l.seq_b) + (l.active ? "" : " (refused)") + ": " +
+                    one_decimal(et) + " mm " + one_decimal(er * 100) + " cdeg");
+  }
+  const ErrorFigures lt = error_figures(link_t), lr = error_figures(link_r);
+  out["registration_error"] = {
+      {"truth used", "the true relative sensor poses of the scenario's stations"},
+      {"active", link_t.size()},
+      {"translation_mm", {{"median", lt.median}, {"p95", lt.p95}, {"max", lt.max}}},
+      {"rotation_deg", {{"median", lr.median}, {"p95", lr.p95}, {"max", lr.max}}},
+      {"links", links}};
+  nlohmann::json per_scan = nlohmann::json::array();
+  {
+    master::ScanStore store(store_path);
+    for (const auto& [key, T_world_robot] : store.pose_map()) {
+      for (const auto& robot : scenario.robots) {
+        if (robot.id != key.first) continue;
+        const auto t = sensor_truth.find(key);
+        if (t == sensor_truth.end()) continue;
+        const Eigen::Isometry3d truth_robot = t->second * robot.T_robot_sensor.inverse();
+        const Eigen::Isometry3d e = truth_robot.inverse() * T_world_robot;
+        const Eigen::Vector3d d = T_world_robot.translation() - truth_robot.translation();
+        per_scan.push_back(
+            key.first + "#" + std::to_string(key.second) + ": " + one_decimal(d.norm() * 1e3) +
+            " mm (world x " + one_decimal(d.x() * 1e3) + ", y " + one_decimal(d.y() * 1e3) + ") " +
+            one_decimal(Eigen::AngleAxisd(e.rotation()).angle() * 18000.0 / M_PI) + " cdeg");
+      }
+    }
+  }
+  out["per_scan"] = per_scan;
+  out["mapping"] = {{"logs", f.logs},
+                    {"order", "log by log, each log's scans in order, one scan per batch"},
+                    {"registration", !f.no_registration},
+                    {"voxel_size", voxel_size},
+                    {"scans", mapped.scans},
+                    {"stored", mapped.stored},
+                    {"registrations_tried", mapped.registrations_tried},
+                    {"registrations_applied", mapped.registrations_applied},
+                    {"scans_moved", mapped.scans_moved},
+                    {"refused", mapped.refused}};
   std::cout << out.dump(2) << "\n";
   return 0;
 }
@@ -247,6 +341,41 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
                  "scenario's true station poses")
       ->check(CLI::ExistingFile);
 
+  auto ml = std::make_shared<MapLogsFlags>();
+  auto* mlc = app.add_subcommand(
+      "map-logs",
+      "the master's mapping of scan logs without DDS (one log after the other), scored as eval "
+      "--store: writes OUT.db (scan store) and OUT.ply (map)");
+  mlc->add_option("--scenario", ml->world.scenario, "scenario YAML: the truth of the evaluation")
+      ->required()
+      ->check(CLI::ExistingFile);
+  mlc->add_option("--logs", ml->logs, "scan logs (MCAP), mapped in this order")
+      ->required()
+      ->check(CLI::ExistingFile);
+  mlc->add_option("--out", ml->out, "output prefix: OUT.db and OUT.ply")->required();
+  mlc->add_option("--voxel-size", ml->voxel_size, "map voxel size, m (default: from range noise)")
+      ->check(CLI::PositiveNumber);
+  mlc->add_option("--range-noise", ml->range_noise, "range noise 1-sigma, m (for the voxel size)")
+      ->check(CLI::PositiveNumber);
+  mlc->add_flag("--no-registration", ml->no_registration,
+                "fuse every scan at the pose its slave sent (the raw odometry)");
+  // The master's mapping options, defaults as the master's (mapping/scan_mapper.h).
+  auto& mo = ml->mapper;
+  mlc->add_option("--neighbours", mo.neighbours, "scans each scan is registered to");
+  mlc->add_option("--min-overlap", mo.min_overlap, "least overlap of a candidate");
+  mlc->add_option("--coarse-d-max", mo.coarse_d_max, "D_max of the coarse stages, m");
+  mlc->add_option("--refine-rounds", mo.refine_rounds, "re-registration rounds per scan");
+  mlc->add_option("--max-registrations", mo.max_registrations, "registrations per scan");
+  mlc->add_option("--reregister-translation", mo.reregister_translation, "m");
+  mlc->add_option("--min-inlier-ratio", mo.gate.min_inlier_ratio, "gate");
+  mlc->add_option("--chi-square", mo.gate.chi_square_threshold, "gate");
+  mlc->add_option("--d-max-final", mo.registration.d_max_final, "m");
+  mlc->add_option("--kernel-scale", mo.registration.kernel_scale, "m");
+  mlc->add_option("--max-iterations", mo.registration.max_iterations, "fine stage");
+  mlc->add_option("--coarse-iterations", mo.coarse_iterations, "per coarse stage");
+  mlc->add_option("--loss-scale", mo.graph.registration_loss_scale, "graph Cauchy scale");
+  mlc->add_option("--min-translation-sigma", mo.graph.min_translation_sigma, "graph floor, m");
+
   auto landmarks_path = std::make_shared<std::string>();
   auto lf = std::make_shared<WorldFlags>();
   auto gate = std::make_shared<double>(0.5);
@@ -281,6 +410,7 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
 
   return {
       {ev, [map_path, mf, store_path] { return eval_map(*map_path, *mf, *store_path); }},
+      {mlc, [ml] { return map_logs_command(*ml); }},
       {elm, [landmarks_path, lf, gate] { return eval_landmark_map(*landmarks_path, *lf, *gate); }},
       {evl,
        [xf] {

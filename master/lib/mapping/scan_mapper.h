@@ -8,13 +8,20 @@
 //  2. its registration target (its own points, registration/registration_target.h) is built
 //     once and kept for later scans;
 //  3. it is registered (point-to-plane ICP, registration/point_to_plane_icp.h) to each of the
-//     `neighbours` earlier scans of any robot within `overlap_radius` that overlap it most at
-//     the graph's current poses (a wall between two stations: no overlap), seeded there; a
-//     registration the gate refuses
-//     (registration/prior_gate.h: not converged, too few inliers, degenerate, beyond the
-//     slave's covariance) adds nothing and is counted by reason;
-//  4. each accepted registration becomes a robust factor between the two scans, and the
-//     graph is optimized;
+//     `neighbours` scans of any robot within `overlap_radius` that overlap it most at the
+//     graph's current poses (a wall between two stations: no overlap), seeded there: its
+//     target's points (planar centroids, sensor frame) onto the other's target, first in
+//     stages of constant D_max (`coarse_d_max`), then with Zhang's shrinking schedule; a
+//     registration the gate refuses (registration/prior_gate.h: not converged, too few
+//     inliers, beyond the slave's covariance) adds nothing and is counted by reason;
+//  4. each accepted registration becomes a robust factor between the two scans (its
+//     information matrix: a corridor pins only the directions it sees), and the graph is
+//     optimized; then, at most `refine_rounds` times (loop closure, as in the global
+//     relaxation of 6D SLAM, Borrmann et al. 2008): every registration whose two scans the
+//     optimization moved relative to each other since it was measured is measured again from
+//     the graph's relative pose (its factor replaced, or removed when the gate refuses it
+//     now), every scan that moved looks for overlapping scans it is not linked to yet, and
+//     the graph is optimized again;
 //  5. the scan is to be fused at its optimized pose, and every earlier scan whose optimized
 //     pose moved by more than `move_translation` / `move_rotation` since it was fused is to
 //     be moved in the map (map::VoxelMap::move: only those scans). The mapper touches no
@@ -44,7 +51,8 @@
 namespace comap::master {
 
 struct ScanMapperOptions {
-  int neighbours = 3;            // earlier scans each new scan is registered to
+  int neighbours = 3;            // scans each scan is registered to (when it is added, and
+                                 // again when a later optimization moved it: loop closure)
   double overlap_radius = 12.0;  // m between sensor positions: candidates
   // A candidate's overlap: the fraction of every `overlap_stride`-th point of the new scan
   // (at the graph's poses) with a point of the candidate within `overlap_distance`; the
@@ -54,9 +62,30 @@ struct ScanMapperOptions {
   double min_overlap = 0.2;
   double move_translation = 0.001;  // m: a scan whose pose moved more is re-fused
   double move_rotation = 0.0002;    // rad
+  // Re-registration: a registration whose two scans' relative pose moved by more than this
+  // since it was measured (the optimization corrected its seed) is measured again from the
+  // relative pose now, and a scan that moved by more since its neighbours were chosen looks
+  // for new overlapping scans (a loop closed). At most `refine_rounds` rounds of
+  // re-registration and optimization per added scan, `max_registrations` registrations in all.
+  double reregister_translation = 0.01;  // m
+  double reregister_rotation = 0.002;    // rad
+  int refine_rounds = 4;
+  int max_registrations = 64;
   PoseGraphOptions graph;
   registration::TargetOptions target;
-  registration::RegistrationOptions registration;
+  // Coarse to fine in stages: ICP first with D_max held at each of `coarse_d_max` in turn
+  // (the kernel scale follows it), then with `registration`'s own shrinking schedule from the
+  // last stage's pose. Zhang's rule alone lets the median of the distances, which the floor
+  // and ceiling dominate, collapse D_max within a few iterations, so walls 0.3-0.8 m off
+  // (drift along a corridor) stay beyond it and the result is a false minimum shifted along
+  // them; a stage of constant D_max first moves the walls within the fine stage's reach.
+  std::vector<double> coarse_d_max = {1.0, 0.5, 0.25};
+  int coarse_iterations = 30;  // per stage
+  registration::RegistrationOptions registration = [] {
+    registration::RegistrationOptions r;
+    r.d_max_initial = 0.25;
+    return r;
+  }();
   // No degeneracy gate: a registration that pins a direction only weakly (a corridor, a room
   // seen mostly as floor) says so in its information matrix, and the graph weighs it so.
   registration::GateOptions gate = [] {
@@ -99,18 +128,43 @@ class ScanMapper {
                           const Eigen::Isometry3d& T_world_sensor_fused);
 
   const PoseGraph& graph() const { return graph_; }
+  // Every registration in the graph (a's target, b's points), for evaluation.
+  struct Link {
+    PoseGraph::Node a = 0, b = 0;
+    Eigen::Isometry3d T_a_b = Eigen::Isometry3d::Identity();  // measured
+    bool active = false;                                      // in the graph now
+  };
+  std::vector<Link> links() const;
   // The pose each scan is fused with right now.
   const Eigen::Isometry3d& fused_pose(PoseGraph::Node node) const { return fused_.at(node); }
 
  private:
-  std::vector<PoseGraph::Node> overlapping_scans(const map::ScanPoints& scan,
-                                                 PoseGraph::Node node) const;
+  struct Edge {
+    PoseGraph::Node a = 0, b = 0;
+    PoseGraph::Registration factor = 0;
+    Eigen::Isometry3d seed = Eigen::Isometry3d::Identity();      // T_a_b it was measured from
+    Eigen::Isometry3d measured = Eigen::Isometry3d::Identity();  // T_a_b it measured
+    bool active = false;
+  };
+  // Scans other than `node` and not yet linked to it that overlap it, most overlap first, at
+  // most `limit`.
+  std::vector<PoseGraph::Node> overlapping_scans(PoseGraph::Node node, std::size_t limit) const;
+  // Registers b's points to a's target from the graph's relative pose; the gate decides.
+  // Adds (edge < 0) or updates the link; returns whether it holds now.
+  bool measure(PoseGraph::Node a, PoseGraph::Node b, long edge, MappedScan& out);
+  // Rounds of re-registration and optimization after the graph moved (loop closure).
+  void refine(MappedScan& out);
   std::vector<ScanMove> moved_scans();
 
   ScanMapperOptions options_;
   PoseGraph graph_;
   std::vector<registration::RegistrationTarget> targets_;  // by node, sensor frame
   std::vector<Eigen::Isometry3d> fused_;                   // by node
+  std::vector<geometry::Matrix6d> covariance_;             // by node: the slave's
+  std::vector<bool> held_;                                 // by node
+  std::vector<Eigen::Isometry3d> linked_at_;  // by node: its pose when it last chose neighbours
+  std::vector<Edge> edges_;
+  std::map<std::pair<PoseGraph::Node, PoseGraph::Node>, std::size_t> edge_of_;  // (min, max)
 };
 
 // Applies `mapped` to `map`: `scan` at its pose, each moved scan (moved_points[k], the points

@@ -120,12 +120,22 @@ geometry::Matrix6d odometry_covariance(const NodeData& a, const NodeData& b,
 
 struct PoseGraph::Impl {
   PoseGraphOptions options;
-  ceres::Problem problem;
+  // Fast removal: a re-measured registration replaces its factor without a scan of them all.
+  ceres::Problem problem{[] {
+    ceres::Problem::Options o;
+    o.enable_fast_removal = true;
+    return o;
+  }()};
   std::deque<NodeData> nodes;  // stable addresses: Ceres holds pointers into them
   std::map<std::pair<std::string, std::uint32_t>, Node> index;
   std::map<std::string, Node> last_of_robot;
   PoseGraphSummary counts;
   NodeData world;  // the identity pose, constant: what anchors hold a scan to
+  struct RegistrationFactor {
+    Node a = 0, b = 0;
+    ceres::ResidualBlockId id = nullptr;
+  };
+  std::vector<RegistrationFactor> registrations;  // by handle
 
   void add_block(NodeData& n) {
     problem.AddParameterBlock(n.p, 3);
@@ -199,11 +209,13 @@ PoseGraph::Node PoseGraph::add_scan(const std::string& robot_id, std::uint32_t s
   return node;
 }
 
-void PoseGraph::add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
-                                 const geometry::Matrix6d& information) {
-  Impl& g = *impl_;
-  if (a >= g.nodes.size() || b >= g.nodes.size() || a == b)
-    throw std::invalid_argument("pose graph: a registration needs two distinct known scans");
+namespace {
+
+// The registration factor's square-root information (the registration's information with the
+// floor of every sigma); throws std::invalid_argument for a bad measurement.
+geometry::Matrix6d registration_sqrt_information(const Eigen::Isometry3d& T_a_b,
+                                                 const geometry::Matrix6d& information,
+                                                 const PoseGraphOptions& options) {
   if (!geometry::is_rigid(T_a_b) || !information.allFinite())
     throw std::invalid_argument(
         "pose graph: a registration with a non-rigid pose or "
@@ -213,12 +225,54 @@ void PoseGraph::add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
     throw std::invalid_argument(
         "pose graph: a registration's information is not positive definite");
   const geometry::Matrix6d covariance = information.inverse();
-  const auto sqrt_info = square_root_information(floored_covariance(covariance, g.options));
-  g.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseError, 6, 3, 4, 3, 4>(
-                                 new RelativePoseError(T_a_b, sqrt_info)),
-                             new ceres::CauchyLoss(g.options.registration_loss_scale), g.nodes[a].p,
-                             g.nodes[a].q, g.nodes[b].p, g.nodes[b].q);
+  return square_root_information(floored_covariance(covariance, options));
+}
+
+}  // namespace
+
+PoseGraph::Registration PoseGraph::add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
+                                                    const geometry::Matrix6d& information) {
+  Impl& g = *impl_;
+  if (a >= g.nodes.size() || b >= g.nodes.size() || a == b)
+    throw std::invalid_argument("pose graph: a registration needs two distinct known scans");
+  const auto sqrt_info = registration_sqrt_information(T_a_b, information, g.options);
+  const ceres::ResidualBlockId id =
+      g.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseError, 6, 3, 4, 3, 4>(
+                                     new RelativePoseError(T_a_b, sqrt_info)),
+                                 new ceres::CauchyLoss(g.options.registration_loss_scale),
+                                 g.nodes[a].p, g.nodes[a].q, g.nodes[b].p, g.nodes[b].q);
+  g.registrations.push_back({a, b, id});
   ++g.counts.registration_factors;
+  return g.registrations.size() - 1;
+}
+
+void PoseGraph::replace_registration(Registration registration, const Eigen::Isometry3d& T_a_b,
+                                     const geometry::Matrix6d& information) {
+  Impl& g = *impl_;
+  if (registration >= g.registrations.size())
+    throw std::invalid_argument("pose graph: replace_registration of an unknown registration");
+  const auto sqrt_info = registration_sqrt_information(T_a_b, information, g.options);
+  Impl::RegistrationFactor& f = g.registrations[registration];
+  if (f.id)
+    g.problem.RemoveResidualBlock(f.id);
+  else
+    ++g.counts.registration_factors;
+  f.id =
+      g.problem.AddResidualBlock(new ceres::AutoDiffCostFunction<RelativePoseError, 6, 3, 4, 3, 4>(
+                                     new RelativePoseError(T_a_b, sqrt_info)),
+                                 new ceres::CauchyLoss(g.options.registration_loss_scale),
+                                 g.nodes[f.a].p, g.nodes[f.a].q, g.nodes[f.b].p, g.nodes[f.b].q);
+}
+
+void PoseGraph::remove_registration(Registration registration) {
+  Impl& g = *impl_;
+  if (registration >= g.registrations.size())
+    throw std::invalid_argument("pose graph: remove_registration of an unknown registration");
+  Impl::RegistrationFactor& f = g.registrations[registration];
+  if (!f.id) return;
+  g.problem.RemoveResidualBlock(f.id);
+  f.id = nullptr;
+  --g.counts.registration_factors;
 }
 
 PoseGraphSummary PoseGraph::optimize() {

@@ -58,8 +58,17 @@ class PoseGraph {
 
   // A registration between two scans: T_a_b maps robot frame b into robot frame a, with its
   // information matrix (translation then rotation, in a's frame). a != b, both known.
-  void add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
-                        const geometry::Matrix6d& information);
+  // Returns the factor's handle (0, 1, 2, ... in the order they were added).
+  using Registration = std::size_t;
+  Registration add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
+                                const geometry::Matrix6d& information);
+  // The same two scans measured again (a registration seeded nearer the truth): the factor's
+  // measurement and information are replaced; a and b stay.
+  void replace_registration(Registration registration, const Eigen::Isometry3d& T_a_b,
+                            const geometry::Matrix6d& information);
+  // The registration no longer holds (measured again, it was refused): its factor leaves the
+  // graph; replace_registration puts one back.
+  void remove_registration(Registration registration);
 
   PoseGraphSummary optimize();
 

@@ -114,6 +114,32 @@ TEST(PoseGraph, OneWrongRegistrationCannotDragTheGraph) {
     EXPECT_LT((g.pose(i).translation() - t.truth[i].translation()).norm(), 0.03) << i;
 }
 
+// A registration measured again (from a better seed) replaces its factor: the graph follows
+// the new measurement, not the old; a removed one no longer pulls.
+TEST(PoseGraph, AReplacedRegistrationPullsWithItsNewMeasurementAndARemovedOneNotAtAll) {
+  PoseGraph g;
+  const auto t = square_with_drift(planar(0, 0, 0), 0.0);
+  for (std::size_t i = 0; i < 2; ++i)  // a growing covariance: odometry, not a fix
+    g.add_scan("r", static_cast<std::uint32_t>(i), t.odometry[i], diagonal(0.01 * (i + 1), 0.01));
+  const Eigen::Isometry3d truth_01 = t.truth[0].inverse() * t.truth[1];
+  // First measured 20 cm off (a false minimum), then right.
+  const auto r = g.add_registration(0, 1, truth_01 * planar(0.2, 0, 0), registration_information());
+  ASSERT_TRUE(g.optimize().usable);
+  EXPECT_GT((g.pose(1).translation() - t.truth[1].translation()).norm(), 0.1);
+  g.replace_registration(r, truth_01 * planar(0, 0.05, 0), registration_information());
+  ASSERT_TRUE(g.optimize().usable);
+  EXPECT_EQ(g.optimize().registration_factors, 1u);
+  EXPECT_NEAR((g.pose(1).translation() - t.truth[1].translation()).norm(), 0.05, 0.005);
+  g.remove_registration(r);
+  ASSERT_TRUE(g.optimize().usable);
+  EXPECT_EQ(g.optimize().registration_factors, 0u);
+  EXPECT_LT((g.pose(1).translation() - t.truth[1].translation()).norm(), 1e-4)
+      << "the odometry alone";
+  EXPECT_THROW(g.replace_registration(r + 1, truth_01, registration_information()),
+               std::invalid_argument);
+  EXPECT_THROW(g.remove_registration(r + 1), std::invalid_argument);
+}
+
 TEST(PoseGraph, RegistrationsBetweenRobotsBringTheirTrajectoriesTogether) {
   PoseGraph g;
   // Two robots on the same square; the second starts 5 cm and 1 degree off in its belief, with
