@@ -337,9 +337,11 @@ TEST_F(EndToEnd, UnknownFlagsAndConfigKeysAreErrors) {
 // 1 degree per 10 m and per 90 degrees of turn): the master registers every scan and
 // optimizes the pose graph. The raw odometry (a master with --no-registration) is measured
 // beside it. The goal (pose error median < 2 cm and < 0.2 degrees, p95 < 5 cm and 0.5
-// degrees, completeness >= 0.93) is printed and not yet reached; what is asserted is
-// what registration reaches today: rotation error under a quarter, translation under three
-// quarters of the odometry's, and a map closer to the world.
+// degrees, completeness >= 0.93) is printed and not reached: the office's doors are closed,
+// so a room's scans meet the corridor's only through odometry, and even seeded at the true
+// poses (office-exact.yaml, comap-sim map-logs) the registrations move the scans 10-20 mm
+// along the corridor. What is asserted is what registration reaches: rotation error under a
+// quarter, translation under three quarters of the odometry's, and a map closer to the world.
 class EndToEndDrift : public EndToEnd {
  protected:
   EndToEndDrift() { scenario_ = "sim/scenarios/office.yaml"; }
