@@ -71,8 +71,8 @@ Errors errors(const std::vector<Eigen::Isometry3d>& poses, const std::vector<Sim
 }
 
 // The goal (median < 2 cm and < 0.2 degrees) is not reached yet: measured 151.6 mm and 0.065
-// degrees (max 632 mm, 2.0 degrees) against the odometry's 298.8 mm and 1.8 degrees. This test holds what is reached:
-// rotation down to under a quarter, translation to under three quarters.
+// degrees (max 632 mm, 2.0 degrees) against the odometry's 298.8 mm and 1.8 degrees. This test
+// holds what is reached: rotation down to under a quarter, translation to under three quarters.
 TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
   const auto scans = office_drift_scans();
   ASSERT_GE(scans.size(), 20u);
