@@ -91,6 +91,8 @@ class ScanIngest {
   bool registers() const { return mapper_ != nullptr; }
   // Fused poses the store refused so far (a full disk); written with the next scan's.
   std::size_t poses_unsaved() const { return unsaved_poses_.size(); }
+  // The mapping back end (nullptr without registration), for evaluation.
+  const ScanMapper* mapper() const { return mapper_.get(); }
   const MappingCounters& mapping_counters() const { return mapping_; }
   std::map<std::string, PoseCorrection> corrections() const;
 
