@@ -43,14 +43,19 @@ SlaveState state_of(comap_msg_SlaveState s) {
 
 std::int64_t wall_ns() { return to_nanoseconds(comap::now()); }
 
+template <std::size_t N>
+std::string_view view_of(const char (&bounded)[N]) {
+  return std::string_view(bounded, strnlen(bounded, N));
+}
+
 }  // namespace
 
 IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state, std::size_t batch)
     : state_(state),
       batch_(batch),
-      scans_(participant, dds::scan_reader_qos()),
+      scans_(participant, dds::in_default_and_robot_partitions(dds::scan_reader_qos())),
       acks_(participant, dds::ack_qos()),
-      status_(participant, dds::status_qos()) {}
+      status_(participant, dds::in_default_and_robot_partitions(dds::status_qos())) {}
 
 std::size_t IngestLoop::turn() {
   not_reached_this_turn_.clear();
@@ -68,6 +73,10 @@ std::size_t IngestLoop::ingest_batch() {
   std::vector<dds_instance_handle_t> writers;
   scans_.take_each(
       [&](const comap_msg_Scan& msg, const dds_sample_info_t& info) {
+        if (!scan_scopes_.of(info.publication_handle).may_speak_for(view_of(msg.robot_id))) {
+          log_not_its_robot("scan", view_of(msg.robot_id));
+          return;
+        }
         IncomingScan in;
         in.record = dds::from_wire(msg);
         in.payload = dds::encode_cdr(&msg, &comap_msg_Scan_desc);
@@ -167,10 +176,25 @@ void IngestLoop::log_rejection(const IngestOutcome& o) {
                o.reason, text::escape_for_display(o.detail));
 }
 
+void IngestLoop::log_not_its_robot(const char* what, std::string_view robot_id) {
+  ++state_.counters.not_their_robot;
+  if (rejections_logged_ >= kRejectionsLoggedPerPeriod) {
+    ++rejections_unlogged_;
+    return;
+  }
+  ++rejections_logged_;
+  spdlog::warn("dropped a {} of robot '{}' from a writer outside that robot's partition", what,
+               text::escape_for_display(std::string(robot_id)));
+}
+
 void IngestLoop::take_status() {
   const auto now = Steady::now();
   std::lock_guard<std::mutex> lock(state_.slaves_mutex);
-  status_.take_each([&](const comap_msg_SlaveStatus& s, const dds_sample_info_t&) {
+  status_.take_each([&](const comap_msg_SlaveStatus& s, const dds_sample_info_t& info) {
+    if (!status_scopes_.of(info.publication_handle).may_speak_for(view_of(s.robot_id))) {
+      log_not_its_robot("heartbeat", view_of(s.robot_id));
+      return;
+    }
     ++state_.counters.heartbeats;
     SlaveHeartbeat h;
     h.robot_id = s.robot_id;

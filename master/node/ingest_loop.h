@@ -5,6 +5,8 @@
 // Runs on the node's main thread; queries are answered on another (query_service.h), so a
 // flood of scans never starves them. An ack whose slave's ack reader this writer does not
 // reach yet (discovery is still matching it, dds/matching.h) waits up to 5 s for it.
+// Scans and heartbeats are read in the default partition and every robot's partition; one
+// whose robot_id is not its writer's partition is dropped unseen (dds/robot_partition.h).
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -12,6 +14,7 @@
 
 #include "dds/endpoints.h"
 #include "dds/matching.h"
+#include "dds/robot_partition.h"
 #include "master_state.h"
 
 namespace comap::master {
@@ -37,12 +40,17 @@ class IngestLoop {
   bool reaches(const dds_guid_t& participant);
   void take_status();
   void log_rejection(const IngestOutcome& outcome);
+  // A sample whose robot_id is not its writer's robot partition: dropped, not acknowledged.
+  void log_not_its_robot(const char* what, std::string_view robot_id);
 
   MasterState& state_;
   std::size_t batch_;
   dds::Reader<comap_msg_Scan> scans_;
   dds::Writer<comap_msg_ScanAck> acks_;
   dds::Reader<comap_msg_SlaveStatus> status_;
+  // Whom each scan and status writer may speak for (its partition, dds/robot_partition.h).
+  dds::WriterScopes scan_scopes_{scans_.get()};
+  dds::WriterScopes status_scopes_{status_.get()};
   std::chrono::steady_clock::time_point last_report_ = std::chrono::steady_clock::now();
   std::uint64_t rejections_logged_ = 0, rejections_unlogged_ = 0;
   std::uint64_t taken_since_trim_ = 0;

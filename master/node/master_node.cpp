@@ -161,7 +161,8 @@ nlohmann::json MasterNode::stats() const {
                    {"replies_timed_out", c.replies_timed_out.load()},
                    {"exports_refused", c.exports_refused.load()},
                    {"landmark_writes_timed_out", c.landmark_writes_timed_out.load()},
-                   {"heartbeats", c.heartbeats.load()}};
+                   {"heartbeats", c.heartbeats.load()},
+                   {"not_their_robot", c.not_their_robot.load()}};
   return stats;
 }
 

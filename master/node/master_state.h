@@ -30,6 +30,8 @@ struct MasterCounters {
   std::atomic<std::uint64_t> exports_refused{0};  // the export queue was full
   std::atomic<std::uint64_t> landmark_writes_timed_out{0};
   std::atomic<std::uint64_t> heartbeats{0};
+  // Scans and heartbeats dropped: robot_id not the writer's robot partition.
+  std::atomic<std::uint64_t> not_their_robot{0};
 };
 
 struct MasterState {

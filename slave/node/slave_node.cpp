@@ -7,6 +7,7 @@
 
 #include "dds/bounded_string.h"
 #include "dds/endpoints.h"
+#include "dds/robot_partition.h"
 
 namespace comap::slave {
 
@@ -46,8 +47,12 @@ nlohmann::json SlaveReport::to_json() const {
 }
 
 struct SlaveNode::Endpoints {
-  explicit Endpoints(const dds::Participant& p)
-      : acks(p, dds::reliable_qos()), scans(p, dds::scan_qos()), status(p, dds::status_qos()) {}
+  // Scans and heartbeats in the robot's own partition (dds/robot_partition.h): on a secure
+  // domain the robot's certificate may publish nowhere else.
+  Endpoints(const dds::Participant& p, const std::string& robot_id)
+      : acks(p, dds::reliable_qos()),
+        scans(p, dds::in_partition(dds::scan_qos(), dds::robot_partition(robot_id))),
+        status(p, dds::in_partition(dds::status_qos(), dds::robot_partition(robot_id))) {}
   // The ack reader first, so that its discovery usually precedes the scan writer's; the
   // resend timer covers the case where it does not.
   dds::Reader<comap_msg_ScanAck> acks;
@@ -58,7 +63,7 @@ struct SlaveNode::Endpoints {
 SlaveNode::SlaveNode(const SlaveNodeOptions& options)
     : options_(options),
       participant_(options.domain),
-      endpoints_(std::make_unique<Endpoints>(participant_)),
+      endpoints_(std::make_unique<Endpoints>(participant_, options_.robot_id)),
       waitset_(participant_),
       outbox_(options.resend) {
   waitset_.attach_data(endpoints_->acks.get());
