@@ -78,8 +78,25 @@ class Secure : public ::testing::Test {
     make_identities("pki", {"master", "slave:rosi-1", "slave:rosi-2", "query", "outsider:eve"});
     // Another CA: certificates and permissions that look right but are not the team's.
     make_identities("rogue", {"master:eve", "slave:rosi-2", "query"});
-    // Eve's real certificate with permissions she signed herself (the master's rights).
-    std::string forged = read_text(dir_ / "rogue" / "eve.xml");
+    // Eve's real certificate with permissions she signed herself: every topic, every
+    // partition.
+    const fs::path rogue = dir_ / "rogue";
+    std::string grant = read_text(rogue / "eve.permissions.xml");
+    grant = std::regex_replace(
+        grant, std::regex("</domains>[\\s\\S]*</allow_rule>"),
+        "</domains><publish><topics><topic>*</topic></topics><partitions><partition>*</partition>"
+        "<partition></partition></partitions></publish><subscribe><topics><topic>*</topic>"
+        "</topics><partitions><partition>*</partition><partition></partition></partitions>"
+        "</subscribe></allow_rule>");
+    std::ofstream(rogue / "all.permissions.xml") << grant;
+    const auto [rc, out] =
+        run({"/usr/bin/openssl", "smime", "-sign", "-in", (rogue / "all.permissions.xml").string(),
+             "-text", "-out", (rogue / "all.permissions.p7s").string(), "-signer",
+             (rogue / "ca.cert.pem").string(), "-inkey", (rogue / "ca.key.pem").string()},
+            path("sign.log"));
+    ASSERT_EQ(rc, 0) << out;
+    std::string forged = read_text(rogue / "eve.xml");
+    forged = std::regex_replace(forged, std::regex("eve.permissions.p7s"), "all.permissions.p7s");
     const std::string pki = (dir_ / "pki").string();
     forged = std::regex_replace(forged, std::regex("<IdentityCA>[^<]*</IdentityCA>"),
                                 "<IdentityCA>file:" + pki + "/ca.cert.pem</IdentityCA>");
@@ -210,7 +227,7 @@ TEST_F(Secure, PermissionsWithoutATopicGrantNeitherTheMapNorScans) {
   // Eve's certificate is the team's, her permissions grant no comap topic: her own stack
   // refuses every endpoint, so comap-query cannot even ask.
   EXPECT_TRUE(stats_as("pki/eve", 3).is_null()) << last_query_output_;
-  EXPECT_NE(last_query_output_.find("creating writer on comap/map_request"), std::string::npos)
+  EXPECT_NE(last_query_output_.find("Not Allowed By Security"), std::string::npos)
       << last_query_output_;
   {
     dds::Participant eve(options_as("pki/eve"));
