@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -185,6 +186,29 @@ TEST_F(Secure, TheFleetMapsAndAnswersOnASecureDomain) {
   EXPECT_GT(s["points"].get<std::uint64_t>(), 0u);
   EXPECT_EQ(s["node"]["not_their_robot"], 0) << s.dump();
   EXPECT_TRUE(master->running()) << master->output();
+}
+
+// deployments/secure/security.xml as shipped, after a transport profile in CYCLONEDDS_URI
+// with COMAP_SECURITY_DIR and COMAP_IDENTITY: the master joins the secure domain with it.
+TEST_F(Secure, TheShippedSecurityElementWorksThroughCycloneddsUri) {
+  const std::string uri = "file://" + source_path("deployments/cyclone/loopback.xml") + ",file://" +
+                          source_path("deployments/secure/security.xml");
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  ::setenv("COMAP_SECURITY_DIR", path("pki").c_str(), 1);
+  ::setenv("COMAP_IDENTITY", "master", 1);
+  ChildProcess master({bin("comap-master"), "--domain", std::to_string(domain_.id()), "--store",
+                       path("m.db"), "--fleet", path("fleet.yaml"), "--no-registration"},
+                      path("master.log"));
+  ::unsetenv("CYCLONEDDS_URI");
+  ::unsetenv("COMAP_SECURITY_DIR");
+  ::unsetenv("COMAP_IDENTITY");
+  ASSERT_TRUE(master.wait_for_output("listening on domain", seconds(20))) << master.output();
+  master_ = &master;
+  const json report = replay("rosi-1", "pki/rosi-1");
+  ASSERT_FALSE(report.is_null());
+  EXPECT_EQ(report["stored"], report["scans"]) << report.dump();
+  EXPECT_TRUE(stats_as("plain", 3).is_null()) << last_query_output_;  // it is secure
+  master_ = nullptr;
 }
 
 TEST_F(Secure, WithoutTheTeamsCertificateNobodyReadsTheMapOrInjectsAScan) {
