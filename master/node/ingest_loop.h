@@ -12,6 +12,9 @@
 // taken (the bounded reader pushes back on the slaves, which keep their scans in their
 // outboxes), heartbeats are still taken, queries are still answered, and the log says why
 // every report period. The master never exits over it.
+//
+// Scans and heartbeats are read in the default partition and every robot's partition; one
+// whose robot_id is not its writer's partition is dropped unseen (dds/robot_partition.h).
 #include <chrono>
 #include <cstring>
 #include <map>
@@ -22,6 +25,7 @@
 
 #include "dds/endpoints.h"
 #include "dds/matching.h"
+#include "dds/robot_partition.h"
 #include "master_state.h"
 
 namespace comap::master {
@@ -54,12 +58,17 @@ class IngestLoop {
   bool reaches(const dds_guid_t& participant);
   void take_status();
   void log_rejection(const IngestOutcome& outcome);
+  // A sample whose robot_id is not its writer's robot partition: dropped, not acknowledged.
+  void log_not_its_robot(const char* what, std::string_view robot_id);
 
   MasterState& state_;
   std::size_t batch_;
   dds::Reader<comap_msg_Scan> scans_;
   dds::Writer<comap_msg_ScanAck> acks_;
   dds::Reader<comap_msg_SlaveStatus> status_;
+  // Whom each scan and status writer may speak for (its partition, dds/robot_partition.h).
+  dds::WriterScopes scan_scopes_{scans_.get()};
+  dds::WriterScopes status_scopes_{status_.get()};
   std::chrono::steady_clock::time_point last_report_ = std::chrono::steady_clock::now();
   std::uint64_t rejections_logged_ = 0, rejections_unlogged_ = 0;
   std::uint64_t taken_since_trim_ = 0;

@@ -175,7 +175,8 @@ nlohmann::json MasterNode::stats() const {
                    {"landmark_writes_timed_out", c.landmark_writes_timed_out.load()},
                    {"heartbeats", c.heartbeats.load()},
                    {"store_failures", c.store_failures.load()},
-                   {"store_writable", !c.store_refusing.load()}};
+                   {"store_writable", !c.store_refusing.load()},
+                   {"not_their_robot", c.not_their_robot.load()}};
   return stats;
 }
 

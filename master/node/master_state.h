@@ -32,6 +32,8 @@ struct MasterCounters {
   std::atomic<std::uint64_t> heartbeats{0};
   std::atomic<std::uint64_t> store_failures{0};  // batches the store refused (full, read-only)
   std::atomic<bool> store_refusing{false};       // a refused batch is held right now
+  // Scans and heartbeats dropped: robot_id not the writer's robot partition.
+  std::atomic<std::uint64_t> not_their_robot{0};
 };
 
 struct MasterState {
