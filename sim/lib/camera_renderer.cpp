@@ -451,6 +451,8 @@ class Shader {
       const World::Primitive& prim = world_.primitives()[hit.prim];
       label = surface_label(prim.kind, prim.element);
       colour = prim.colour;
+      if (prim.kind == SurfaceKind::door_leaf && world_.on_glazing(prim.element, p, n))
+        colour = spec_.doors[prim.element].glass.colour;
       const bool flat = !prim.cylinder;
       if (flat && (prim.kind == SurfaceKind::wall || prim.kind == SurfaceKind::furniture)) {
         for (const Scene::ViewDecal& v : scene_.decals()) {

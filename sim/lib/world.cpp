@@ -168,6 +168,18 @@ const char* to_string(SurfaceKind kind) {
   return "unknown";
 }
 
+const char* to_string(Door::HandleShape shape) {
+  switch (shape) {
+    case Door::HandleShape::lever:
+      return "lever";
+    case Door::HandleShape::knob:
+      return "knob";
+    case Door::HandleShape::bar:
+      return "bar";
+  }
+  return "unknown";
+}
+
 const char* to_string(Decal::Type type) {
   switch (type) {
     case Decal::Type::poster:
@@ -215,6 +227,25 @@ std::array<Eigen::Vector3d, 4> Door::corners(double floor_height) const {
   };
   return {at(front - u, floor_height), at(front + u, floor_height),
           at(front + u, floor_height + height), at(front - u, floor_height + height)};
+}
+
+double Door::handle_inset() const {
+  switch (handle_shape) {
+    case HandleShape::knob:
+      return 0.07;
+    case HandleShape::bar:
+      return 0.08;
+    case HandleShape::lever:
+      break;
+  }
+  return 0.12;
+}
+
+std::pair<Eigen::Vector2d, Eigen::Vector2d> Door::glazing(int leaf) const {
+  const double leaf_width = (width - (leaves - 1) * kLeafGap) / leaves;
+  const double left = -width / 2 + leaf * (leaf_width + kLeafGap);
+  const double inset = std::min(0.15, 0.25 * leaf_width);
+  return {{left + inset, std::min(1.25, 0.6 * height)}, {left + leaf_width - inset, height - 0.2}};
 }
 
 Eigen::Vector3d Door::face_centre(double floor_height) const {
@@ -277,7 +308,8 @@ void World::add_door(std::size_t i) {
   const WorldSpec& s = spec_;
   const Door& d = s.doors[i];
   require(d.width > 0.0 && d.height > 0.0 && d.wall_thickness > 0.0 &&
-              std::abs(d.normal.norm() - 1.0) < 1e-6,
+              std::abs(d.normal.norm() - 1.0) < 1e-6 && (d.leaves == 1 || d.leaves == 2) &&
+              d.handle_height > 0.0 && d.handle_height < d.height,
           "bad door '" + d.name + "'");
   const int e = static_cast<int>(i);
   const Eigen::Vector2d u = right_of(d.normal);
@@ -288,24 +320,39 @@ void World::add_door(std::size_t i) {
     const Eigen::Vector2d xy = d.centre + u * along;
     return Eigen::Vector3d(xy.x(), xy.y(), z);
   };
-  add_box(at(0, z0 + d.height / 2),
-          {d.width / 2, d.wall_thickness / 2 + Door::kLeafProud, d.height / 2}, yaw, d.leaf,
-          SurfaceKind::door_leaf, e);
-  const double frame_depth = d.wall_thickness / 2 + Door::kFrameProud;
-  for (const double side : {-1.0, 1.0})
-    add_box(at(side * (d.width + fw) / 2, z0 + (d.height + fw) / 2),
-            {fw / 2, frame_depth, (d.height + fw) / 2}, yaw, d.frame, SurfaceKind::door_frame, e);
-  add_box(at(0, z0 + d.height + fw / 2), {d.width / 2, frame_depth, fw / 2}, yaw, d.frame,
-          SurfaceKind::door_frame, e);
-  // A lever on both faces near the latch edge.
-  const double along = (d.handle_right ? 1.0 : -1.0) * (d.width / 2 - 0.12);
-  const double leaf_face = d.wall_thickness / 2 + Door::kLeafProud;
-  for (const double side : {-1.0, 1.0}) {
-    const Eigen::Vector3d c = at(along, z0 + std::min(Door::kHandleHeight, d.height * 0.6));
-    const Eigen::Vector2d off = d.normal * side * (leaf_face + 0.025);
-    add_box(c + Eigen::Vector3d(off.x(), off.y(), 0.0), {0.06, 0.025, 0.012}, yaw, d.handle,
-            SurfaceKind::door_handle, e);
+  const double leaf_depth = d.wall_thickness / 2 + Door::kLeafProud;
+  const double leaf_width = (d.width - (d.leaves - 1) * Door::kLeafGap) / d.leaves;
+  for (int leaf = 0; leaf < d.leaves; ++leaf) {
+    const double mid = -d.width / 2 + leaf * (leaf_width + Door::kLeafGap) + leaf_width / 2;
+    add_box(at(mid, z0 + d.height / 2), {leaf_width / 2, leaf_depth, d.height / 2}, yaw, d.leaf,
+            SurfaceKind::door_leaf, e);
   }
+  if (d.has_frame) {
+    const double frame_depth = d.wall_thickness / 2 + Door::kFrameProud;
+    for (const double side : {-1.0, 1.0})
+      add_box(at(side * (d.width + fw) / 2, z0 + (d.height + fw) / 2),
+              {fw / 2, frame_depth, (d.height + fw) / 2}, yaw, d.frame, SurfaceKind::door_frame, e);
+    add_box(at(0, z0 + d.height + fw / 2), {d.width / 2, frame_depth, fw / 2}, yaw, d.frame,
+            SurfaceKind::door_frame, e);
+  }
+  // Handles on both faces near the latch edge (both sides of the meeting edge of a double
+  // door). Half sizes along the face, out of it, up.
+  Eigen::Vector3d half(0.06, 0.025, 0.012);  // a lever, 12 cm long
+  if (d.handle_shape == Door::HandleShape::knob) half = Eigen::Vector3d(0.03, 0.03, 0.03);
+  if (d.handle_shape == Door::HandleShape::bar) half = Eigen::Vector3d(0.015, 0.025, 0.2);
+  std::vector<double> alongs;
+  if (d.leaves == 2) {
+    alongs = {-(Door::kLeafGap / 2 + d.handle_inset()), Door::kLeafGap / 2 + d.handle_inset()};
+  } else {
+    alongs = {(d.handle_right ? 1.0 : -1.0) * (d.width / 2 - d.handle_inset())};
+  }
+  for (const double along : alongs)
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector3d c = at(along, z0 + d.handle_height);
+      const Eigen::Vector2d off = d.normal * side * (leaf_depth + half.y());
+      add_box(c + Eigen::Vector3d(off.x(), off.y(), 0.0), half, yaw, d.handle,
+              SurfaceKind::door_handle, e);
+    }
 }
 
 void World::add_extinguishers() {
@@ -512,11 +559,32 @@ int World::nearest_primitive_hit(const Eigen::Vector3d& o, const Eigen::Vector3d
   return best_prim;
 }
 
+bool World::on_glazing(int door, const Eigen::Vector3d& point,
+                       const Eigen::Vector3d& normal) const {
+  const Door& d = spec_.doors[door];
+  if (!d.glazed || std::abs(normal.z()) > 0.5) return false;
+  if (std::abs(normal.head<2>().dot(d.normal)) < 0.9) return false;  // an edge, not a face
+  const Eigen::Vector2d uv((point.head<2>() - d.centre).dot(right_of(d.normal)),
+                           point.z() - spec_.floor.height);
+  for (int leaf = 0; leaf < d.leaves; ++leaf) {
+    const auto [lo, hi] = d.glazing(leaf);
+    if ((uv.array() >= lo.array()).all() && (uv.array() <= hi.array()).all()) return true;
+  }
+  return false;
+}
+
 void World::shade_primitive_hit(const Primitive& p, Hit& hit) const {
   hit.reflectivity = p.reflectivity;
   hit.colour = p.colour;
   hit.kind = p.kind;
   hit.element = p.element;
+  if (p.kind == SurfaceKind::door_leaf) {
+    if (on_glazing(p.element, hit.point, hit.normal)) {
+      hit.colour = spec_.doors[p.element].glass.colour;
+      hit.reflectivity = spec_.doors[p.element].glass.reflectivity;
+    }
+    return;
+  }
   if (spec_.decals.empty() || p.cylinder ||
       (p.kind != SurfaceKind::wall && p.kind != SurfaceKind::furniture))
     return;

@@ -14,6 +14,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace comap::sim {
@@ -59,27 +60,43 @@ struct Furniture {
   bool cylinder = false;
 };
 
-// A closed door set into a wall: a leaf spanning the wall (1 cm proud of both faces), a
-// frame of two jambs and a head (2 cm proud, 6 cm wide) and a handle on both sides. The
-// door stands on the floor; `centre` is the middle of its bottom edge on the wall's
+// A closed door set into a wall: one leaf, or two leaves meeting in the middle (a 4 mm
+// gap between them), spanning the wall (1 cm proud of both faces), optionally a frame of two
+// jambs and a head (2 cm proud, 6 cm wide), optionally a glazed panel in the upper leaf, and
+// a handle on both sides (a lever, a round knob or a vertical pull bar) at `handle_height`.
+// The door stands on the floor; `centre` is the middle of its bottom edge on the wall's
 // mid-plane; `normal` is the horizontal direction the front (the side meant to be seen,
 // usually the corridor) faces.
 struct Door {
+  enum class HandleShape : std::uint8_t { lever, knob, bar };
   std::string name;
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();  // unit
   double width = 0.9;
   double height = 2.0;
   double wall_thickness = 0.12;
-  bool handle_right = true;  // handle on the right as seen from the front
+  bool handle_right = true;  // handle on the right as seen from the front (single leaf)
+  int leaves = 1;            // 1 or 2 (double: handles either side of the meeting edge)
+  bool has_frame = true;
+  bool glazed = false;  // a glass panel in the upper part of each leaf
+  HandleShape handle_shape = HandleShape::lever;
+  double handle_height = 1.05;  // above the floor, centre of the handle
   Material leaf;
-  Material frame;
+  Material frame;  // unused without a frame
   Material handle;
+  Material glass;  // unused unless glazed
 
   static constexpr double kLeafProud = 0.01;
   static constexpr double kFrameProud = 0.02;
   static constexpr double kFrameWidth = 0.06;
-  static constexpr double kHandleHeight = 1.05;
+  static constexpr double kHandleHeight = 1.05;  // the default handle height
+  static constexpr double kLeafGap = 0.004;      // between the leaves of a double door
+
+  // The handle's distance from the latch edge of its leaf (metres).
+  double handle_inset() const;
+  // The glazed panel of leaf `leaf` (0: left as seen from the front) in face coordinates
+  // (right of the door's centre, above the floor): min and max corners.
+  std::pair<Eigen::Vector2d, Eigen::Vector2d> glazing(int leaf) const;
 
   // Leaf front face corners in the world frame (floor height added by the caller's world):
   // bottom-left, bottom-right, top-right, top-left as seen from the front.
@@ -129,6 +146,7 @@ struct Decal {
   const Material& material_at(const Eigen::Vector3d& point) const;
 };
 const char* to_string(Decal::Type type);
+const char* to_string(Door::HandleShape shape);
 
 // Everything a world file says, as plain data; World builds its ray index from it.
 struct WorldSpec {
@@ -228,6 +246,9 @@ class World {
                         double& t, Eigen::Vector3d& normal);
   // The decal under a surface point with its outward normal (wall and furniture faces), or -1.
   int decal_at(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
+  // True when a point of door `door`'s leaf with its outward normal lies on a glazed panel
+  // of a leaf face (its colour is then the door's glass).
+  bool on_glazing(int door, const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const;
 
   // The floor (a ray going down) or the ceiling (going up) where the ray meets it over the
   // footprint at kMinT < t <= max_range, with the normal facing the room; the first test

@@ -1,5 +1,6 @@
 #include "world_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <stdexcept>
@@ -140,9 +141,28 @@ Door parse_door(Fields& f, double storey, const MaterialTable& materials) {
   if (handle != "left" && handle != "right")
     f.fail_key("handle", "key 'handle' must be 'left' or 'right'");
   d.handle_right = handle == "right";
+  d.leaves = static_cast<int>(f.number("leaves", 1));
+  if (d.leaves != 1 && d.leaves != 2) f.fail_key("leaves", "key 'leaves' must be 1 or 2");
+  const std::string shape = f.text("handle_shape", "lever");
+  if (shape == "lever") {
+    d.handle_shape = Door::HandleShape::lever;
+  } else if (shape == "knob") {
+    d.handle_shape = Door::HandleShape::knob;
+  } else if (shape == "bar") {
+    d.handle_shape = Door::HandleShape::bar;
+  } else {
+    f.fail_key("handle_shape", "key 'handle_shape' must be 'lever', 'knob' or 'bar'");
+  }
+  d.handle_height = f.number("handle_height", std::min(Door::kHandleHeight, 0.6 * d.height));
+  if (d.handle_height <= 0.3 || d.handle_height >= d.height - 0.3)
+    f.fail_key("handle_height",
+               "key 'handle_height' must leave 0.3 m to the door's bottom and top");
   d.leaf = materials.get(f, "material");
-  d.frame = materials.get(f, "frame_material");
+  d.has_frame = f.has("frame_material");
+  if (d.has_frame) d.frame = materials.get(f, "frame_material");
   d.handle = materials.get(f, "handle_material");
+  d.glazed = f.has("glass_material");
+  if (d.glazed) d.glass = materials.get(f, "glass_material");
   f.finish();
   return d;
 }

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   CLI::App app{"comap-sim: simulated worlds, robots' sensors, logs and evaluations"};
   app.require_subcommand(1);
   std::vector<sim::Command> commands;
-  for (auto group : {sim::add_log_commands, sim::add_live_commands, sim::add_eval_commands})
+  for (auto group : {sim::add_log_commands, sim::add_live_commands, sim::add_eval_commands,
+                     sim::add_world_commands})
     for (auto& c : group(app)) commands.push_back(std::move(c));
   CLI11_PARSE(app, argc, argv);
   // The live commands end on SIGINT/SIGTERM themselves; an offline one simply stops (its

@@ -19,6 +19,9 @@ std::vector<Command> add_live_commands(CLI::App& app);
 // eval, eval-landmark-map, eval-landmarks, learn: the robots' results against the truth.
 std::vector<Command> add_eval_commands(CLI::App& app);
 
+// generate-world: a world of the generated family (world_generator.h) as a world file.
+std::vector<Command> add_world_commands(CLI::App& app);
+
 // Logs and the simulated stereo stream carry stamps from a fixed epoch, so a re-recorded log
 // is byte-identical.
 inline constexpr std::int64_t kScenarioEpochNs = 1'767'225'600'000'000'000;  // 2026-01-01Z
