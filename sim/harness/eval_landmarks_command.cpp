@@ -98,4 +98,56 @@ int run_eval_landmarks(int frames, std::uint64_t seed, const std::string& world_
   return status;
 }
 
+int run_eval_landmarks_generated(const GeneratedEvalFlags& f, std::ostream& out) {
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  int status = 0;
+  try {
+    if (f.frames <= 0) throw std::invalid_argument("--frames must be > 0");
+    if (f.free_frames < 0) throw std::invalid_argument("--free-frames must be >= 0");
+    WorldsEvaluationOptions o;
+    o.score = parse_seed_range(f.score_seeds, "--world-seeds");
+    if (!f.learn_seeds.empty()) o.learn = parse_seed_range(f.learn_seeds, "--learn-seeds");
+    if (o.learn && !f.knowledge_path.empty())
+      throw std::invalid_argument("give either --learn-seeds or --knowledge, not both");
+    o.learn_frames = f.learn_frames;
+    o.per_world.frames = f.frames;
+    o.per_world.free_frames = f.free_frames;
+    o.per_world.seed = f.seed;
+    if (!f.pose_error.empty()) {
+      const auto comma = f.pose_error.find(',');
+      try {
+        if (comma == std::string::npos) throw std::invalid_argument("");
+        o.per_world.pose_error.pitch_deg = std::stod(f.pose_error.substr(0, comma));
+        o.per_world.pose_error.height_m = std::stod(f.pose_error.substr(comma + 1));
+      } catch (const std::exception&) {
+        throw std::invalid_argument("--pose-error: '" + f.pose_error +
+                                    "' is not DEG,M (pitch degrees, height metres)");
+      }
+    }
+    // The extractor is told how uncertain the pose it is given is.
+    o.per_world.extractor.classifier.pose_pitch_error_deg = o.per_world.pose_error.pitch_deg;
+    o.per_world.extractor.classifier.pose_height_error = o.per_world.pose_error.height_m;
+    o.per_world.extractor.floor_from_stereo = f.floor_fit;
+    nlohmann::json report;
+    if (o.learn) {
+      report = evaluate_on_generated_worlds(o);
+    } else {
+      if (f.knowledge_path.empty())
+        throw std::invalid_argument("give --knowledge or --learn-seeds");
+      const auto knowledge = master::landmarks::load_knowledge(f.knowledge_path);
+      report = evaluate_on_generated_worlds(o, &knowledge);
+      report["knowledge"] = f.knowledge_path;
+    }
+    report["seed"] = f.seed;
+    report["floor_from_stereo"] = f.floor_fit;
+    out << report.dump(2) << "\n";
+  } catch (const std::exception& e) {
+    out << nlohmann::json{{"error", e.what()}}.dump() << "\n";
+    status = 1;
+  }
+  cv::setNumThreads(threads);
+  return status;
+}
+
 }  // namespace comap::sim

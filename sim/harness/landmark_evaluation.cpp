@@ -5,14 +5,18 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "landmarks/landmark_corners.h"
 #include "landmarks/mask_quad.h"
 #include "random.h"
 #include "simulated_stereo_camera.h"
+#include "world_generator.h"
 
 namespace comap::sim {
 
@@ -76,7 +80,7 @@ std::vector<RenderedStereo> render_frames(const World& world, int n, std::uint64
 
 std::vector<LabelledExample> examples_from_frame(const RenderedStereo& frame,
                                                  const LandmarkExtractorOptions& options,
-                                                 double min_visibility) {
+                                                 double min_visibility, const World* world) {
   std::vector<LabelledExample> out;
   const Preprocessed pre = preprocess(frame.left, options.preprocess);
   const Segmentation seg = grow_regions(pre, options.regions);
@@ -87,10 +91,18 @@ std::vector<LabelledExample> examples_from_frame(const RenderedStereo& frame,
     label.shape = t.landmark_class == "door" ? Shape::rectangle : Shape::cylinder;
     label.size = t.size;
     label.bottom_height = t.centre_world.z() - t.size.y() / 2;
-    // The sim's doors carry a lever near the latch edge (world.cpp: 0.12 m in, at
-    // kHandleHeight or 60 % of the height).
-    if (t.landmark_class == "door")
+    // The door's handle as the world places it (world.cpp): near the latch edge of a single
+    // leaf, either side of the meeting edge of a double door (the nearer vertical edge then
+    // being the door's own).
+    if (t.landmark_class == "door") {
       label.handle = Eigen::Vector2d(std::min(Door::kHandleHeight, 0.6 * t.size.y()), 0.12);
+      if (world) {
+        const Door& d = world->spec().doors[t.element];
+        const double inset =
+            d.leaves == 2 ? d.width / 2 - Door::kLeafGap / 2 - d.handle_inset() : d.handle_inset();
+        label.handle = Eigen::Vector2d(d.handle_height, inset);
+      }
+    }
     if (auto e = observe_example(seg, t.box_left, label)) out.push_back(*e);
   }
   return out;
@@ -101,7 +113,7 @@ LandmarkKnowledge learn_from_sim(const World& world, const SimLearningOptions& o
   const StereoRig rig;
   std::vector<LabelledExample> examples;
   for (const auto& f : render_frames(world, o.frames, derive_seed(o.seed, 0x1ea2), rig)) {
-    auto e = examples_from_frame(f, o.extractor);
+    auto e = examples_from_frame(f, o.extractor, 0.9, &world);
     examples.insert(examples.end(), e.begin(), e.end());
   }
   if (examples_used) *examples_used = static_cast<int>(examples.size());
@@ -179,13 +191,57 @@ class Scoreboard {
     }
   }
 
+  // A frame in which no landmark is seen at all: every detection is a false positive.
+  void score_free_frame(std::size_t frame_index, const LandmarkExtraction& res) {
+    ++free_frames_;
+    record_timings(res);
+    for (const DetectedLandmark& d : res.landmarks) {
+      ++free_fp_[d.landmark_class];
+      record_false_positive(frame_index, d);
+      --counts_[d.landmark_class].fp;  // counted per free frame, not against precision
+    }
+  }
+
+  // Adds another world's scores (for pooled figures).
+  void merge(const Scoreboard& o) {
+    for (const auto& [name, c] : o.counts_) {
+      ClassCounts& m = counts_[name];
+      m.tp += c.tp;
+      m.fp += c.fp;
+      m.fn += c.fn;
+      m.truths += c.truths;
+      m.partial_accepted += c.partial_accepted;
+      m.truths_2_8 += c.truths_2_8;
+      m.tp_2_8 += c.tp_2_8;
+      for (auto [dst, src] :
+           {std::pair{&m.centre_err, &c.centre_err},
+            std::pair{&m.centre_err_2_8, &c.centre_err_2_8}, std::pair{&m.width_err, &c.width_err},
+            std::pair{&m.height_err, &c.height_err},
+            std::pair{&m.normal_err_deg, &c.normal_err_deg}})
+        dst->insert(dst->end(), src->begin(), src->end());
+    }
+    for (const auto& [k, v] : o.free_fp_) free_fp_[k] += v;
+    for (const auto& [k, v] : o.rejections_) rejections_[k] += v;
+    for (const auto& [k, v] : o.stage_ms_)
+      stage_ms_[k].insert(stage_ms_[k].end(), v.begin(), v.end());
+    for (const auto& [k, v] : o.corner_err_)
+      corner_err_[k].insert(corner_err_[k].end(), v.begin(), v.end());
+    for (const auto& [k, v] : o.corner_found_) corner_found_[k] += v;
+    for (const auto& [k, v] : o.corner_total_) corner_total_[k] += v;
+    free_frames_ += o.free_frames_;
+    day_frames_ += o.day_frames_;
+    night_frames_ += o.night_frames_;
+  }
+
   void report(nlohmann::json& out) {
     out["day_frames"] = day_frames_;
     out["night_frames"] = night_frames_;
+    out["landmark_free_frames"] = free_frames_;
     out["classes"] = class_report();
     out["corner_error_px"] = corner_report();
     out["stages"] = stage_report();
     out["rejections"] = rejections_;
+    if (!options_.details) return;
     out["false_positive_detail"] = false_positives_;
     out["missed_detail"] = misses_;
     out["true_positive_detail"] = hits_;
@@ -228,6 +284,7 @@ class Scoreboard {
 
   void record_false_positive(std::size_t frame_index, const DetectedLandmark& d) {
     ++counts_[d.landmark_class].fp;
+    if (!options_.details && !options_.on_error_frame) return;
     false_positives_.push_back(
         {{"frame", frame_index},
          {"class", d.landmark_class},
@@ -249,14 +306,16 @@ class Scoreboard {
     cc.centre_err.push_back(e);
     if (in_survey_range(t)) cc.centre_err_2_8.push_back(e);
     const Eigen::Vector3d eye = f.T_world_left.translation();
-    hits_.push_back({{"frame", frame_index},
-                     {"class", d.landmark_class},
-                     {"element", t.element},
-                     {"distance", t.distance},
-                     {"centre_error", e},
-                     {"range_error", (d.centre_world - eye).norm() - (t.centre_world - eye).norm()},
-                     {"size", {d.size.x(), d.size.y()}},
-                     {"surroundings", d.surroundings_used}});
+    if (options_.details)
+      hits_.push_back(
+          {{"frame", frame_index},
+           {"class", d.landmark_class},
+           {"element", t.element},
+           {"distance", t.distance},
+           {"centre_error", e},
+           {"range_error", (d.centre_world - eye).norm() - (t.centre_world - eye).norm()},
+           {"size", {d.size.x(), d.size.y()}},
+           {"surroundings", d.surroundings_used}});
     cc.width_err.push_back(std::abs(d.size.x() - t.size.x()));
     cc.height_err.push_back(std::abs(d.size.y() - t.size.y()));
     cc.normal_err_deg.push_back(
@@ -316,7 +375,7 @@ class Scoreboard {
     if (candidate && candidate->distance > 0)  // what the extractor measured of it
       miss["candidate"] = {{"size", {candidate->size.x(), candidate->size.y()}},
                            {"distance", candidate->distance}};
-    misses_.push_back(std::move(miss));
+    if (options_.details || options_.on_error_frame) misses_.push_back(std::move(miss));
   }
 
   nlohmann::json class_report() {
@@ -341,6 +400,12 @@ class Scoreboard {
       j["width_error_m"] = stats(c.width_err);
       j["height_error_m"] = stats(c.height_err);
       j["normal_error_deg"] = stats(c.normal_err_deg);
+      const auto fp_free = free_fp_.find(name);
+      const int n_free = fp_free == free_fp_.end() ? 0 : fp_free->second;
+      j["false_positives_landmark_free"] = n_free;
+      j["false_positives_per_landmark_free_frame"] =
+          free_frames_ > 0 ? nlohmann::json(static_cast<double>(n_free) / free_frames_)
+                           : nlohmann::json(nullptr);
       classes[name] = j;
     }
     return classes;
@@ -382,8 +447,59 @@ class Scoreboard {
   nlohmann::json false_positives_ = nlohmann::json::array();
   nlohmann::json misses_ = nlohmann::json::array();
   nlohmann::json hits_ = nlohmann::json::array();
-  int day_frames_ = 0, night_frames_ = 0;
+  std::map<std::string, int> free_fp_;
+  int day_frames_ = 0, night_frames_ = 0, free_frames_ = 0;
 };
+
+}  // namespace
+
+namespace {
+
+// The pose the extractor is given: the true one pitched and lifted by the pose error, signs
+// drawn per frame.
+Eigen::Isometry3d perturbed(const Eigen::Isometry3d& T_world_left, const PoseError& e,
+                            std::uint64_t seed) {
+  if (e.pitch_deg == 0.0 && e.height_m == 0.0) return T_world_left;
+  Rng rng(seed);
+  const double sp = rng.uniform() < 0.5 ? -1.0 : 1.0, sh = rng.uniform() < 0.5 ? -1.0 : 1.0;
+  Eigen::Isometry3d T = T_world_left;
+  T.linear() = T_world_left.linear() *
+               Eigen::AngleAxisd(sp * e.pitch_deg * M_PI / 180.0, Eigen::Vector3d::UnitX())
+                   .toRotationMatrix();
+  T.translation().z() += sh * e.height_m;
+  return T;
+}
+
+// Renders and scores the survey frames and the landmark-free frames of one world, one frame
+// at a time (200 frame pairs would hold ~370 MB).
+void score_world(const World& world, const LandmarkExtractor& extractor, const EvaluationOptions& o,
+                 Scoreboard& scores, std::vector<double>& render_ms, int& survey_frames) {
+  const StereoRig rig;
+  const std::uint64_t seed = derive_seed(o.seed, 0xe7a1);
+  const auto poses = landmark_survey_poses(world, o.frames, seed);
+  const auto free_poses = landmark_free_poses(world, o.free_frames, derive_seed(seed, 0xf7));
+  survey_frames = static_cast<int>(poses.size());
+  const std::size_t n = poses.size() + free_poses.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool free = i >= poses.size();
+    RenderOptions ro;
+    // Day, day, night, night, ...: the survey poses take the landmarks in turn, so plain
+    // alternation would show each landmark in one lighting only.
+    ro.lighting = i % 4 < 2 ? Lighting::day : Lighting::night;
+    const auto t = std::chrono::steady_clock::now();
+    const RenderedStereo f = render_stereo(
+        world, rig, free ? free_poses[i - poses.size()] : poses[i], ro, derive_seed(seed, i));
+    render_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+    camera::StereoFrame input = stereo_frame_of(f, rig);
+    input.T_world_left = perturbed(f.T_world_left, o.pose_error, derive_seed(seed, 0x9e00 + i));
+    const LandmarkExtraction res = extractor.extract(input);
+    if (free)
+      scores.score_free_frame(i, res);
+    else
+      scores.score_frame(i, f, res);
+  }
+}
 
 }  // namespace
 
@@ -399,14 +515,14 @@ nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o
   const LandmarkExtractor extractor(knowledge, o.extractor);
   const StereoRig rig;
   std::vector<double> render_ms;
-  const auto frames = render_frames(world, o.frames, derive_seed(o.seed, 0xe7a1), rig, &render_ms);
-
   Scoreboard scores(world, o);
-  for (std::size_t fi = 0; fi < frames.size(); ++fi)
-    scores.score_frame(fi, frames[fi], extractor.extract(stereo_frame_of(frames[fi], rig)));
+  int survey_frames = 0;
+  score_world(world, extractor, o, scores, render_ms, survey_frames);
 
   nlohmann::json report;
-  report["frames"] = frames.size();
+  report["frames"] = survey_frames;
+  report["pose_error"] = {{"pitch_deg", o.pose_error.pitch_deg},
+                          {"height_m", o.pose_error.height_m}};
   report["seed"] = o.seed;
   report["image_size"] = {rig.camera.width, rig.camera.height};
   report["opencv_threads"] = cv::getNumThreads();
@@ -416,6 +532,161 @@ nlohmann::json evaluate_landmarks(const World& world, const EvaluationOptions& o
                                                 {"learned_examples", learned_examples}});
   report["render_ms_mean"] = render_ms.empty() ? 0.0 : quantile(render_ms, 0.5);
   scores.report(report);
+  return report;
+}
+
+std::string SeedRange::text() const {
+  return first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
+}
+
+SeedRange parse_seed_range(const std::string& text, const std::string& what) {
+  const auto bad = [&] {
+    return std::invalid_argument(what + ": '" + text + "' is not a seed range (A or A-B, A <= B)");
+  };
+  const auto number = [&](const std::string& t) {
+    if (t.empty() || t.find_first_not_of("0123456789") != std::string::npos) throw bad();
+    try {
+      return static_cast<std::uint64_t>(std::stoull(t));
+    } catch (const std::exception&) {
+      throw bad();
+    }
+  };
+  SeedRange r;
+  const auto dash = text.find('-');
+  r.first = number(text.substr(0, dash));
+  r.last = dash == std::string::npos ? r.first : number(text.substr(dash + 1));
+  if (r.last < r.first) throw bad();
+  return r;
+}
+
+LandmarkKnowledge learn_from_generated_worlds(const SeedRange& seeds, int frames,
+                                              const SimLearningOptions& o, int* examples_used) {
+  const StereoRig rig;
+  std::vector<LabelledExample> examples;
+  for (std::uint64_t ws = seeds.first; ws <= seeds.last; ++ws) {
+    const World world(generate_world(ws));
+    const std::uint64_t seed = derive_seed(derive_seed(o.seed, 0x1ea2), ws);
+    const auto poses = landmark_survey_poses(world, frames, seed);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      RenderOptions ro;
+      ro.lighting = i % 4 < 2 ? Lighting::day : Lighting::night;
+      const RenderedStereo f = render_stereo(world, rig, poses[i], ro, derive_seed(seed, i));
+      auto e = examples_from_frame(f, o.extractor, 0.9, &world);
+      examples.insert(examples.end(), e.begin(), e.end());
+    }
+    if (ws == seeds.last) break;  // the range may end at the largest seed
+  }
+  if (examples_used) *examples_used = static_cast<int>(examples.size());
+  return learn_from_examples(examples, o.learning);
+}
+
+namespace {
+
+// The headline figures of one class report.
+nlohmann::json summary_of(const nlohmann::json& classes) {
+  nlohmann::json out;
+  for (const char* name : kClasses) {
+    const auto& c = classes[name];
+    out[name] = {
+        {"truths", c["truths"]},
+        {"precision", c["precision"]},
+        {"recall", c["recall"]},
+        {"recall_2_8m", c["recall_2_8m"]},
+        {"centre_error_median_m", c["centre_error_m"]["median"]},
+        {"false_positives_per_landmark_free_frame", c["false_positives_per_landmark_free_frame"]}};
+  }
+  return out;
+}
+
+double recall_or_zero(const nlohmann::json& c) {
+  return c["recall"].is_number() ? c["recall"].get<double>() : 0.0;
+}
+
+}  // namespace
+
+nlohmann::json evaluate_on_generated_worlds(const WorldsEvaluationOptions& o,
+                                            const LandmarkKnowledge* given) {
+  if (!given && !o.learn) throw std::invalid_argument("no knowledge given and no learning worlds");
+  if (o.learn && o.learn->overlaps(o.score))
+    throw std::invalid_argument("learning worlds " + o.learn->text() + " overlap scoring worlds " +
+                                o.score.text() + ": a score must come from worlds not learned on");
+  LandmarkKnowledge knowledge;
+  int learned_examples = 0;
+  if (given)
+    knowledge = *given;
+  else
+    knowledge = learn_from_generated_worlds(*o.learn, o.learn_frames, o.per_world.learning,
+                                            &learned_examples);
+  knowledge.min_visibility = o.per_world.min_visibility;
+  const LandmarkExtractor extractor(knowledge, o.per_world.extractor);
+
+  EvaluationOptions per_world = o.per_world;
+  per_world.details = false;
+  per_world.on_error_frame = nullptr;
+  std::map<std::string, std::unique_ptr<Scoreboard>> families;
+  std::unique_ptr<Scoreboard> pooled;
+  nlohmann::json worlds = nlohmann::json::array();
+  std::vector<double> render_ms;
+  nlohmann::json worst;
+  double worst_score = 1e9;
+  for (std::uint64_t ws = o.score.first;; ++ws) {
+    const World world(generate_world(ws));
+    Scoreboard scores(world, per_world);
+    int survey = 0;
+    per_world.seed = derive_seed(o.per_world.seed, ws);
+    score_world(world, extractor, per_world, scores, render_ms, survey);
+    nlohmann::json r;
+    scores.report(r);
+    const std::string family = to_string(generated_layout(ws));
+    nlohmann::json entry = {{"world_seed", ws},
+                            {"name", world.spec().name},
+                            {"layout", family},
+                            {"doors", world.spec().doors.size()},
+                            {"extinguishers", world.spec().extinguishers.size()},
+                            {"frames", survey},
+                            {"landmark_free_frames", r["landmark_free_frames"]},
+                            {"classes", summary_of(r["classes"])},
+                            {"rejections", r["rejections"]}};
+    const double score =
+        recall_or_zero(r["classes"]["door"]) + recall_or_zero(r["classes"]["fire_extinguisher"]);
+    if (score < worst_score) {
+      worst_score = score;
+      worst = entry;
+    }
+    worlds.push_back(entry);
+    // Pooled boards only merge and report: the world they are given is not used after this.
+    if (!families[family]) families[family] = std::make_unique<Scoreboard>(world, per_world);
+    families[family]->merge(scores);
+    if (!pooled) pooled = std::make_unique<Scoreboard>(world, per_world);
+    pooled->merge(scores);
+    if (ws == o.score.last) break;
+  }
+  nlohmann::json report;
+  report["truth"] = "generated worlds (world_generator.h): rendered truth boxes, true poses";
+  report["scoring_worlds"] = o.score.text();
+  report["learning_worlds"] = o.learn ? nlohmann::json(o.learn->text()) : nlohmann::json(nullptr);
+  report["knowledge"] = given ? nlohmann::json("given")
+                              : nlohmann::json({{"learned_frames_per_world", o.learn_frames},
+                                                {"learned_examples", learned_examples}});
+  report["frames_per_world"] = o.per_world.frames;
+  report["landmark_free_frames_per_world"] = o.per_world.free_frames;
+  report["pose_error"] = {{"pitch_deg", o.per_world.pose_error.pitch_deg},
+                          {"height_m", o.per_world.pose_error.height_m}};
+  report["render_ms_median"] = quantile(render_ms, 0.5);
+  nlohmann::json all;
+  pooled->report(all);
+  report["pooled"] = {
+      {"classes", all["classes"]},       {"landmark_free_frames", all["landmark_free_frames"]},
+      {"day_frames", all["day_frames"]}, {"night_frames", all["night_frames"]},
+      {"stages", all["stages"]},         {"rejections", all["rejections"]}};
+  report["summary"] = summary_of(all["classes"]);
+  for (auto& [family, board] : families) {
+    nlohmann::json fj;
+    board->report(fj);
+    report["families"][family] = summary_of(fj["classes"]);
+  }
+  report["worlds"] = worlds;
+  report["worst_world"] = worst;
   return report;
 }
 

@@ -376,4 +376,31 @@ std::vector<Eigen::Isometry3d> landmark_survey_poses(const World& world, int cou
   return poses;
 }
 
+std::vector<Eigen::Isometry3d> landmark_free_poses(const World& world, int count,
+                                                   std::uint64_t seed) {
+  std::vector<Eigen::Isometry3d> poses;
+  const WorldSpec& s = world.spec();
+  const StereoRig rig;
+  Rng rng(derive_seed(seed, 0xf7ee));
+  const Eigen::Vector2d span = s.footprint_max - s.footprint_min;
+  for (int attempt = 0;
+       attempt < 400 * std::max(count, 0) && static_cast<int>(poses.size()) < count; ++attempt) {
+    const Eigen::Vector2d xy =
+        s.footprint_min + Eigen::Vector2d(rng.uniform() * span.x(), rng.uniform() * span.y());
+    const double yaw = 2.0 * M_PI * rng.uniform();
+    if (!robot_fits(world, xy)) continue;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() = Eigen::Vector3d(xy.x(), xy.y(), s.floor.height);
+    // Not staring into a wall from close by (nothing within 1.5 m straight ahead), and no
+    // landmark seen at all.
+    const Eigen::Isometry3d T_world_left = T * rig.T_robot_left;
+    const Eigen::Vector3d ahead = T_world_left.linear() * Eigen::Vector3d::UnitZ();
+    if (world.raycast(T_world_left.translation(), ahead, 1.5)) continue;
+    if (!landmark_truth(world, rig, T_world_left).empty()) continue;
+    poses.push_back(T);
+  }
+  return poses;
+}
+
 }  // namespace comap::sim

@@ -80,4 +80,11 @@ std::vector<LandmarkTruth> landmark_truth(const World& world, const StereoRig& r
 std::vector<Eigen::Isometry3d> landmark_survey_poses(const World& world, int count,
                                                      std::uint64_t seed);
 
+// Robot poses on the floor in free space, at random places and headings, from which the left
+// camera sees no landmark at all (not even partly) and no surface closer than 1.5 m straight
+// ahead: the frames that score false positives. Deterministic from seed; fewer than `count`
+// when the world offers too few such views.
+std::vector<Eigen::Isometry3d> landmark_free_poses(const World& world, int count,
+                                                   std::uint64_t seed);
+
 }  // namespace comap::sim

@@ -201,15 +201,19 @@ int eval_landmark_map(const std::string& landmarks_path, const WorldFlags& f, do
 struct LearnFlags {
   std::string scenario = process::data_file("sim/scenarios/office.yaml"), out = "knowledge.yaml";
   int frames = 48;
+  std::string world_seeds;  // generated worlds instead of the scenario's
 };
 
 // Truth: the labels of the rendered frames (the learning phase's examples).
 int learn(const LearnFlags& f) {
-  const World world = load_scenario_world(load_scenario(f.scenario));
   SimLearningOptions options;
   options.frames = f.frames;
   int used = 0;
-  const auto knowledge = learn_from_sim(world, options, &used);
+  const auto knowledge =
+      f.world_seeds.empty()
+          ? learn_from_sim(load_scenario_world(load_scenario(f.scenario)), options, &used)
+          : learn_from_generated_worlds(parse_seed_range(f.world_seeds, "--world-seeds"), f.frames,
+                                        options, &used);
   master::landmarks::save_knowledge(knowledge, f.out);
   std::cout << nlohmann::json{{"out", f.out},
                               {"frames", f.frames},
@@ -226,6 +230,8 @@ struct ExtractorFlags {
   std::string scenario = process::data_file("sim/scenarios/office.yaml");
   std::string knowledge = process::data_file("master/models/landmarks.yaml");
   std::string dump_dir;
+  GeneratedEvalFlags generated;
+  bool no_floor_fit = false;
 };
 
 }  // namespace
@@ -271,19 +277,55 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
                   "landmark knowledge (default: the shipped one; learned when absent)");
   evl->add_option("--dump-errors", xf->dump_dir,
                   "folder: write every frame with a miss or a false positive as a PNG");
+  evl->add_option("--world-seeds", xf->generated.score_seeds,
+                  "A-B: score on generated worlds A..B (generate-world) instead of the scenario");
+  evl->add_option("--learn-seeds", xf->generated.learn_seeds,
+                  "C-D: learn the knowledge on generated worlds C..D (never overlapping the "
+                  "scored ones) instead of --knowledge");
+  evl->add_option("--free-frames", xf->generated.free_frames,
+                  "landmark-free frames per generated world (false positives per frame)")
+      ->check(CLI::NonNegativeNumber);
+  evl->add_flag("--no-floor-fit", xf->no_floor_fit,
+                "the extractor takes gravity and height from the given pose, not the floor it "
+                "sees");
+  evl->add_option("--learn-frames", xf->generated.learn_frames, "frames per learning world")
+      ->check(CLI::PositiveNumber);
+  evl->add_option("--pose-error", xf->generated.pose_error,
+                  "DEG,M: pitch (degrees) and height (metres) error on the pose the extractor "
+                  "is given, signs drawn per frame");
 
   auto nf = std::make_shared<LearnFlags>();
   auto* lrn = app.add_subcommand("learn", "learn the landmark models from labelled sim frames");
   lrn->add_option("--scenario", nf->scenario, "scenario whose world is rendered")
       ->check(CLI::ExistingFile);
-  lrn->add_option("--frames", nf->frames, "labelled frames")->check(CLI::PositiveNumber);
+  lrn->add_option("--frames", nf->frames, "labelled frames (per world with --world-seeds)")
+      ->check(CLI::PositiveNumber);
+  lrn->add_option("--world-seeds", nf->world_seeds,
+                  "A-B: learn on generated worlds A..B (generate-world) instead of the scenario");
   lrn->add_option("--out", nf->out, "knowledge file to write (YAML)");
 
   return {
       {ev, [map_path, mf, store_path] { return eval_map(*map_path, *mf, *store_path); }},
       {elm, [landmarks_path, lf, gate] { return eval_landmark_map(*landmarks_path, *lf, *gate); }},
       {evl,
-       [xf] {
+       [xf, evl] {
+         if (!xf->generated.score_seeds.empty()) {
+           GeneratedEvalFlags g = xf->generated;
+           g.frames = evl->count("--frames") ? xf->frames : g.frames;
+           g.seed = xf->seed;
+           g.floor_fit = !xf->no_floor_fit;
+           if (g.learn_seeds.empty()) g.knowledge_path = xf->knowledge;
+           return run_eval_landmarks_generated(g, std::cout);
+         }
+         if (!xf->generated.learn_seeds.empty() || evl->count("--pose-error") ||
+             evl->count("--free-frames")) {
+           std::cout << nlohmann::json{{"error",
+                                        "--learn-seeds, --pose-error and --free-frames need "
+                                        "--world-seeds"}}
+                            .dump()
+                     << "\n";
+           return 1;
+         }
          return run_eval_landmarks(
              xf->frames, xf->seed, load_scenario(xf->scenario).world_path,
              std::filesystem::exists(xf->knowledge) ? xf->knowledge : std::string(), xf->dump_dir,

@@ -31,14 +31,12 @@ TEST(LandmarkEvaluation, SmallSimRunMeetsSaneBounds) {
   const auto& door = j["classes"]["door"];
   const auto& ext = j["classes"]["fire_extinguisher"];
   ASSERT_GT(door["truths"].get<int>() + ext["truths"].get<int>(), 4);
-  int tp = 0, fp = 0, truths = 0;
+  // Each class on its own: a pooled figure would pass with one class never found.
   for (const auto* c : {&door, &ext}) {
-    tp += (*c)["true_positives"].get<int>();
-    fp += (*c)["false_positives"].get<int>();
-    truths += (*c)["truths"].get<int>();
+    ASSERT_GT((*c)["truths"].get<int>(), 0) << j.dump(1);
+    EXPECT_GE((*c)["precision"].get<double>(), 0.8) << j.dump(1);
+    EXPECT_GE((*c)["recall"].get<double>(), 0.5) << j.dump(1);
   }
-  EXPECT_GE(static_cast<double>(tp) / (tp + fp), 0.8) << j.dump(1);
-  EXPECT_GE(static_cast<double>(tp) / truths, 0.5) << j.dump(1);
   for (const auto* c : {&door, &ext}) {
     if ((*c)["centre_error_m"]["count"].get<int>() > 0) {
       EXPECT_LT((*c)["centre_error_m"]["median"].get<double>(), 0.1) << j.dump(1);
@@ -52,6 +50,80 @@ TEST(LandmarkEvaluation, SmallSimRunMeetsSaneBounds) {
   for (const char* m : {"sojka", "shi_tomasi", "harris"})
     EXPECT_TRUE(j["corner_error_px"].contains(m));
   EXPECT_TRUE(j["missed_detail"].is_array());
+}
+
+TEST(LandmarkEvaluation, SeedRangesParseAndOverlappingOnesAreRefused) {
+  const SeedRange r = parse_seed_range("10-19", "--world-seeds");
+  EXPECT_EQ(r.first, 10u);
+  EXPECT_EQ(r.last, 19u);
+  EXPECT_EQ(r.size(), 10u);
+  EXPECT_EQ(parse_seed_range("7", "x").size(), 1u);
+  for (const char* bad : {"", "a", "5-3", "1-", "-2", "1-2-3"})
+    EXPECT_THROW(parse_seed_range(bad, "--world-seeds"), std::invalid_argument) << bad;
+  WorldsEvaluationOptions o;
+  o.score = {10, 19};
+  o.learn = SeedRange{19, 25};
+  try {
+    evaluate_on_generated_worlds(o);
+    FAIL() << "overlapping ranges accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+  }
+  o.learn.reset();
+  EXPECT_THROW(evaluate_on_generated_worlds(o), std::invalid_argument);  // nothing to know
+}
+
+TEST(LandmarkEvaluation, GeneratedWorldReportsEachClassAndLandmarkFreeFrames) {
+  const LandmarkKnowledge knowledge = load_knowledge(kKnowledge);
+  WorldsEvaluationOptions o;
+  o.score = {1001, 1001};
+  o.per_world.frames = 6;
+  o.per_world.free_frames = 3;
+  o.per_world.pose_error = {2.0, 0.1};
+  const nlohmann::json j = evaluate_on_generated_worlds(o, &knowledge);
+  EXPECT_EQ(j["scoring_worlds"], "1001");
+  EXPECT_TRUE(j["learning_worlds"].is_null());
+  EXPECT_EQ(j["pose_error"]["pitch_deg"], 2.0);
+  ASSERT_EQ(j["worlds"].size(), 1u);
+  EXPECT_EQ(j["worlds"][0]["frames"], 6);
+  EXPECT_EQ(j["pooled"]["landmark_free_frames"], 3);
+  for (const char* c : {"door", "fire_extinguisher"}) {
+    const auto& s = j["summary"][c];
+    for (const char* key : {"precision", "recall", "recall_2_8m", "centre_error_median_m",
+                            "false_positives_per_landmark_free_frame", "truths"})
+      EXPECT_TRUE(s.contains(key)) << c << " " << key;
+    EXPECT_TRUE(s["false_positives_per_landmark_free_frame"].is_number()) << c;
+  }
+  EXPECT_TRUE(j["families"].contains(j["worlds"][0]["layout"].get<std::string>()));
+  EXPECT_EQ(j["worst_world"]["world_seed"], 1001);
+}
+
+// The shipped knowledge is what `comap-sim learn --world-seeds 100-105 --frames 24` learns
+// (tuning worlds; scores are taken on worlds 1000 and up).
+TEST(LandmarkEvaluation, ShippedKnowledgeIsRelearnedFromItsTuningWorlds) {
+  const LandmarkKnowledge shipped = load_knowledge(kKnowledge);
+  int used = 0;
+  const LandmarkKnowledge k =
+      learn_from_generated_worlds({100, 105}, 24, SimLearningOptions{}, &used);
+  ASSERT_EQ(k.classes.size(), shipped.classes.size());
+  for (std::size_t i = 0; i < k.classes.size(); ++i) {
+    const ClassModel &a = k.classes[i], &b = shipped.classes[i];
+    SCOPED_TRACE(a.name);
+    EXPECT_EQ(a.name, b.name);
+    EXPECT_EQ(a.examples, b.examples);
+    EXPECT_EQ(a.any_colour, b.any_colour);
+    EXPECT_EQ(a.handle, b.handle);
+    EXPECT_LT((a.size_min - b.size_min).cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_LT((a.size_max - b.size_max).cwiseAbs().maxCoeff(), 1e-3);
+    EXPECT_NEAR(a.bottom_min, b.bottom_min, 1e-3);
+    EXPECT_NEAR(a.bottom_max, b.bottom_max, 1e-3);
+    EXPECT_NEAR(a.min_fill, b.min_fill, 1e-3);
+    ASSERT_EQ(a.colours.size(), b.colours.size());
+    for (std::size_t c = 0; c < a.colours.size(); ++c) {
+      EXPECT_NEAR(a.colours[c].hsv[0], b.colours[c].hsv[0], 0.01);
+      EXPECT_NEAR(a.colours[c].hue_tolerance, b.colours[c].hue_tolerance, 0.01);
+    }
+  }
 }
 
 TEST(LandmarkEvaluation, LearningOnSimFramesGivesBothClasses) {
