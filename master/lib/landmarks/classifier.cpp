@@ -28,12 +28,18 @@ const char* rectangle_rejection(const Candidate& c, const Measurement& g,
 }
 
 // Where it stands: the bottom edge (or, when the bottom is unseen, the top edge less the
-// class's height, with slack for the height range) above the floor. Neither edge seen:
-// only the size says what it is.
-bool stands_where_the_class_does(const Candidate& c, const Measurement& g, const ClassModel& m) {
+// class's height, with slack for the height range) above the floor, with slack for the
+// pose's uncertainty (an edge's height is wrong by the height error plus its distance times
+// the pitch error). Neither edge seen: only the size says what it is.
+bool stands_where_the_class_does(const Candidate& c, const Measurement& g, const ClassModel& m,
+                                 const ClassifierOptions& o) {
   double bottom = g.bottom_height;
   if (c.bottom_unseen()) bottom = g.top_height - m.size_mean.y();
-  const double slack = c.bottom_unseen() ? (m.size_max.y() - m.size_min.y()) / 2 + 0.05 : 0.0;
+  const double pose_slack =
+      o.pose_height_error +
+      g.centre_camera.norm() * std::tan(std::abs(o.pose_pitch_error_deg) * M_PI / 180.0);
+  const double slack =
+      (c.bottom_unseen() ? (m.size_max.y() - m.size_min.y()) / 2 + 0.05 : 0.0) + pose_slack;
   if (c.bottom_unseen() && c.top_unseen()) return true;
   return !(bottom < m.bottom_min - slack || bottom > m.bottom_max + slack);
 }
@@ -62,7 +68,7 @@ ClassFit fit_class(const Candidate& c, const ClassModel& m, const LandmarkKnowle
   f.visibility_right = f.visibility_left * c.stereo.right_inside;
   if (f.visibility_left < k.min_visibility || f.visibility_right < k.min_visibility)
     return {"visibility"};
-  if (!stands_where_the_class_does(c, g, m)) return {"bottom height"};
+  if (!stands_where_the_class_does(c, g, m, o)) return {"bottom height"};
   const double size_dev = (g.size - m.size_mean).cwiseQuotient(m.size_mean).norm();
   f.score = std::clamp(1.0 - size_dev, 0.0, 1.0) * c.stereo.match_score;
   return f;

@@ -22,6 +22,10 @@ struct ClassifierOptions {
   double min_match_score = 0.6;
   double max_outline_off = 0.35;  // a rectangle's seen sides are straight
   double max_tilt = 0.35;         // radians between a rectangle's face and the vertical
+  // The uncertainty of the camera pose the frame comes with: the height of an edge above the
+  // floor is checked with a slack of pose_height_error + distance * tan(pose_pitch_error).
+  double pose_height_error = 0.0;     // metres
+  double pose_pitch_error_deg = 0.0;  // degrees
 };
 
 struct Classification {

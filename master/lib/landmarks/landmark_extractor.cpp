@@ -1,11 +1,13 @@
 #include "landmarks/landmark_extractor.h"
 
+#include <algorithm>
 #include <chrono>
 #include <opencv2/imgproc.hpp>
 
 #include "landmarks/candidate_measurement.h"
 #include "landmarks/classifier.h"
 #include "landmarks/dense_stereo.h"
+#include "landmarks/floor_from_stereo.h"
 #include "landmarks/handle_evidence.h"
 #include "landmarks/landmark_corners.h"
 #include "landmarks/landmark_lifting.h"
@@ -160,15 +162,27 @@ LandmarkExtraction LandmarkExtractor::extract(const camera::StereoFrame& in) con
     out.timings.dense_stereo = ms_since(t);
   }
 
+  out.T_world_left = in.T_world_left;
+  LandmarkExtractorOptions options = options_;
+  if (options_.floor_from_stereo && !out.disparity.empty()) {
+    out.floor = fit_floor(out.disparity, in.camera, in.T_world_left, 0.0, options_.floor);
+    if (out.floor.ok) {
+      out.T_world_left = pose_on_floor(in.T_world_left, out.floor, 0.0);
+      ClassifierOptions& c = options.classifier;
+      c.pose_pitch_error_deg = std::min(c.pose_pitch_error_deg, options_.fitted_pitch_error_deg);
+      c.pose_height_error = std::min(c.pose_height_error, options_.fitted_height_error);
+    }
+  }
+
   t = Clock::now();
   const Segmentation seg = grow_regions(pre, options_.regions);
   out.timings.regions = ms_since(t);
   record_segmentation(seg, out);
 
   t = Clock::now();
-  const FrameView frame{pre, right_grey, out.disparity, in.camera, in.T_world_left};
+  const FrameView frame{pre, right_grey, out.disparity, in.camera, out.T_world_left};
   const RegionStereoOptions stereo = region_stereo_options(options_.stereo, pre.gain);
-  RegionSteps steps{in, frame, seg, stereo, knowledge_, options_, out};
+  RegionSteps steps{in, frame, seg, stereo, knowledge_, options, out};
   for (const Region& r : seg.regions) {
     if (!plausible_region(r, knowledge_)) continue;
     ++out.candidates;

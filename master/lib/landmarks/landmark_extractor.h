@@ -4,7 +4,8 @@
 //
 // 1. Pre-processing (preprocess.h) of the left image, and the right image in grey.
 // 2. Optionally, dense stereo (dense_stereo.h) over the whole frame, the context for
-//    occlusion and for telling doors from free-standing boxes.
+//    occlusion and for telling doors from free-standing boxes, and the floor fitted in it
+//    (floor_from_stereo.h): gravity and the camera's height from the stereo data.
 // 3. Multi-level region growing (region_growing.h).
 // 4. Per region that could be any class (classifier.h, plausible_region):
 //    a. measurement (candidate_measurement.h): clipped sides, region stereo
@@ -50,7 +51,9 @@ struct LandmarkExtraction {
   std::vector<RejectedCandidate> rejected;
   StageTimings timings;
   int regions = 0, level1_regions = 0, false_boundaries_removed = 0, candidates = 0;
-  cv::Mat disparity;                   // dense, CV_32F (empty when disabled)
+  cv::Mat disparity;  // dense, CV_32F (empty when disabled)
+  FloorFit floor;     // the floor fitted in it (ok: the pose used is corrected)
+  Eigen::Isometry3d T_world_left = Eigen::Isometry3d::Identity();  // the pose used
   std::vector<cv::Rect> region_boxes;  // every region of the segmentation (diagnostics)
   cv::Mat region_labels;               // CV_32S at region scale (diagnostics)
 };

@@ -2,6 +2,7 @@
 // The options of every step of the landmark extractor (landmark_extractor.h).
 #include "landmarks/classifier.h"
 #include "landmarks/dense_stereo.h"
+#include "landmarks/floor_from_stereo.h"
 #include "landmarks/preprocess.h"
 #include "landmarks/region_growing.h"
 #include "landmarks/region_stereo.h"
@@ -30,6 +31,13 @@ struct LandmarkExtractorOptions {
   // metres) is taken for the floor.
   double dense_disparity_noise = 1.0;
   double floor_tolerance = 0.1;
+  // Gravity and floor height from the dense disparity (floor_from_stereo.h) instead of the
+  // frame's pose, when the floor is seen; the classifier's pose uncertainty is then the fit's
+  // (at most the one it was given).
+  bool floor_from_stereo = true;
+  FloorFitOptions floor;
+  double fitted_pitch_error_deg = 0.5;
+  double fitted_height_error = 0.03;
 };
 
 }  // namespace comap::master::landmarks

@@ -19,6 +19,12 @@ bool ColourPrototype::matches(const cv::Vec3f& c) const {
 }
 
 const ColourPrototype* ClassModel::colour_match(const cv::Vec3f& c) const {
+  static const ColourPrototype kAny = [] {
+    ColourPrototype p;
+    p.achromatic = true;  // no hue test; saturation and value over their whole ranges
+    return p;
+  }();
+  if (any_colour) return &kAny;
   const ColourPrototype* best = nullptr;
   double best_d = 0;
   for (const auto& p : colours) {

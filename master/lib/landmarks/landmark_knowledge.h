@@ -41,7 +41,13 @@ struct ClassModel {
   bool handle = false;
   double handle_height = 1.05, handle_inset = 0.12;
   std::vector<ColourPrototype> colours;
-  // The matching prototype closest in hue (in value for achromatic ones), or null.
+  // The class is not told by its paint (doors come in any): every colour matches, and what
+  // colour still says is the homogeneity of the region (region growing keeps regions of one
+  // colour). Learned when the examples' colours fall into more clusters than the learning's
+  // max_colour_prototypes; written `colours: any`.
+  bool any_colour = false;
+  // The matching prototype closest in hue (in value for achromatic ones), or null; with
+  // any_colour, a prototype that matches every colour.
   const ColourPrototype* colour_match(const cv::Vec3f& hsv) const;
 };
 

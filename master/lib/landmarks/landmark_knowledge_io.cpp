@@ -74,8 +74,12 @@ ClassModel parse_class(const YAML::Node& item, const std::string& source,
   }
   const YAML::Node colours = f.node("colours");
   f.finish();
-  for (const YAML::Node& c : config::sequence(colours, source, "colours"))
-    m.colours.push_back(parse_colour(c, source));
+  if (colours.IsScalar() && colours.Scalar() == "any") {
+    m.any_colour = true;  // the class is not told by its paint
+  } else {
+    for (const YAML::Node& c : config::sequence(colours, source, "colours"))
+      m.colours.push_back(parse_colour(c, source));
+  }
   return m;
 }
 
@@ -141,7 +145,12 @@ std::string knowledge_to_yaml(const LandmarkKnowledge& k) {
       pair(m.handle_height, m.handle_inset);
     else
       y << YAML::Null;
-    y << YAML::Key << "colours" << YAML::Value << YAML::BeginSeq;
+    y << YAML::Key << "colours" << YAML::Value;
+    if (m.any_colour) {
+      y << "any" << YAML::EndMap;
+      continue;
+    }
+    y << YAML::BeginSeq;
     for (const ColourPrototype& p : m.colours) {
       y << YAML::Flow << YAML::BeginMap;
       y << YAML::Key << "hsv" << YAML::Value << YAML::Flow << YAML::BeginSeq << p.hsv[0] << p.hsv[1]

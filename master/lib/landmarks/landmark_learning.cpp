@@ -61,6 +61,9 @@ void learn_geometry(const ExampleList& list, const LearningOptions& o, ClassMode
 }
 
 // A handle when most examples have one (its mean position).
+// Height and inset offsets from the mean handle that the search window still covers (metres).
+constexpr double kHandlePlaceHeight = 0.05, kHandlePlaceInset = 0.08;
+
 void learn_handle(const ExampleList& list, ClassModel& m) {
   int with_handle = 0;
   Eigen::Vector2d handle_sum = Eigen::Vector2d::Zero();
@@ -69,11 +72,20 @@ void learn_handle(const ExampleList& list, ClassModel& m) {
       ++with_handle;
       handle_sum += *e->handle;
     }
-  if (with_handle * 5 >= static_cast<int>(list.size()) * 4) {
-    m.handle = true;
-    m.handle_height = handle_sum.x() / with_handle;
-    m.handle_inset = handle_sum.y() / with_handle;
-  }
+  if (with_handle * 5 < static_cast<int>(list.size()) * 4) return;
+  const Eigen::Vector2d mean = handle_sum / with_handle;
+  // The handle is looked for in one place (handle_evidence.h): only when 4 in 5 of the
+  // handles sit there (within the search window's half size) is it part of the model. Across
+  // buildings handles vary (levers, knobs, bars, heights, double doors): no handle model.
+  int in_place = 0;
+  for (const auto* e : list)
+    if (e->handle && std::abs(e->handle->x() - mean.x()) <= kHandlePlaceHeight &&
+        std::abs(e->handle->y() - mean.y()) <= kHandlePlaceInset)
+      ++in_place;
+  if (in_place * 5 < with_handle * 4) return;
+  m.handle = true;
+  m.handle_height = mean.x();
+  m.handle_inset = mean.y();
 }
 
 struct ColourCluster {
@@ -161,6 +173,11 @@ LandmarkKnowledge learn_from_examples(const std::vector<LabelledExample>& exampl
     learn_geometry(list, o, m);
     learn_handle(list, m);
     m.colours = learn_colours(list, o);
+    if (o.max_colour_prototypes > 0 &&
+        static_cast<int>(m.colours.size()) > o.max_colour_prototypes) {
+      m.colours.clear();
+      m.any_colour = true;
+    }
     k.classes.push_back(m);
   }
   return k;

@@ -6,10 +6,13 @@
 //  - size: the mean, and the range seen widened by size_margin;
 //  - bottom height: the range seen widened by bottom_margin (any height when none is known);
 //  - fill: a low quantile of the fills seen less fill_margin, within [0.5, 0.9];
-//  - handle: when at least 4 examples in 5 have one, at their mean position;
+//  - handle: when at least 4 examples in 5 have one, at their mean position, and 4 in 5 of
+//    those sit within 5 cm (height) and 8 cm (inset) of it: one place to look for it;
 //  - colours: achromatic examples share one prototype, chromatic ones cluster by hue and
 //    saturation; each prototype's tolerances cover its members, with margins, and any value
-//    down to value_floor times the darkest seen (lighting varies).
+//    down to value_floor times the darkest seen (lighting varies). A class whose colours fall
+//    into more than max_colour_prototypes clusters is not told by its colour: it takes any
+//    (ClassModel::any_colour).
 #include <Eigen/Core>
 #include <limits>
 #include <opencv2/core.hpp>
@@ -48,6 +51,7 @@ struct LearningOptions {
   float saturation_margin = 30.0f;
   float value_floor = 0.35f;  // v_min = this times the darkest seen (lighting varies); v_max 255
   float achromatic_saturation = 45.0f;
+  int max_colour_prototypes = 6;  // more clusters than this: any colour (0: no limit)
 };
 
 // One model per class, classes in name order. Throws std::invalid_argument for an example

@@ -60,5 +60,18 @@ TEST(Classifier, AcceptsADoorAndAnExtinguisherRejectsAWideRectangleAndABin) {
   EXPECT_EQ(classify(hidden, k).landmark_class, "door");
 }
 
+TEST(Classifier, BottomHeightToleratesThePoseUncertaintyItIsGiven) {
+  const LandmarkKnowledge k = testing::measured_knowledge();
+  const cv::Vec3f blue(223.0f, 210.0f, 160.0f);
+  // A door measured 0.25 m above the floor, 3 m away: a pose 0.1 m too low and pitched.
+  const Candidate lifted = candidate(0.9, 2.05, 0.25, blue);
+  EXPECT_NE(classify(lifted, k).reason.find("door: bottom height"), std::string::npos);
+  ClassifierOptions o;
+  o.pose_height_error = 0.1;
+  EXPECT_TRUE(classify(lifted, k, o).landmark_class.empty());  // 0.1 m slack is not enough
+  o.pose_pitch_error_deg = 2.0;                                // + 3 m * tan(2 deg) = 0.105 m
+  EXPECT_EQ(classify(lifted, k, o).landmark_class, "door");
+}
+
 }  // namespace classifier_test
 }  // namespace comap::master::landmarks

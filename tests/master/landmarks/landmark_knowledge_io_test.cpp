@@ -49,6 +49,20 @@ TEST(LandmarkKnowledgeIo, YamlRoundTripAndStrictKeys) {
   EXPECT_THROW(load_knowledge("/nonexistent/k.yaml"), std::exception);
 }
 
+TEST(LandmarkKnowledgeIo, AnyColourRoundTripsAndMatchesEveryColour) {
+  LandmarkKnowledge k = testing::measured_knowledge();
+  ASSERT_FALSE(k.classes.empty());
+  k.classes[0].any_colour = true;
+  k.classes[0].colours.clear();
+  const std::string text = knowledge_to_yaml(k);
+  EXPECT_NE(text.find("colours: any"), std::string::npos) << text;
+  const LandmarkKnowledge back = parse_knowledge(text, "k.yaml");
+  ASSERT_TRUE(back.classes[0].any_colour);
+  for (const cv::Vec3f hsv : {cv::Vec3f(0, 0, 10), cv::Vec3f(200, 250, 90), cv::Vec3f(40, 30, 250)})
+    EXPECT_NE(back.classes[0].colour_match(hsv), nullptr);
+  for (std::size_t i = 1; i < back.classes.size(); ++i) EXPECT_FALSE(back.classes[i].any_colour);
+}
+
 TEST(LandmarkKnowledgeIo, MeasuredObjectErrorsNameTheLine) {
   try {
     parse_measured_objects(
@@ -68,9 +82,18 @@ TEST(LandmarkKnowledgeIo, ShippedKnowledgeLoads) {
   const ClassModel* door = k.find("door");
   const ClassModel* ext = k.find("fire_extinguisher");
   ASSERT_TRUE(door && ext);
-  EXPECT_TRUE(door->handle);
-  EXPECT_GE(door->colours.size(), 5u);  // red, blue, green, yellow, grey doors
-  EXPECT_NEAR(ext->size_mean.x(), 0.16, 0.03);
+  // Learned across buildings: a door is told by its geometry, not its paint or its handle's
+  // place; an extinguisher is red (EN 3) and of the sizes sold.
+  EXPECT_TRUE(door->any_colour);
+  EXPECT_FALSE(door->handle);
+  EXPECT_LE(door->size_min.x(), 0.78);
+  EXPECT_GE(door->size_max.x(), 1.2);
+  EXPECT_LE(door->size_min.y(), 1.96);
+  EXPECT_GE(door->size_max.y(), 2.2);
+  EXPECT_FALSE(ext->any_colour);
+  EXPECT_FALSE(ext->colours.empty());
+  EXPECT_LE(ext->bottom_min, 0.0);
+  EXPECT_GE(ext->bottom_max, 1.2);
   EXPECT_GT(k.min_visibility, 0.7);
 }
 

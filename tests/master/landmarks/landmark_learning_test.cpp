@@ -58,6 +58,44 @@ TEST(LandmarkLearning, ObservedColoursClusterByHueAndSaturation) {
   EXPECT_THROW(learn_from_examples({LabelledExample{}}), std::invalid_argument);
 }
 
+TEST(LandmarkLearning, ManyPaintsMeanTheClassIsNotToldByColour) {
+  std::vector<LabelledExample> ex;
+  for (float h : {0.0f, 40.0f, 80.0f, 120.0f, 160.0f, 200.0f, 240.0f, 280.0f}) {
+    LabelledExample e;
+    e.landmark_class = "door";
+    e.size = {0.9, 2.05};
+    e.bottom_height = 0.0;
+    e.observed_hsv = cv::Vec3f(h, 200.0f, 120.0f);
+    e.fill = 0.95;
+    ex.push_back(e);
+  }
+  LearningOptions o;
+  o.max_colour_prototypes = 4;
+  const LandmarkKnowledge k = learn_from_examples(ex, o);
+  EXPECT_TRUE(k.classes[0].any_colour);
+  EXPECT_TRUE(k.classes[0].colours.empty());
+  o.max_colour_prototypes = 0;  // no limit: one prototype per paint
+  const LandmarkKnowledge each = learn_from_examples(ex, o);
+  EXPECT_FALSE(each.classes[0].any_colour);
+  EXPECT_EQ(each.classes[0].colours.size(), 8u);
+}
+
+TEST(LandmarkLearning, HandlesInManyPlacesGiveNoHandleModel) {
+  std::vector<LabelledExample> ex;
+  for (int i = 0; i < 10; ++i) {
+    LabelledExample e;
+    e.landmark_class = "door";
+    e.size = {0.9, 2.05};
+    e.bottom_height = 0.0;
+    // Levers at 0.9-1.1 m, some of them beside the meeting edge of a double door.
+    e.handle = Eigen::Vector2d(0.9 + 0.022 * i, i % 3 == 0 ? 0.55 : 0.1);
+    ex.push_back(e);
+  }
+  EXPECT_FALSE(learn_from_examples(ex).classes[0].handle);
+  for (auto& e : ex) e.handle = Eigen::Vector2d(1.0 + 0.001 * e.handle->x(), 0.12);
+  EXPECT_TRUE(learn_from_examples(ex).classes[0].handle);
+}
+
 TEST(LandmarkLearning, AHandleNeedsFourExamplesInFive) {
   std::vector<LabelledExample> ex(5);
   for (auto& e : ex) {
