@@ -598,8 +598,16 @@ nlohmann::json summary_of(const nlohmann::json& classes) {
   return out;
 }
 
-double recall_or_zero(const nlohmann::json& c) {
-  return c["recall"].is_number() ? c["recall"].get<double>() : 0.0;
+// The mean recall over the classes the world has truths of (1 when it has none).
+double mean_recall(const nlohmann::json& classes) {
+  double sum = 0.0;
+  int n = 0;
+  for (const char* name : kClasses)
+    if (classes[name]["recall"].is_number()) {
+      sum += classes[name]["recall"].get<double>();
+      ++n;
+    }
+  return n > 0 ? sum / n : 1.0;
 }
 
 }  // namespace
@@ -647,8 +655,7 @@ nlohmann::json evaluate_on_generated_worlds(const WorldsEvaluationOptions& o,
                             {"landmark_free_frames", r["landmark_free_frames"]},
                             {"classes", summary_of(r["classes"])},
                             {"rejections", r["rejections"]}};
-    const double score =
-        recall_or_zero(r["classes"]["door"]) + recall_or_zero(r["classes"]["fire_extinguisher"]);
+    const double score = mean_recall(r["classes"]);
     if (score < worst_score) {
       worst_score = score;
       worst = entry;

@@ -96,8 +96,8 @@ struct WorldsEvaluationOptions {
 
 // Scores every world of `score` (knowledge given, or learned on `learn`): one JSON with the
 // pooled figures per class, the figures per layout family and per world, and the worst world
-// (lowest door recall + extinguisher recall). Throws std::invalid_argument for overlapping
-// ranges or neither knowledge nor learning range.
+// (lowest mean recall over the classes it has truths of). Throws std::invalid_argument for
+// overlapping ranges or neither knowledge nor learning range.
 nlohmann::json evaluate_on_generated_worlds(const WorldsEvaluationOptions& options,
                                             const landmarks::LandmarkKnowledge* given = nullptr);
 

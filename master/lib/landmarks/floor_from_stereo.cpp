@@ -16,7 +16,7 @@ struct FloorPlane {
 };
 
 double tolerance(const Eigen::Vector3d& p, const FloorFitOptions& o) {
-  return o.inlier_distance + o.inlier_per_m2 * p.z() * p.z();
+  return o.inlier_distance + o.inlier_per_m * p.z();
 }
 
 // Least squares plane of the points, oriented like `up`.
@@ -66,6 +66,7 @@ FloorFit fit_floor(const cv::Mat& disparity, const camera::StereoCamera& cam,
   };
   const double cos_tilt = std::cos(o.max_tilt_error);
   int best_count = 0;
+  double best_cost = 0.0;
   FloorPlane best{up0, h0};
   for (int it = 0; it < o.iterations; ++it) {
     const Eigen::Vector3d &a = pts[next()], &b = pts[next()], &c = pts[next()];
@@ -75,20 +76,31 @@ FloorFit fit_floor(const cv::Mat& disparity, const camera::StereoCamera& cam,
     if (n.dot(up0) < 0) n = -n;
     const double h = -n.dot(a);
     if (n.dot(up0) < cos_tilt || std::abs(h - h0) > o.max_height_error) continue;
-    int count = 0;
-    for (std::size_t i = 0; i < pts.size(); i += 2)  // every other point scores
-      count += std::abs(n.dot(pts[i]) + h) <= tolerance(pts[i], o);
-    if (count > best_count) {
-      best_count = count;
+    // MSAC: inliers score by how well they fit, so a plane tilted to take in the foot of a
+    // wall loses to the floor's own.
+    double cost = 0.0;
+    for (std::size_t i = 0; i < pts.size(); i += 2) {  // every other point scores
+      const double tol = tolerance(pts[i], o);
+      const double r = (n.dot(pts[i]) + h) / tol;
+      cost += std::min(r * r, 1.0);
+    }
+    if (best_count == 0 || cost < best_cost) {
+      best_count = 1;
+      best_cost = cost;
       best = {n, h};
     }
   }
+  // Least squares on the inliers, twice (the second time on the refined plane's inliers).
+  FloorPlane refined = best;
   std::vector<Eigen::Vector3d> inliers;
-  for (const auto& p : pts)
-    if (std::abs(best.n.dot(p) + best.h) <= tolerance(p, o)) inliers.push_back(p);
-  fit.inliers = static_cast<int>(inliers.size());
-  if (fit.inliers < o.min_inliers) return fit;
-  const FloorPlane refined = refine(inliers, up0);
+  for (int round = 0; round < 2; ++round) {
+    inliers.clear();
+    for (const auto& p : pts)
+      if (std::abs(refined.n.dot(p) + refined.h) <= tolerance(p, o)) inliers.push_back(p);
+    fit.inliers = static_cast<int>(inliers.size());
+    if (fit.inliers < o.min_inliers) return fit;
+    refined = refine(inliers, up0);
+  }
   if (refined.n.dot(up0) < cos_tilt || std::abs(refined.h - h0) > o.max_height_error) return fit;
   fit.ok = true;
   fit.normal_camera = refined.n;

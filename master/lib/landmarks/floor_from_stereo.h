@@ -7,11 +7,12 @@
 // 1. Points: every `stride`-th pixel of the lower half with a valid disparity, triangulated in
 //    the left camera frame, up to max_range; only those the given pose could take for floor
 //    (within max_height_error + range * tan(max_tilt_error) of its floor plane) are kept.
-// 2. RANSAC over point triples (deterministic): planes within the pose's uncertainty of its
-//    floor; inliers within inlier_distance + inlier_per_m2 * z^2 (stereo depth error grows
-//    with the square of the depth).
+// 2. MSAC over point triples (deterministic): planes within the pose's uncertainty of its
+//    floor, scored by truncated squared residuals in units of the inlier tolerance
+//    inlier_distance + inlier_per_m * z (the depth error grows with z^2, but a floor seen at
+//    grazing angle h / z turns only that share of it into its normal).
 // 3. The best plane refined by least squares (the smallest eigenvector of the inliers'
-//    scatter); accepted with at least min_inliers.
+//    scatter), twice; accepted with at least min_inliers.
 // pose_on_floor then turns the camera so that the fitted normal is the world's up, and sets
 // its height to its distance from the plane above the world floor (z = floor_z).
 #include <Eigen/Geometry>

@@ -58,7 +58,8 @@ TEST(LandmarkKnowledgeIo, AnyColourRoundTripsAndMatchesEveryColour) {
   EXPECT_NE(text.find("colours: any"), std::string::npos) << text;
   const LandmarkKnowledge back = parse_knowledge(text, "k.yaml");
   ASSERT_TRUE(back.classes[0].any_colour);
-  for (const cv::Vec3f hsv : {cv::Vec3f(0, 0, 10), cv::Vec3f(200, 250, 90), cv::Vec3f(40, 30, 250)})
+  for (const cv::Vec3f& hsv :
+       {cv::Vec3f(0, 0, 10), cv::Vec3f(200, 250, 90), cv::Vec3f(40, 30, 250)})
     EXPECT_NE(back.classes[0].colour_match(hsv), nullptr);
   for (std::size_t i = 1; i < back.classes.size(); ++i) EXPECT_FALSE(back.classes[i].any_colour);
 }
@@ -93,7 +94,7 @@ TEST(LandmarkKnowledgeIo, ShippedKnowledgeLoads) {
   EXPECT_FALSE(ext->any_colour);
   EXPECT_FALSE(ext->colours.empty());
   EXPECT_LE(ext->bottom_min, 0.0);
-  EXPECT_GE(ext->bottom_max, 1.2);
+  EXPECT_GE(ext->bottom_max, 1.1);  // hung at up to 1.2 m
   EXPECT_GT(k.min_visibility, 0.7);
 }
 

@@ -104,11 +104,11 @@ TEST(LandmarkLearning, AHandleNeedsFourExamplesInFive) {
   }
   for (int i = 0; i < 3; ++i) ex[i].handle = Eigen::Vector2d(1.0, 0.1);
   EXPECT_FALSE(learn_from_examples(ex).classes[0].handle);
-  ex[3].handle = Eigen::Vector2d(1.1, 0.2);
+  ex[3].handle = Eigen::Vector2d(1.04, 0.15);
   const ClassModel m = learn_from_examples(ex).classes[0];
   EXPECT_TRUE(m.handle);
-  EXPECT_NEAR(m.handle_height, 1.025, 1e-12);
-  EXPECT_NEAR(m.handle_inset, 0.125, 1e-12);
+  EXPECT_NEAR(m.handle_height, 1.01, 1e-12);
+  EXPECT_NEAR(m.handle_inset, 0.1125, 1e-12);
   EXPECT_EQ(m.bottom_min, -10.0);  // no bottom height known: anywhere
   EXPECT_EQ(m.min_fill, LearningOptions{}.default_min_fill);
 }
