@@ -28,7 +28,7 @@ struct FloorFitOptions {
   double max_tilt_error = 0.1;     // radians the given pose may be off in pitch and roll
   double max_height_error = 0.25;  // metres the given pose may be off in height
   double inlier_distance = 0.015;  // metres
-  double inlier_per_m2 = 0.004;    // metres per square metre of depth
+  double inlier_per_m = 0.004;     // metres of tolerance per metre of depth
   int iterations = 80;
   int min_inliers = 200;
 };
