@@ -90,17 +90,22 @@ FloorFit fit_floor(const cv::Mat& disparity, const camera::StereoCamera& cam,
       best = {n, h};
     }
   }
-  // Least squares on the inliers, twice (the second time on the refined plane's inliers).
+  // Least squares on the inliers, three times with the tolerance halved each time: the foot
+  // of a wall within the full tolerance of the floor would tilt and lift a single fit; a
+  // round that keeps too few inliers ends the shrinking (the last plane stands).
   FloorPlane refined = best;
   std::vector<Eigen::Vector3d> inliers;
-  for (int round = 0; round < 2; ++round) {
+  int rounds = 0;
+  for (const double scale : {1.0, 0.5, 0.25}) {
     inliers.clear();
     for (const auto& p : pts)
-      if (std::abs(refined.n.dot(p) + refined.h) <= tolerance(p, o)) inliers.push_back(p);
+      if (std::abs(refined.n.dot(p) + refined.h) <= scale * tolerance(p, o)) inliers.push_back(p);
+    if (static_cast<int>(inliers.size()) < o.min_inliers) break;
     fit.inliers = static_cast<int>(inliers.size());
-    if (fit.inliers < o.min_inliers) return fit;
     refined = refine(inliers, up0);
+    ++rounds;
   }
+  if (rounds == 0) return fit;
   if (refined.n.dot(up0) < cos_tilt || std::abs(refined.h - h0) > o.max_height_error) return fit;
   fit.ok = true;
   fit.normal_camera = refined.n;

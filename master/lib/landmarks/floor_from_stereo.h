@@ -12,7 +12,8 @@
 //    inlier_distance + inlier_per_m * z (the depth error grows with z^2, but a floor seen at
 //    grazing angle h / z turns only that share of it into its normal).
 // 3. The best plane refined by least squares (the smallest eigenvector of the inliers'
-//    scatter), twice; accepted with at least min_inliers.
+//    scatter), three times with the tolerance halved each time (the foot of a wall within the
+//    full tolerance would bias one fit); accepted with at least min_inliers.
 // pose_on_floor then turns the camera so that the fitted normal is the world's up, and sets
 // its height to its distance from the plane above the world floor (z = floor_z).
 #include <Eigen/Geometry>

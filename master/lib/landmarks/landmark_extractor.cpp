@@ -47,6 +47,13 @@ const ClassModel* accepted_model(const Candidate& c, const FrameView& frame,
     cls.reason = "protrudes from the wall";
     model = nullptr;
   }
+  if (model && model->shape == Shape::cylinder && !frame.disparity.empty() &&
+      flush_with_wall(frame.disparity, c.box, c.stereo.plane, frame.camera,
+                      options.min_cylinder_standoff)) {
+    cls.landmark_class.clear();
+    cls.reason = "flush with the wall";
+    model = nullptr;
+  }
   return model;
 }
 

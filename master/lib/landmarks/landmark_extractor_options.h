@@ -24,6 +24,9 @@ struct LandmarkExtractorOptions {
   // A door that stands against the surroundings by more than this (metres) in the dense
   // disparity is a cabinet or other free-standing box, not a door set in a wall.
   double max_door_protrusion = 0.2;
+  // A cylinder (extinguisher) whose wall lies less than this (metres) behind its face on both
+  // sides is flush with the wall: a sign or poster of its colour, not an object mounted on it.
+  double min_cylinder_standoff = 0.05;
   // A surface nearer than the region's plane by this much (metres) beside a side occludes it.
   double occluder_margin = 0.3;
   // Dense stereo's disparity noise (pixels): an occluder must be nearer by more than it, and

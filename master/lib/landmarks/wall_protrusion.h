@@ -18,4 +18,11 @@ bool protrudes_from_wall(const cv::Mat& disparity, const cv::Rect& box,
                          const DisparityPlane& face_plane, const camera::StereoCamera& camera,
                          double max_protrusion);
 
+// An object mounted on a wall (an extinguisher) stands out of it by its own depth; a decal of
+// its colour (a sign, a poster) does not. True when the wall is seen on both sides of `box`
+// (the same strips) and both lie less than `min_standoff` metres behind the face's plane.
+bool flush_with_wall(const cv::Mat& disparity, const cv::Rect& box,
+                     const DisparityPlane& face_plane, const camera::StereoCamera& camera,
+                     double min_standoff);
+
 }  // namespace comap::master::landmarks
