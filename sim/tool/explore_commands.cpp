@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "commands.h"
+#include "dds/cli_checks.h"
 #include "exploration_run.h"
 #include "world_reader.h"
 
@@ -121,7 +122,7 @@ struct CommonFlags {
 
 void add_common(CLI::App* app, CommonFlags& f, bool single) {
   if (single) {
-    app->add_option("--slaves", f.slaves, "number of slaves")->check(CLI::Range(1, 64));
+    app->add_option("--slaves", f.slaves, "number of slaves")->check(cli::finite_range(1, 64));
     app->add_option("--allocator", f.allocator, "coordinated | greedy")
         ->check(CLI::IsMember({"coordinated", "greedy"}));
     app->add_option("--seed", f.seed, "seed of the scans' noise and the odometry's drift");
@@ -129,21 +130,21 @@ void add_common(CLI::App* app, CommonFlags& f, bool single) {
   app->add_option("--start", f.start, "X Y YAW_DEG of the first slave (the others ahead of it)")
       ->expected(3);
   app->add_option("--max-seconds", f.max_seconds, "simulated time limit")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   app->add_option("--drift-scale", f.drift_scale, "scales every odometry error (0: exact)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_non_negative());
   app->add_option("--min-gain-cells", f.min_gain_cells,
                   "a scan must be expected to see this many unknown 0.1 m cells")
-      ->check(CLI::Range(1, 100000));
+      ->check(cli::finite_range(1, 100000));
   app->add_option("--gain-range", f.gain_range, "metres a scan is expected to see")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   app->add_option("--keep-bonus", f.keep_bonus,
                   "coordinated: a slave's own target bids this much higher")
-      ->check(CLI::Range(1.0, 10.0));
+      ->check(cli::finite_range(1.0, 10.0));
   app->add_option("--survey-spacing", f.survey.spacing, "reference survey lattice, metres")
-      ->check(CLI::PositiveNumber);
+      ->check(cli::finite_positive());
   app->add_option("--survey-headings", f.survey.headings, "reference survey headings")
-      ->check(CLI::Range(1, 16));
+      ->check(cli::finite_range(1, 16));
 }
 
 ExplorationRunOptions run_options(const CommonFlags& f) {
@@ -263,8 +264,8 @@ std::vector<Command> add_explore_commands(CLI::App& app) {
   add_common(one, f1, true);
   one->add_flag("--curve", curve, "add the completeness after every scan");
   one->add_option("--silent-slave", silent, "this slave (1..N) stops answering at --silent-at")
-      ->check(CLI::PositiveNumber);
-  one->add_option("--silent-at", silent_at, "simulated seconds")->check(CLI::NonNegativeNumber);
+      ->check(cli::finite_positive());
+  one->add_option("--silent-at", silent_at, "simulated seconds")->check(cli::finite_non_negative());
   out.push_back({one, [] {
                    ExplorationRunOptions o = run_options(f1);
                    if (silent > 0) {
@@ -293,7 +294,7 @@ std::vector<Command> add_explore_commands(CLI::App& app) {
   static std::string out_dir = "out/explore";
   bench->add_option("--world", worlds, "world YAML (repeat)")->required()->check(CLI::ExistingFile);
   bench->add_option("--slaves", counts, "slave counts")->delimiter(',');
-  bench->add_option("--seeds", seeds, "seeds per configuration")->check(CLI::Range(1, 1000));
+  bench->add_option("--seeds", seeds, "seeds per configuration")->check(cli::finite_range(1, 1000));
   bench->add_option("--first-seed", first_seed, "the first seed (then +1 ...)");
   bench->add_option("--out", out_dir, "folder for explore_bench.json and explore_completeness.png")
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);

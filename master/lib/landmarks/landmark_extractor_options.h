@@ -2,6 +2,7 @@
 // The options of every step of the landmark extractor (landmark_extractor.h).
 #include "landmarks/classifier.h"
 #include "landmarks/dense_stereo.h"
+#include "landmarks/floor_from_stereo.h"
 #include "landmarks/preprocess.h"
 #include "landmarks/region_growing.h"
 #include "landmarks/region_stereo.h"
@@ -23,6 +24,9 @@ struct LandmarkExtractorOptions {
   // A door that stands against the surroundings by more than this (metres) in the dense
   // disparity is a cabinet or other free-standing box, not a door set in a wall.
   double max_door_protrusion = 0.2;
+  // A cylinder (extinguisher) whose wall lies less than this (metres) behind its face on both
+  // sides is flush with the wall: a sign or poster of its colour, not an object mounted on it.
+  double min_cylinder_standoff = 0.05;
   // A surface nearer than the region's plane by this much (metres) beside a side occludes it.
   double occluder_margin = 0.3;
   // Dense stereo's disparity noise (pixels): an occluder must be nearer by more than it, and
@@ -30,6 +34,13 @@ struct LandmarkExtractorOptions {
   // metres) is taken for the floor.
   double dense_disparity_noise = 1.0;
   double floor_tolerance = 0.1;
+  // Gravity and floor height from the dense disparity (floor_from_stereo.h) instead of the
+  // frame's pose, when the floor is seen; the classifier's pose uncertainty is then the fit's
+  // (at most the one it was given).
+  bool floor_from_stereo = true;
+  FloorFitOptions floor;
+  double fitted_pitch_error_deg = 0.5;
+  double fitted_height_error = 0.03;
 };
 
 }  // namespace comap::master::landmarks
