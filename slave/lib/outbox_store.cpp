@@ -4,6 +4,8 @@
 
 #include <utility>
 
+#include "sqlite/statement.h"
+
 namespace comap::slave {
 // Named, not anonymous: the unity build batches this file with others, and Statements (a
 // member of a class with external linkage) holds these types.
@@ -24,27 +26,9 @@ CREATE TABLE IF NOT EXISTS outbox(
   payload  BLOB    NOT NULL);
 )sql";
 
-struct StmtDeleter {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
-
-// Resets a statement when a use of it ends, however it ends.
-struct Use {
-  explicit Use(sqlite3_stmt* s) : stmt(s) {}
-  ~Use() {
-    sqlite3_reset(stmt);
-    sqlite3_clear_bindings(stmt);
-  }
-  Use(const Use&) = delete;
-  Use& operator=(const Use&) = delete;
-  sqlite3_stmt* stmt;
-};
-
-std::string column_text(sqlite3_stmt* s, int i) {
-  const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
-  return p ? std::string(p, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
-}
+using Stmt = sqlite::Statement;
+using Use = sqlite::StatementUse;
+using sqlite::column_text;
 
 }  // namespace outbox_sql
 
