@@ -42,7 +42,7 @@ scan::ScanRecord make_record(const std::string& robot, std::uint32_t seq) {
 }
 
 IncomingScan incoming(const scan::ScanRecord& record) {
-  return IncomingScan{record, {static_cast<std::uint8_t>(record.seq)}};
+  return IncomingScan{record, {static_cast<std::uint8_t>(record.seq)}, std::nullopt};
 }
 
 scan::ScanRecord with_nan_range(scan::ScanRecord record) {
