@@ -12,6 +12,7 @@
 
 #include "dds/bounded_string.h"
 #include "dds/endpoints.h"
+#include "dds/robot_partition.h"
 #include "dds/scan_convert.h"
 #include "geometry/pose.h"
 #include "integration/process.h"
@@ -152,7 +153,8 @@ TEST_F(Robustness, AReaderThatNeverTakesTheAcksStopsNobody) {
 // again and finish; a slave without it would wait for ever.
 TEST_F(Robustness, ALostAcknowledgementIsHealedByTheSlavesResend) {
   dds::Participant participant(domain_options());
-  dds::Reader<comap_msg_Scan> scans(participant, dds::scan_reader_qos());
+  dds::Reader<comap_msg_Scan> scans(participant,
+                                    dds::in_default_and_robot_partitions(dds::scan_reader_qos()));
   dds::Writer<comap_msg_ScanAck> acks(participant, dds::ack_qos());
   std::atomic<bool> done{false};
   std::map<std::uint32_t, int> copies;

@@ -311,8 +311,11 @@ TEST(ParseWorld, ACoordinateBeyondTheWorldExtentIsAnErrorNamingTheElement) {
   EXPECT_THAT(error_of(edited("from: [-0.1, -0.1], to: [10.1, -0.1]",
                               "from: [-0.1, -0.1], to: [1e12, -0.1]")),
               HasSubstr("bad.yaml: world: wall 'south' reaches beyond 100000 m"));
-  EXPECT_THAT(error_of(edited("max: [10, 6]", "max: [1e300, 6]")),
+  EXPECT_THAT(error_of(edited("max: [10, 6]", "max: [1e7, 6]")),
               HasSubstr("the footprint, floor or ceiling reaches beyond"));
+  // Beyond float range the field reader refuses it first, naming the key.
+  EXPECT_THAT(error_of(edited("max: [10, 6]", "max: [1e300, 6]")),
+              HasSubstr("footprint: key 'max' is out of range"));
   EXPECT_THAT(error_of(edited("base: [5.0, 1.0, 0.2]", "base: [5.0, 1.0, -1e9]")),
               HasSubstr("extinguisher 'ext' reaches beyond"));
 }

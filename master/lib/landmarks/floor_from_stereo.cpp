@@ -1,6 +1,7 @@
 #include "landmarks/floor_from_stereo.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -13,6 +14,7 @@ namespace floor_from_stereo {
 struct FloorPlane {
   Eigen::Vector3d n;
   double h;
+  double spread = 0.0;  // RMS extent of its points along their second principal axis (m)
 };
 
 double tolerance(const Eigen::Vector3d& p, const FloorFitOptions& o) {
@@ -29,7 +31,8 @@ FloorPlane refine(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
   Eigen::Vector3d n = eig.eigenvectors().col(0);
   if (n.dot(up) < 0) n = -n;
-  return {n, -n.dot(mean)};
+  return {n, -n.dot(mean),
+          std::sqrt(std::max(0.0, eig.eigenvalues()(1)) / static_cast<double>(pts.size()))};
 }
 
 }  // namespace floor_from_stereo
@@ -106,6 +109,9 @@ FloorFit fit_floor(const cv::Mat& disparity, const camera::StereoCamera& cam,
     ++rounds;
   }
   if (rounds == 0) return fit;
+  // A floor extends across the view and away from the camera; points along one line (a row
+  // of a wall at the floor's height, a skirting board) fit any plane through it.
+  if (refined.spread < o.min_spread) return fit;
   if (refined.n.dot(up0) < cos_tilt || std::abs(refined.h - h0) > o.max_height_error) return fit;
   fit.ok = true;
   fit.normal_camera = refined.n;

@@ -13,7 +13,8 @@
 //    grazing angle h / z turns only that share of it into its normal).
 // 3. The best plane refined by least squares (the smallest eigenvector of the inliers'
 //    scatter), three times with the tolerance halved each time (the foot of a wall within the
-//    full tolerance would bias one fit); accepted with at least min_inliers.
+//    full tolerance would bias one fit); accepted with at least min_inliers spread over an
+//    area (min_spread), not along a line.
 // pose_on_floor then turns the camera so that the fitted normal is the world's up, and sets
 // its height to its distance from the plane above the world floor (z = floor_z).
 #include <Eigen/Geometry>
@@ -32,6 +33,9 @@ struct FloorFitOptions {
   double inlier_per_m = 0.004;     // metres of tolerance per metre of depth
   int iterations = 80;
   int min_inliers = 200;
+  // The inliers' RMS extent along their second principal axis must reach this (metres): a
+  // floor is an area, not a line of wall points at the floor's height.
+  double min_spread = 0.3;
 };
 
 struct FloorFit {

@@ -36,8 +36,10 @@ struct LandmarkExtractorOptions {
   double floor_tolerance = 0.1;
   // Gravity and floor height from the dense disparity (floor_from_stereo.h) instead of the
   // frame's pose, when the floor is seen; the classifier's pose uncertainty is then the fit's
-  // (at most the one it was given).
-  bool floor_from_stereo = true;
+  // (at most the one it was given). Off by default until it passes every extractor case (a
+  // door cut by the image border, a far door above a dim floor); eval-landmarks turns it on
+  // (--no-floor-fit turns it off there).
+  bool floor_from_stereo = false;
   FloorFitOptions floor;
   double fitted_pitch_error_deg = 0.5;
   double fitted_height_error = 0.03;

@@ -55,6 +55,16 @@ camera::StereoFrame input_of(const DrawnScene& s, std::uint64_t seed) {
   return in;
 }
 
+// Why each candidate was refused, for failure messages.
+std::string rejections(const LandmarkExtraction& r) {
+  std::string text = "floor fit " + std::string(r.floor.ok ? "ok" : "none") + "; refused:";
+  for (const auto& c : r.rejected)
+    text += " [" + std::to_string(c.box.x) + "," + std::to_string(c.box.y) + " " +
+            std::to_string(c.box.width) + "x" + std::to_string(c.box.height) + ": " + c.reason +
+            "]";
+  return text;
+}
+
 const DetectedLandmark* find(const LandmarkExtraction& r, const std::string& cls) {
   for (const auto& l : r.landmarks)
     if (l.landmark_class == cls) return &l;
@@ -65,7 +75,7 @@ TEST(LandmarkExtractor, FindsTheDrawnDoorAndExtinguisherIn3DAndRejectsTheBin) {
   const LandmarkExtractor ex(testing::measured_knowledge());
   const DrawnScene scene = office_scene();
   const LandmarkExtraction r = ex.extract(input_of(scene, 3));
-  ASSERT_EQ(r.landmarks.size(), 2u);
+  ASSERT_EQ(r.landmarks.size(), 2u) << rejections(r);
   const DetectedLandmark* door = find(r, "door");
   const DetectedLandmark* ext = find(r, "fire_extinguisher");
   ASSERT_TRUE(door && ext);
