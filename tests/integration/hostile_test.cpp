@@ -181,7 +181,7 @@ TEST_F(Hostility,
   std::thread normal([&] {
     slave = run(with_domain({bin("comap-slave"), "--id", "rosi-1", "--replay",
                              source_path("sim/logs/rosi-1.mcap"), "--exit-when-done", "--report",
-                             path("rosi-1.json")}),
+                             path("rosi-1.json"), "--outbox", path("rosi-1.outbox")}),
                 path("rosi-1.log"), seconds(90));
   });
 

@@ -102,10 +102,11 @@ void run_across_hosts(const std::string& profile_name, const std::vector<std::st
   ASSERT_TRUE(master.wait_for_output("listening on domain", seconds(15))) << master.output();
   const auto start = std::chrono::steady_clock::now();
   const auto [slave_rc, slave_out] =
-      run(hosts.on(false, env_of(false),
-                   with({bin("comap-slave"), "--id", "rosi-1", "--replay",
-                         source_path("sim/logs/rosi-1.mcap"), "--exit-when-done", "--report",
-                         (dir / "rosi-1.json").string()})),
+      run(hosts.on(
+              false, env_of(false),
+              with({bin("comap-slave"), "--id", "rosi-1", "--replay",
+                    source_path("sim/logs/rosi-1.mcap"), "--exit-when-done", "--report",
+                    (dir / "rosi-1.json").string(), "--outbox", (dir / "rosi-1.outbox").string()})),
           (dir / "slave.log").string(), seconds(25));
   ASSERT_EQ(slave_rc, 0) << slave_out << "\n--- master ---\n" << master.output();
   const json report = json::parse(std::ifstream(dir / "rosi-1.json"));

@@ -141,10 +141,12 @@ class Secure : public ::testing::Test {
   }
   // The slave's report once every scan of its log is acknowledged (null if it failed).
   json replay(const std::string& robot, const std::string& who) {
-    const auto [rc, out] = run(as(who, {bin("comap-slave"), "--id", robot, "--replay",
-                                        source_path("sim/logs/" + robot + ".mcap"),
-                                        "--exit-when-done", "--report", path(robot + ".json")}),
-                               path(robot + ".log"), seconds(90));
+    const auto [rc, out] =
+        run(as(who, {bin("comap-slave"), "--id", robot, "--replay",
+                     source_path("sim/logs/" + robot + ".mcap"), "--exit-when-done", "--report",
+                     path(robot + ".json"), "--outbox",
+                     path(robot + "-" + std::to_string(++replays_) + ".outbox")}),
+            path(robot + ".log"), seconds(90));
     EXPECT_EQ(rc, 0) << out << "\n--- master ---\n" << (master_ ? master_->output() : "(none)");
     if (rc != 0) return json(nullptr);
     return json::parse(read_text(path(robot + ".json")));
@@ -170,6 +172,7 @@ class Secure : public ::testing::Test {
 
   ReservedDomain domain_;
   fs::path dir_;
+  int replays_ = 0;  // each replay its own outbox
   const ChildProcess* master_ = nullptr;
   std::string last_query_output_;
 };
@@ -220,7 +223,8 @@ TEST_F(Secure, WithoutTheTeamsCertificateNobodyReadsTheMapOrInjectsAScan) {
   // A slave with a certificate of another CA: its scans never reach the master.
   {
     ChildProcess rogue(as("rogue/rosi-2", {bin("comap-slave"), "--id", "rosi-2", "--replay",
-                                           source_path("sim/logs/rosi-2.mcap")}),
+                                           source_path("sim/logs/rosi-2.mcap"), "--outbox",
+                                           path("rogue-rosi-2.outbox")}),
                        path("rogue-rosi-2.log"));
     std::this_thread::sleep_for(seconds(4));
     EXPECT_TRUE(rogue.running()) << rogue.output();  // waiting for acks that never come
@@ -370,6 +374,7 @@ TEST(Unsecured, ForgedAcksReachASlave) {
   // No master at all: only forged acks; the slave believes every scan stored and exits.
   const fs::path dir =
       fs::path(::testing::TempDir()) / ("comap-unsecured-" + std::to_string(getpid()));
+  fs::remove_all(dir);
   fs::create_directories(dir);
   std::vector<std::string> argv = {bin("comap-slave"),
                                    "--id",
@@ -378,7 +383,9 @@ TEST(Unsecured, ForgedAcksReachASlave) {
                                    source_path("sim/logs/rosi-1.mcap"),
                                    "--exit-when-done",
                                    "--report",
-                                   (dir / "rosi-1.json").string()};
+                                   (dir / "rosi-1.json").string(),
+                                   "--outbox",
+                                   (dir / "rosi-1.outbox").string()};
   for (const auto& f : domain.flags()) argv.push_back(f);
   ChildProcess slave(argv, (dir / "rosi-1.log").string());
   const auto deadline = Steady::now() + seconds(60);
