@@ -61,6 +61,13 @@ endif()
 add_executable(comap-stuck-reader ${CMAKE_CURRENT_SOURCE_DIR}/tools/stuck-reader/stuck_reader_main.cpp)
 target_link_libraries(comap-stuck-reader PRIVATE comap_dds CLI11::CLI11)
 add_dependencies(comap_integration_tests comap-stuck-reader)
+
+# The load benchmark (./comap bench load): a master and many replaying slaves on this host.
+add_executable(comap-load-bench ${CMAKE_CURRENT_SOURCE_DIR}/tools/load-bench/load_bench_main.cpp)
+target_link_libraries(comap-load-bench PRIVATE nlohmann_json::nlohmann_json CLI11::CLI11)
+target_include_directories(comap-load-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(comap-load-bench PRIVATE COMAP_SOURCE_ROOT="${COMAP_SOURCE_ROOT}"
+  COMAP_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}")
 if(TARGET comap-bench)
   add_dependencies(comap_integration_tests comap-bench)
 endif()

@@ -1,6 +1,8 @@
 // comap-query: asks the master about the fused map over DDS (MapRequest/MapReply), so it works
 // from any host on the domain. Flags, one request, and the file it writes.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -60,6 +62,10 @@ int main(int argc, char** argv) {
   dds::add_domain_options(app, domain);
   app.add_option("--timeout", timeout, "seconds to wait for the master")
       ->check(cli::finite_positive());
+  bool settled = false;
+  app.add_flag("--settled", settled,
+               "first wait (within --timeout) until the master has fused every scan it has "
+               "acknowledged (stats: node.mapping_backlog 0), so the answer holds them all");
   std::string out;
   std::vector<double> lo, hi;
   auto* stats =
@@ -83,6 +89,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
+    dds::MapClient client(domain);
+    const auto started = std::chrono::steady_clock::now();
+    const auto left = [&] {
+      return std::max(
+          0.001,
+          timeout -
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+    };
+    const auto ask = [&](const comap_msg_MapRequest& r) { return client.ask(r, left()); };
+    if (settled) client.settled_stats(left());
     comap_msg_MapRequest request{};
     if (bbox->parsed()) {
       require_extension(out, {"ply", "pcd"});
@@ -91,15 +107,15 @@ int main(int argc, char** argv) {
         request.min_corner[i] = lo[i];
         request.max_corner[i] = hi[i];
       }
-      return write_points(dds::ask_master(domain, request, timeout), out);
+      return write_points(ask(request), out);
     }
     if (exp->parsed()) {
       require_extension(out, want_mesh ? std::initializer_list<const char*>{"ply", "obj"}
                                        : std::initializer_list<const char*>{"ply", "pcd"});
       request.query = comap_msg_QUERY_EXPORT;
-      if (!want_mesh) return write_points(dds::ask_master(domain, request, timeout), out);
+      if (!want_mesh) return write_points(ask(request), out);
       dds::copy_bounded(request.filter, "{\"mesh\": true}");
-      return write_mesh(dds::ask_master(domain, request, timeout), out);
+      return write_mesh(ask(request), out);
     }
     request.query = stats->parsed() ? comap_msg_QUERY_STATS : comap_msg_QUERY_LANDMARKS;
     if (landmarks->parsed()) {
@@ -111,8 +127,7 @@ int main(int argc, char** argv) {
       if (text.size() >= sizeof request.filter) throw std::invalid_argument("filter too long");
       dds::copy_bounded(request.filter, text);
     }
-    std::cout << nlohmann::json::parse(dds::ask_master(domain, request, timeout).json).dump(2)
-              << "\n";
+    std::cout << nlohmann::json::parse(ask(request).json).dump(2) << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "comap-query: %s\n", text::escape_for_display(e.what()).c_str());

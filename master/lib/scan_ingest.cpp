@@ -17,17 +17,20 @@ std::unique_lock<std::shared_mutex> take(const ScanIngest::MapLock& lock) {
 
 }  // namespace
 
-ScanIngest::ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map)
-    : store_(store), limits_(std::move(limits)), map_(map) {}
-
-ScanIngest::ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map, Decode decode,
-                       const ScanMapperOptions& mapping)
+ScanIngest::ScanIngest(ScanStore& store, ScanStore& mapping_store, ValidationLimits limits,
+                       map::VoxelMap& map, Decode decode)
     : store_(store),
+      mapping_store_(mapping_store),
       limits_(std::move(limits)),
       map_(map),
-      decode_(std::move(decode)),
-      mapper_(std::make_unique<ScanMapper>(mapping)) {
-  if (!decode_) throw std::invalid_argument("scan ingest: registration needs a decoder");
+      decode_(std::move(decode)) {
+  if (!decode_) throw std::invalid_argument("scan ingest: needs a decoder of stored scans");
+}
+
+ScanIngest::ScanIngest(ScanStore& store, ScanStore& mapping_store, ValidationLimits limits,
+                       map::VoxelMap& map, Decode decode, const ScanMapperOptions& mapping)
+    : ScanIngest(store, mapping_store, std::move(limits), map, std::move(decode)) {
+  mapper_ = std::make_unique<ScanMapper>(mapping);
 }
 
 ScanIngest::~ScanIngest() = default;
@@ -40,9 +43,9 @@ void ScanIngest::count(const scan::ScanRecord& record) {
 
 map::ScanPoints ScanIngest::points_of(PoseGraph::Node node) {
   const NodeInfo& info = nodes_.at(node);
-  const auto stored = store_.get(info.robot_id, info.seq);
+  const auto stored = mapping_store_.get(info.robot_id, info.seq);
   if (!stored)
-    throw StoreError("scan store '" + store_.path() + "': scan " + info.robot_id + "#" +
+    throw StoreError("scan store '" + mapping_store_.path() + "': scan " + info.robot_id + "#" +
                      std::to_string(info.seq) + " is mapped but no longer stored");
   return map::scan_points(decode_(stored->payload).image);
 }
@@ -109,28 +112,29 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
   };
   poses.push_back(stored_pose(mapped.node, mapped.T_world_sensor));
   for (const ScanMove& m : mapped.moved) poses.push_back(stored_pose(m.node, m.to));
-  const auto guard = take(lock);  // stats reads the store's counters on this connection
+  const auto guard = take(lock);  // stats reads poses_unsaved()
   // A pose that cannot be stored now (a full disk) is written with the next scan's: the scans
   // are stored and fused already, and failing here would leave the rest of the batch stored
   // but never fused. Only a restart reads the poses, and it maps a scan without one again.
   unsaved_poses_.insert(unsaved_poses_.end(), poses.begin(), poses.end());
   try {
-    store_.put_poses(unsaved_poses_);
+    mapping_store_.put_poses(unsaved_poses_);
     unsaved_poses_.clear();
   } catch (const StoreError&) {
   }
 }
 
-std::uint64_t ScanIngest::reload(const Decode& decode) {
-  const ScanStore::PoseMap stored_poses = mapper_ ? store_.pose_map() : ScanStore::PoseMap{};
+std::uint64_t ScanIngest::reload() {
+  const ScanStore::PoseMap stored_poses =
+      mapper_ ? mapping_store_.pose_map() : ScanStore::PoseMap{};
   // One scan at a time, as the store gives them. A scan without a stored pose (the tail of a
   // batch the master did not finish fusing) is mapped as if new after the others: mapping
   // reads the store again (moved scans' points) and writes poses, so not inside for_each.
   std::vector<scan::ScanRecord> unposed;
   std::uint64_t n = 0;
-  store_.for_each([&](const StoredScan& stored) {
+  mapping_store_.for_each([&](const StoredScan& stored) {
     ++n;
-    scan::ScanRecord record = decode(stored.payload);
+    scan::ScanRecord record = decode_(stored.payload);
     const auto pose = stored_poses.find({record.robot_id, record.seq});
     if (!mapper_) return fuse(record, {});
     if (pose == stored_poses.end()) return unposed.push_back(std::move(record));
@@ -149,30 +153,34 @@ std::uint64_t ScanIngest::reload(const Decode& decode) {
   return n;
 }
 
-std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
-                                              const MapLock& lock) {
-  std::vector<IngestOutcome> outcomes(batch.size());
+ScanIngest::Stored ScanIngest::store(const std::vector<IncomingScan>& batch,
+                                     const std::vector<std::int64_t>& published_ns,
+                                     const MapLock& lock) {
+  Stored out;
+  out.outcomes.resize(batch.size());
   std::vector<StoredScan> to_store;
   std::vector<std::size_t> stored_index;  // batch position of each to_store entry
   to_store.reserve(batch.size());
   std::map<std::string, int> rejected;
   for (std::size_t i = 0; i < batch.size(); ++i) {
     const auto& record = batch[i].record;
-    outcomes[i].robot_id = record.robot_id;
-    outcomes[i].seq = record.seq;
+    IngestOutcome& outcome = out.outcomes[i];
+    outcome.robot_id = record.robot_id;
+    outcome.seq = record.seq;
     if (const auto rejection = validate_scan(record, limits_, batch[i].received)) {
-      outcomes[i].status = scan::AckStatus::rejected;
-      outcomes[i].reason = std::string(reject_reason_name(rejection->reason));
-      outcomes[i].detail = rejection->detail;
-      ++rejected[outcomes[i].reason];
+      outcome.status = scan::AckStatus::rejected;
+      outcome.reason = std::string(reject_reason_name(rejection->reason));
+      outcome.detail = rejection->detail;
+      ++rejected[outcome.reason];
       continue;
     }
-    to_store.push_back(StoredScan{record.robot_id, record.seq, to_nanoseconds(record.stamp),
-                                  std::move(batch[i].payload)});
+    // A copy: a batch the store refuses is stored again, whole.
+    to_store.push_back(
+        StoredScan{record.robot_id, record.seq, to_nanoseconds(record.stamp), batch[i].payload});
     stored_index.push_back(i);
   }
   // One transaction for the scans and the rejection counters: a failure leaves neither, so
-  // the caller's retry of the batch stores and fuses it as if it came for the first time.
+  // the caller's retry of the batch stores it as if it came for the first time.
   std::vector<scan::AckStatus> results;
   {
     const auto guard = take(lock);
@@ -182,10 +190,10 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
   for (std::size_t k = 0; k < results.size(); ++k) {
     const std::size_t i = stored_index[k];
     if (results[k] == scan::AckStatus::duplicate) {
-      outcomes[i].status = scan::AckStatus::duplicate;
+      out.outcomes[i].status = scan::AckStatus::duplicate;
       continue;
     }
-    outcomes[i].status = scan::AckStatus::stored;
+    out.outcomes[i].status = scan::AckStatus::stored;
     to_fuse.push_back(i);
   }
   // In the order the scans were taken, not the order the robots' samples interleaved on the
@@ -195,8 +203,25 @@ std::vector<IngestOutcome> ScanIngest::ingest(std::vector<IncomingScan> batch,
     const scan::ScanRecord &ra = batch[a].record, &rb = batch[b].record;
     return std::tie(ra.stamp, ra.robot_id, ra.seq) < std::tie(rb.stamp, rb.robot_id, rb.seq);
   });
-  for (const std::size_t i : to_fuse) fuse(batch[i].record, lock);
-  return outcomes;
+  for (const std::size_t i : to_fuse)
+    out.to_fuse.push_back({batch[i].record.robot_id, batch[i].record.seq,
+                           i < published_ns.size() ? published_ns[i] : 0});
+  return out;
+}
+
+void ScanIngest::fuse_stored(const ScanToFuse& scan, const MapLock& lock) {
+  const auto stored = mapping_store_.get(scan.robot_id, scan.seq);
+  if (!stored)
+    throw StoreError("scan store '" + mapping_store_.path() + "': scan " + scan.robot_id + "#" +
+                     std::to_string(scan.seq) + " was stored but cannot be read back");
+  fuse(decode_(stored->payload), lock);
+}
+
+std::vector<IngestOutcome> ScanIngest::ingest(const std::vector<IncomingScan>& batch,
+                                              const MapLock& lock) {
+  Stored stored = store(batch, {}, lock);
+  for (const ScanToFuse& scan : stored.to_fuse) fuse_stored(scan, lock);
+  return std::move(stored.outcomes);
 }
 
 }  // namespace comap::master

@@ -1,15 +1,24 @@
 #pragma once
-// The master's ingest step (docs/architecture.md data flow): validate -> store durably ->
-// register and optimize (mapping/scan_mapper.h) -> fuse. A batch is stored, with the counts of
-// its rejected scans, in one transaction before anything in it is acknowledged or fused, so an
-// acknowledged scan is always on disk, a scan is fused at most once (the store's key) and a
-// batch that failed to store is retried whole. The pose each scan is fused with is stored
-// too (scan_poses), so a restarted master fuses every scan where it was and answers the same
-// map; a pose the store refuses is kept and written with the next one.
+// The master's ingest step (docs/architecture.md data flow), in two verbs:
+//   store(): validate -> store durably. A batch is stored, with the counts of its rejected
+//     scans, in one transaction, so an acknowledged scan is always on disk, a scan is fused at
+//     most once (the store's key) and a batch that failed to store is retried whole. Returns
+//     the outcomes to acknowledge and the stored scans to fuse, in the order they were taken.
+//   fuse_stored(): read one stored scan back -> register and optimize (mapping/scan_mapper.h)
+//     -> fuse. The master runs it on its own thread (node/mapping_worker.h), so acknowledging
+//     never waits for mapping, however slow registration is or however many scans arrive.
+// ingest() is the two in a row (offline mapping, tests).
 //
-// Locking: ingest() takes the caller's map lock only to store, to change the map and to
-// update what stats() reads; registration and optimization run without it, so queries are
-// answered while a scan is registered.
+// The pose each scan is fused with is stored too (scan_poses), so a restarted master fuses
+// every scan where it was and answers the same map; a pose the store refuses is kept and
+// written with the next one. A scan stored but not fused yet when the master stopped has no
+// pose: reload() maps it as new.
+//
+// Connections: store() writes on `store`; fuse_stored() and reload() read scans and write poses
+// on `mapping_store` (its own SQLite connection to the same file, so the two verbs may run on
+// two threads; ScanStore is one connection per thread). Locking: both take the caller's map
+// lock only to store, to change the map and to update what stats() reads; registration and
+// optimization run without it, so queries are answered while a scan is registered.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -35,6 +44,13 @@ struct IncomingScan {
   scan::ScanRecord record;
   std::vector<std::uint8_t> payload;  // what gets stored (the scan's CDR bytes)
   std::optional<Stamp> received;      // the master's clock when it arrived (stamp check)
+};
+
+// A stored scan to fuse: its key, and when its slave published it (for the latency).
+struct ScanToFuse {
+  std::string robot_id;
+  std::uint32_t seq = 0;
+  std::int64_t published_ns = 0;  // the sample's source timestamp; 0 when not known
 };
 
 struct IngestOutcome {
@@ -68,20 +84,33 @@ class ScanIngest {
   using MapLock = std::function<std::unique_lock<std::shared_mutex>()>;
 
   // Fuses each scan at the pose its slave sent (no registration).
-  ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map);
+  ScanIngest(ScanStore& store, ScanStore& mapping_store, ValidationLimits limits,
+             map::VoxelMap& map, Decode decode);
   // Registers each scan to the scans it overlaps and fuses it at its optimized pose.
-  ScanIngest(ScanStore& store, ValidationLimits limits, map::VoxelMap& map, Decode decode,
-             const ScanMapperOptions& mapping);
+  ScanIngest(ScanStore& store, ScanStore& mapping_store, ValidationLimits limits,
+             map::VoxelMap& map, Decode decode, const ScanMapperOptions& mapping);
   ~ScanIngest();
 
   // Re-fuses everything already in the store, each scan at its stored pose (a restarted
   // master answers the same map); scans without one are mapped as if new. Returns the
-  // number of scans fused. Call before ingest() and before any other thread reads.
-  std::uint64_t reload(const Decode& decode);
+  // number of scans fused. Call before store() and before any other thread reads.
+  std::uint64_t reload();
 
-  // Throws StoreError when the batch could not be stored; then nothing of it was stored,
-  // counted, acknowledged or fused and the caller may retry the same batch.
-  std::vector<IngestOutcome> ingest(std::vector<IncomingScan> batch, const MapLock& lock = {});
+  struct Stored {
+    std::vector<IngestOutcome> outcomes;  // one per scan of the batch, in its order
+    std::vector<ScanToFuse> to_fuse;      // the newly stored, in the order they were taken
+  };
+  // Validates and stores the batch (`published_ns`: each scan's source timestamp, or empty).
+  // Throws StoreError when the batch could not be stored; then nothing of it was stored or
+  // counted and the caller may retry the same batch.
+  Stored store(const std::vector<IncomingScan>& batch,
+               const std::vector<std::int64_t>& published_ns = {}, const MapLock& lock = {});
+  // Reads one stored scan back from `mapping_store` and fuses it. Throws StoreError when it
+  // cannot be read (then nothing changed and it may be fused later).
+  void fuse_stored(const ScanToFuse& scan, const MapLock& lock = {});
+  // store() and then fuse_stored() for each scan stored.
+  std::vector<IngestOutcome> ingest(const std::vector<IncomingScan>& batch,
+                                    const MapLock& lock = {});
 
   // Read under the map lock.
   std::uint64_t scans_fused() const { return scans_fused_; }
@@ -103,7 +132,8 @@ class ScanIngest {
   // The correction of one node (fused vs sent), recorded for stats.
   void note_pose(PoseGraph::Node node, const Eigen::Isometry3d& T_world_sensor_fused);
 
-  ScanStore& store_;
+  ScanStore& store_;          // store()'s connection
+  ScanStore& mapping_store_;  // fuse_stored()'s and reload()'s
   ValidationLimits limits_;
   map::VoxelMap& map_;
   Decode decode_;

@@ -58,8 +58,10 @@ std::string_view view_of(const char (&bounded)[N]) {
 
 }  // namespace
 
-IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state, std::size_t batch)
+IngestLoop::IngestLoop(const dds::Participant& participant, MasterState& state,
+                       MappingWorker& mapping, std::size_t batch)
     : state_(state),
+      mapping_(mapping),
       batch_(batch),
       scans_(participant, dds::in_default_and_robot_partitions(dds::scan_reader_qos())),
       acks_(participant, dds::ack_qos()),
@@ -110,12 +112,12 @@ std::size_t IngestLoop::ingest_batch() {
 }
 
 bool IngestLoop::store_and_acknowledge(Batch& batch) {
-  std::vector<IngestOutcome> outcomes;
+  ScanIngest::Stored stored;
   try {
-    // The map lock only around storing and changing the map: queries are answered while a
-    // scan is registered.
-    outcomes = state_.ingest.ingest(  // a copy: a refused batch is tried again
-        batch.scans, [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
+    // The map lock only around the store's transaction (stats reads its counters).
+    stored = state_.ingest.store(batch.scans, batch.published_ns, [this] {
+      return std::unique_lock<std::shared_mutex>(state_.map_mutex);
+    });
   } catch (const StoreError& e) {
     // Nothing of the batch was stored, counted, fused or acknowledged; its slaves keep the
     // scans in their outboxes until it is.
@@ -148,14 +150,18 @@ bool IngestLoop::store_and_acknowledge(Batch& batch) {
     state_.counters.store_refusing = false;
     failed_attempts_ = 0;
   }
-  const std::int64_t fused_ns = wall_ns();
-  {
-    std::lock_guard<std::mutex> lock(state_.latency_mutex);
-    for (std::size_t i = 0; i < outcomes.size(); ++i)
-      if (outcomes[i].status == scan::AckStatus::stored)
-        state_.latency.add((fused_ns - batch.published_ns[i]) * 1e-9);
-  }
+  // Fused on the mapping thread; acknowledged now (stored and synced is what an ack means).
+  mapping_.fuse(stored.to_fuse);
+  const std::vector<IngestOutcome>& outcomes = stored.outcomes;
   for (std::size_t i = 0; i < outcomes.size(); ++i) acknowledge(outcomes[i], batch.writers[i]);
+  const std::int64_t acked_ns = wall_ns();
+  std::lock_guard<std::mutex> lock(state_.latency_mutex);
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    if (outcomes[i].status != scan::AckStatus::stored) continue;
+    state_.ack_latency.add((acked_ns - batch.published_ns[i]) * 1e-9);
+    if (const auto& received = batch.scans[i].received)
+      state_.taken_to_ack_latency.add((acked_ns - to_nanoseconds(*received)) * 1e-9);
+  }
   return true;
 }
 

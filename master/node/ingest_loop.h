@@ -1,7 +1,8 @@
 #pragma once
 // The master's ingest turn (docs/architecture.md, "One scan's walk"): take a batch of scans
-// from comap/scan, validate, store and fuse them (ScanIngest, one transaction per batch),
-// acknowledge each on comap/scan_ack, and take the slaves' heartbeats from comap/status.
+// from comap/scan, validate and store them (ScanIngest::store, one transaction per batch),
+// hand the stored ones to the mapping thread (mapping_worker.h), acknowledge each on
+// comap/scan_ack, and take the slaves' heartbeats from comap/status.
 // Runs on the node's main thread; queries are answered on another (query_service.h), so a
 // flood of scans never starves them. An ack whose slave's ack reader this writer does not
 // reach yet (discovery is still matching it, dds/matching.h) waits up to 5 s for it.
@@ -26,13 +27,15 @@
 #include "dds/endpoints.h"
 #include "dds/matching.h"
 #include "dds/robot_partition.h"
+#include "mapping_worker.h"
 #include "master_state.h"
 
 namespace comap::master {
 
 class IngestLoop {
  public:
-  IngestLoop(const dds::Participant& participant, MasterState& state, std::size_t batch);
+  IngestLoop(const dds::Participant& participant, MasterState& state, MappingWorker& mapping,
+             std::size_t batch);
   // Readers to wake the node's waitset.
   dds_entity_t scan_reader() const { return scans_.get(); }
   dds_entity_t status_reader() const { return status_.get(); }
@@ -50,7 +53,8 @@ class IngestLoop {
     std::vector<dds_instance_handle_t> writers;  // publication handles
   };
   std::size_t ingest_batch();
-  // Stores, fuses and acknowledges the batch; false when the store refused it (then held_).
+  // Stores the batch, hands it to mapping and acknowledges it; false when the store refused
+  // it (then held_).
   bool store_and_acknowledge(Batch& batch);
   // `writer`: the publication handle of the scan's writer (its sample info).
   void acknowledge(const IngestOutcome& outcome, dds_instance_handle_t writer);
@@ -62,6 +66,7 @@ class IngestLoop {
   void log_not_its_robot(const char* what, std::string_view robot_id);
 
   MasterState& state_;
+  MappingWorker& mapping_;
   std::size_t batch_;
   dds::Reader<comap_msg_Scan> scans_;
   dds::Writer<comap_msg_ScanAck> acks_;

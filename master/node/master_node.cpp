@@ -8,6 +8,7 @@
 #include "dds/scan_convert.h"
 #include "ingest_loop.h"
 #include "map_report.h"
+#include "mapping_worker.h"
 #include "master_state.h"
 #include "query_service.h"
 #include "text/printable.h"
@@ -70,10 +71,12 @@ struct MasterNode::Parts {
         std::function<nlohmann::json()> stats)
       : state(o.store_path, o.limits, o.voxel_size, o.mapping, dds::scan_from_cdr,
               slave_options(o)),
-        ingest(participant, state, o.batch),
+        mapping(state),
+        ingest(participant, state, mapping, o.batch),
         queries(participant, state, std::move(stats), o.max_pending_exports),
         landmark_writer(participant, dds::latched_qos()) {}
   MasterState state;
+  MappingWorker mapping;
   IngestLoop ingest;
   QueryService queries;
   dds::Writer<comap_msg_Landmark> landmark_writer;
@@ -84,7 +87,7 @@ MasterNode::MasterNode(const MasterNodeOptions& options)
       parts_(std::make_unique<Parts>(participant_, options, [this] { return stats(); })),
       waitset_(participant_) {
   MasterState& s = parts_->state;
-  reloaded_ = s.ingest.reload(dds::scan_from_cdr);
+  reloaded_ = s.ingest.reload();
   waitset_.attach_data(parts_->ingest.scan_reader());
   waitset_.attach_data(parts_->ingest.status_reader());
 }
@@ -120,6 +123,7 @@ void MasterNode::map_landmarks() {
 }
 
 void MasterNode::run() {
+  parts_->mapping.start();
   parts_->queries.start();
   while (!stopping_) {
     waitset_.wait(0.5);
@@ -129,6 +133,7 @@ void MasterNode::run() {
     } while (!stopping_ && parts_->ingest.turn() > 0);
   }
   parts_->queries.stop();
+  parts_->mapping.stop();
   if (stereo_) stereo_->stop();
   if (stereo_thread_.joinable()) stereo_thread_.join();
 }
@@ -153,6 +158,8 @@ nlohmann::json MasterNode::stats() const {
   {
     std::lock_guard<std::mutex> lock(s.latency_mutex);
     stats["latency_publish_to_fused"] = latency_json(s.latency.summary());
+    stats["latency_publish_to_ack"] = latency_json(s.ack_latency.summary());
+    stats["latency_taken_to_ack"] = latency_json(s.taken_to_ack_latency.summary());
   }
   {
     std::lock_guard<std::mutex> lock(s.slaves_mutex);
@@ -176,7 +183,9 @@ nlohmann::json MasterNode::stats() const {
                    {"heartbeats", c.heartbeats.load()},
                    {"store_failures", c.store_failures.load()},
                    {"store_writable", !c.store_refusing.load()},
-                   {"not_their_robot", c.not_their_robot.load()}};
+                   {"not_their_robot", c.not_their_robot.load()},
+                   {"mapping_backlog", c.mapping_backlog.load()},
+                   {"mapping_failures", c.mapping_failures.load()}};
   return stats;
 }
 

@@ -11,12 +11,12 @@
 #include <string>
 
 #include "landmark_mapper.h"
-#include "latency_window.h"
 #include "map/voxel_map.h"
 #include "scan_ingest.h"
 #include "scan_store.h"
 #include "scan_validator.h"
 #include "slave_registry.h"
+#include "time/latency_window.h"
 
 namespace comap::master {
 
@@ -34,6 +34,10 @@ struct MasterCounters {
   std::atomic<bool> store_refusing{false};       // a refused batch is held right now
   // Scans and heartbeats dropped: robot_id not the writer's robot partition.
   std::atomic<std::uint64_t> not_their_robot{0};
+  // Stored and acknowledged, not fused yet (node/mapping_worker.h); and scans whose fusion
+  // failed (left stored: a restart maps them).
+  std::atomic<std::uint64_t> mapping_backlog{0};
+  std::atomic<std::uint64_t> mapping_failures{0};
 };
 
 struct MasterState {
@@ -43,14 +47,16 @@ struct MasterState {
               const std::optional<ScanMapperOptions>& mapping, ScanIngest::Decode decode,
               SlaveRegistryOptions slave_options)
       : store(store_path),
+        mapping_store(store_path),
         map(voxel_size),
-        ingest(make_ingest(store, limits, map, mapping, std::move(decode))),
+        ingest(make_ingest(store, mapping_store, limits, map, mapping, std::move(decode))),
         slaves(std::move(slave_options)),
         store_path(store_path) {}
 
   // The ingest thread's connection (stats also reads its rejection counters, under map_mutex);
-  // other threads open their own.
+  // the mapping thread's (node/mapping_worker.h); other threads open their own.
   mutable ScanStore store;
+  ScanStore mapping_store;
   map::VoxelMap map;
   ScanIngest ingest;
   mutable std::shared_mutex map_mutex;  // map and ingest's counters: ingest writes, queries read
@@ -58,8 +64,10 @@ struct MasterState {
   SlaveRegistry slaves;
   mutable std::mutex slaves_mutex;
 
-  LatencyWindow latency;
-  mutable std::mutex latency_mutex;
+  LatencyWindow latency;               // publish to fused
+  LatencyWindow ack_latency;           // publish to acknowledged
+  LatencyWindow taken_to_ack_latency;  // taken from the reader to acknowledged (the store)
+  mutable std::mutex latency_mutex;    // both
 
   // Set before the stereo thread starts and never replaced; thread-safe itself.
   std::unique_ptr<LandmarkMapper> landmarks;
@@ -68,11 +76,12 @@ struct MasterState {
   const std::string store_path;
 
  private:
-  static ScanIngest make_ingest(ScanStore& store, const ValidationLimits& limits,
-                                map::VoxelMap& map, const std::optional<ScanMapperOptions>& mapping,
+  static ScanIngest make_ingest(ScanStore& store, ScanStore& mapping_store,
+                                const ValidationLimits& limits, map::VoxelMap& map,
+                                const std::optional<ScanMapperOptions>& mapping,
                                 ScanIngest::Decode decode) {
-    if (mapping) return ScanIngest(store, limits, map, std::move(decode), *mapping);
-    return ScanIngest(store, limits, map);
+    if (mapping) return ScanIngest(store, mapping_store, limits, map, std::move(decode), *mapping);
+    return ScanIngest(store, mapping_store, limits, map, std::move(decode));
   }
 };
 

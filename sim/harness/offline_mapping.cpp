@@ -19,9 +19,10 @@ OfflineMappingResult map_logs(const std::vector<std::string>& logs, const std::s
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store_path + suffix);
   master::ScanStore store(store_path);
   map::VoxelMap map(voxel_size);
-  master::ScanIngest ingest = mapping
-                                  ? master::ScanIngest(store, {}, map, dds::scan_from_cdr, *mapping)
-                                  : master::ScanIngest(store, {}, map);
+  // One connection serves both verbs: storing and fusing run in turn on this thread.
+  master::ScanIngest ingest =
+      mapping ? master::ScanIngest(store, store, {}, map, dds::scan_from_cdr, *mapping)
+              : master::ScanIngest(store, store, {}, map, dds::scan_from_cdr);
   OfflineMappingResult out;
   for (const std::string& log : logs) {
     dds::ScanLogReader reader(log);

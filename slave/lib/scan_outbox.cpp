@@ -6,7 +6,7 @@ namespace comap::slave {
 
 void ScanOutbox::queued(std::uint32_t seq, bool restored) {
   if (done_.count(seq)) return;
-  if (!pending_.emplace(seq, Pending{next_order_, false, {}, resend_.first_interval}).second)
+  if (!pending_.emplace(seq, Pending{next_order_, false, {}, {}, resend_.first_interval}).second)
     return;
   ++next_order_;
   if (restored) ++restored_;
@@ -21,17 +21,23 @@ void ScanOutbox::sent(std::uint32_t seq, Clock::time_point now) {
     ++resends_;
   } else {
     p.ever_sent = true;
+    p.first_sent = now;
     ++published_;
   }
   p.last_sent = now;
 }
 
-AckEffect ScanOutbox::acknowledge(std::uint32_t seq, scan::AckStatus status) {
+AckEffect ScanOutbox::acknowledge(std::uint32_t seq, scan::AckStatus status,
+                                  Clock::time_point now) {
   if (done_.count(seq)) {
     ++repeated_;
     return AckEffect::repeated;
   }
-  if (!pending_.erase(seq)) return AckEffect::unknown;
+  const auto it = pending_.find(seq);
+  if (it == pending_.end()) return AckEffect::unknown;
+  if (it->second.ever_sent)
+    ack_latency_.add(std::chrono::duration<double>(now - it->second.first_sent).count());
+  pending_.erase(it);
   done_.insert(seq);
   switch (status) {
     case scan::AckStatus::stored:

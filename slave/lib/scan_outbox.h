@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "scan/ack_status.h"
+#include "time/latency_window.h"
 
 namespace comap::slave {
 
@@ -45,7 +46,9 @@ class ScanOutbox {
   // `seq` was sent at `now`: the first send counts as published, later ones as resends (the
   // interval then doubles, up to max_interval).
   void sent(std::uint32_t seq, Clock::time_point now);
-  AckEffect acknowledge(std::uint32_t seq, scan::AckStatus status);
+  // The master's answer for `seq`, received at `now`.
+  AckEffect acknowledge(std::uint32_t seq, scan::AckStatus status,
+                        Clock::time_point now = Clock::now());
   // Pending scans never sent, or sent at least their interval before `now`; in the order they
   // were queued (what an earlier run left first).
   std::vector<std::uint32_t> due(Clock::time_point now) const;
@@ -62,17 +65,21 @@ class ScanOutbox {
   std::uint64_t acknowledged() const { return stored_ + duplicates_ + rejected_; }
   std::uint64_t repeated_acks() const { return repeated_; }
   std::uint64_t resends() const { return resends_; }
+  // First send to acknowledgement, of the scans sent and acknowledged in this run (resends
+  // included: what the robot waited).
+  const LatencyWindow& ack_latency() const { return ack_latency_; }
 
  private:
   struct Pending {
     std::uint64_t order = 0;  // queue position
     bool ever_sent = false;
-    Clock::time_point last_sent;
+    Clock::time_point first_sent, last_sent;
     Clock::duration interval;
   };
   ResendOptions resend_;
   std::map<std::uint32_t, Pending> pending_;
   std::set<std::uint32_t> done_;
+  LatencyWindow ack_latency_;
   std::uint64_t next_order_ = 0;
   std::uint64_t restored_ = 0, published_ = 0, stored_ = 0, duplicates_ = 0, rejected_ = 0,
                 repeated_ = 0, resends_ = 0;

@@ -52,7 +52,8 @@ nlohmann::json SlaveReport::to_json() const {
           {"pending", pending},
           {"publish_timeouts", publish_timeouts},
           {"resends", resends},
-          {"retransmitted_bytes", retransmitted_bytes}};
+          {"retransmitted_bytes", retransmitted_bytes},
+          {"ack_latency_s", ack_latencies}};
 }
 
 struct SlaveNode::Endpoints {
@@ -135,6 +136,7 @@ SlaveReport SlaveNode::report() const {
   r.pending = outbox_.pending();
   r.publish_timeouts = publish_timeouts_;
   r.resends = outbox_.resends();
+  r.ack_latencies = outbox_.ack_latency().samples();
   if (writer_statistics_ && dds_refresh_statistics(writer_statistics_.get()) == DDS_RETCODE_OK)
     if (const auto* kv = dds_lookup_statistic(writer_statistics_.get(), "rexmit_bytes"))
       r.retransmitted_bytes = kv->u.u64;

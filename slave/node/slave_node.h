@@ -58,6 +58,7 @@ struct SlaveReport {
   std::size_t pending = 0;
   std::uint64_t publish_timeouts = 0, resends = 0;
   std::uint64_t retransmitted_bytes = 0;  // DDS-level repairs of lost packets (scan writer)
+  std::vector<double> ack_latencies;      // seconds, first send to ack, of this run's scans
   nlohmann::json to_json() const;
 };
 

@@ -2,9 +2,10 @@
 //  - transport: scans/s from a publishing process to a receiving process (no processing),
 //    beside what Cyclone's own ddsperf gives for samples of the same size, same machine;
 //  - ingest: a real comap-master fed unpaced 48,000-point scans on a growing map (validation,
-//    durable store, registration and pose graph, fusion, acknowledgement): scans/s and
-//    points/s, and the same without registration;
-//  - latency: publish-to-fused p50/p99 at a steady scan rate;
+//    durable store, acknowledgement; registration and pose graph, fusion on the mapping
+//    thread): scans/s and points/s until the map holds them all, beside scans/s acknowledged,
+//    and the same without registration;
+//  - latency: publish-to-fused and publish-to-acknowledged p50/p99 at a steady scan rate;
 //  - micro: every Google Benchmark in tests/bench (comap cores beside their PCL peers).
 #include <benchmark/benchmark.h>
 #include <signal.h>
@@ -173,14 +174,16 @@ json ddsperf(const Setup& s, std::size_t sample_bytes) {
 
 // --- ingest and latency against a real comap-master --------------------------------------
 struct MasterRun {
-  double seconds = 0;
+  double seconds = 0;        // first send to the last scan fused (the map holds them all)
+  double acked_seconds = 0;  // first send to the last acknowledgement (all stored)
   std::uint64_t scans = 0, points = 0;
   json stats;
 };
 
+// Once the master has fused every scan it acknowledged (comap-query --settled).
 json query_stats(const Setup& s, int domain) {
   Child q({s.bin_dir + "/comap-query", "--domain", std::to_string(domain), "--dds-profile",
-           s.profile, "stats"},
+           s.profile, "--timeout", "1800", "--settled", "stats"},
           s.work + "/query.json");
   if (finish(q) != 0) throw std::runtime_error("comap-query failed: " + q.output());
   const std::string out = q.output();
@@ -249,10 +252,11 @@ MasterRun feed_master(const Setup& s, int domain, const std::vector<dds::ScanSam
         256);
   }
   MasterRun run;
-  run.seconds = seconds_since(start);
+  run.acked_seconds = seconds_since(start);
   run.scans = acked;
   run.points = points;
   run.stats = query_stats(s, domain);
+  run.seconds = seconds_since(start);
   finish(master, SIGINT);
   return run;
 }
@@ -360,11 +364,16 @@ int main(int argc, char** argv) {
             feed_master(s, s.domain + (registration ? 2 : 4), scans, ingest_scans, 0, 64, true,
                         registration ? std::vector<std::string>{}
                                      : std::vector<std::string>{"--no-registration"});
+        // Fused per second (the map holding them), beside stored and acknowledged per second
+        // (what the slaves wait for: mapping runs on its own thread).
         const double sps = ingest.scans / ingest.seconds;
         const double target = registration ? 60 : 100;
         result[key] = {{"scans", ingest.scans},
                        {"seconds", ingest.seconds},
                        {"scans_per_s", sps},
+                       {"acked_seconds", ingest.acked_seconds},
+                       {"acked_scans_per_s", ingest.scans / ingest.acked_seconds},
+                       {"latency_publish_to_ack", ingest.stats["latency_publish_to_ack"]},
                        {"points_per_s", ingest.points / ingest.seconds},
                        {"voxels", ingest.stats["voxels"]},
                        {"registration", ingest.stats["registration"]},
@@ -379,6 +388,7 @@ int main(int argc, char** argv) {
       result["latency"] = {{"rate_hz", latency_hz},
                            {"scans", paced.scans},
                            {"publish_to_fused", lat},
+                           {"publish_to_ack", paced.stats["latency_publish_to_ack"]},
                            {"target_p50_ms", 20},
                            {"meets_target", lat.is_object() && lat["p50_ms"].get<double>() < 20}};
     }

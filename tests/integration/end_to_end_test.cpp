@@ -95,8 +95,10 @@ class EndToEnd : public ::testing::Test {
     return std::make_unique<ChildProcess>(argv, path(robot + ".log"));
   }
 
-  json query(const std::vector<std::string>& args) {
+  // `settled`: the answer holds every scan acknowledged so far (comap-query --settled).
+  json query(const std::vector<std::string>& args, bool settled = true) {
     std::vector<std::string> argv = {bin("comap-query")};
+    if (settled) argv.push_back("--settled");
     for (const auto& f : domain_.flags()) argv.push_back(f);
     argv.insert(argv.end(), args.begin(), args.end());
     const auto [rc, out] = run(argv, path("query.log"));
@@ -250,7 +252,7 @@ TEST_F(EndToEnd, MasterKilledMidReplayLosesNoScanAndFusesNoneTwice) {
   const auto deadline = std::chrono::steady_clock::now() + seconds(60);
   int fused_before = 0;
   while (std::chrono::steady_clock::now() < deadline) {
-    fused_before = query({"stats"})["scans"].get<int>();
+    fused_before = query({"stats"}, false)["scans"].get<int>();
     if (fused_before >= 5) break;
     std::this_thread::sleep_for(milliseconds(100));
   }

@@ -125,7 +125,7 @@ class Faults : public ::testing::Test {
   // comap-query stats (the test's own participant is lossless), null when it failed.
   json stats() {
     std::vector<std::string> argv = with_domain({bin("comap-query")});
-    argv.insert(argv.end(), {"--timeout", "10", "stats"});
+    argv.insert(argv.end(), {"--timeout", "10", "--settled", "stats"});
     const auto [rc, out] = run(argv, path("query.log"));
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));

@@ -148,7 +148,8 @@ class Hostility : public ::testing::Test {
   }
   json stats(const std::string& log) const {
     const auto [rc, out] =
-        run(with_domain({bin("comap-query"), "--timeout", "5", "stats"}), path(log), seconds(20));
+        run(with_domain({bin("comap-query"), "--timeout", "5", "--settled", "stats"}), path(log),
+            seconds(20));
     if (rc != 0 || out.find('{') == std::string::npos) return json(nullptr);
     return json::parse(out.substr(out.find('{')));
   }

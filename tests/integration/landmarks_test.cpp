@@ -21,7 +21,7 @@ using std::chrono::seconds;
 
 json query(const ReservedDomain& domain, const std::vector<std::string>& args,
            const std::string& log) {
-  std::vector<std::string> argv = {bin("comap-query")};
+  std::vector<std::string> argv = {bin("comap-query"), "--settled"};
   for (const auto& f : domain.flags()) argv.push_back(f);
   argv.insert(argv.end(), args.begin(), args.end());
   const auto [rc, out] = run(argv, log);

@@ -111,7 +111,8 @@ void run_across_hosts(const std::string& profile_name, const std::vector<std::st
   ASSERT_EQ(slave_rc, 0) << slave_out << "\n--- master ---\n" << master.output();
   const json report = json::parse(std::ifstream(dir / "rosi-1.json"));
   const auto [query_rc, query_out] =
-      run(hosts.on(false, env_of(false), with({bin("comap-query"), "--timeout", "10", "stats"})),
+      run(hosts.on(false, env_of(false),
+                   with({bin("comap-query"), "--timeout", "10", "--settled", "stats"})),
           (dir / "query.log").string(), seconds(20));
   ASSERT_EQ(query_rc, 0) << query_out << "\n--- master ---\n" << master.output();
   const double took =

@@ -35,7 +35,7 @@ scan::ScanRecord valid_scan(std::uint32_t seq) {
 }
 
 json stats(const ReservedDomain& domain, const std::string& log) {
-  std::vector<std::string> argv = {bin("comap-query")};
+  std::vector<std::string> argv = {bin("comap-query"), "--settled"};
   for (const auto& f : domain.flags()) argv.push_back(f);
   argv.push_back("stats");
   const auto [rc, out] = run(argv, log);

@@ -153,9 +153,9 @@ class Secure : public ::testing::Test {
   }
   // One comap-query stats as `who`: the JSON, or null when it got no answer.
   json stats_as(const std::string& who, double timeout = 10) {
-    const auto [rc, out] =
-        run(as(who, {bin("comap-query"), "--timeout", std::to_string(timeout), "stats"}),
-            path("query.log"), seconds(60));
+    const auto [rc, out] = run(
+        as(who, {bin("comap-query"), "--timeout", std::to_string(timeout), "--settled", "stats"}),
+        path("query.log"), seconds(60));
     last_query_output_ = out;
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));

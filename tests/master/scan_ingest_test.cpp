@@ -22,8 +22,8 @@ namespace scan_ingest_test {
 
 namespace fs = std::filesystem;
 
-// A small valid scan (8 x 16 returns 2 m away) of robot `robot`; its payload is its seq as
-// one byte, which decode() turns back into the same scan.
+// A small valid scan (8 x 16 returns 2 m away) of robot `robot`; its payload is its robot id
+// and seq, which decode() turns back into the same scan.
 scan::ScanRecord make_record(const std::string& robot, std::uint32_t seq) {
   scan::ScanRecord record;
   record.robot_id = robot;
@@ -42,7 +42,15 @@ scan::ScanRecord make_record(const std::string& robot, std::uint32_t seq) {
 }
 
 IncomingScan incoming(const scan::ScanRecord& record) {
-  return IncomingScan{record, {static_cast<std::uint8_t>(record.seq)}, std::nullopt};
+  std::vector<std::uint8_t> payload(record.robot_id.begin(), record.robot_id.end());
+  payload.push_back(static_cast<std::uint8_t>(record.seq));
+  return IncomingScan{record, payload, std::nullopt};
+}
+
+// The scan a payload of incoming() stands for (only scans of make_record are stored here).
+scan::ScanRecord decode(const std::vector<std::uint8_t>& payload) {
+  if (payload.size() < 2) throw std::runtime_error("unknown payload");
+  return make_record(std::string(payload.begin(), payload.end() - 1), payload.back());
 }
 
 scan::ScanRecord with_nan_range(scan::ScanRecord record) {
@@ -88,7 +96,7 @@ using scan::AckStatus;
 TEST_F(ScanIngestTest, StoresAndFusesValidScansAndRejectsInvalidOnes) {
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map);
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode);
   const auto outcomes = ingest.ingest({incoming(make_record("slave_1", 1)),
                                        incoming(with_nan_range(make_record("slave_1", 2))),
                                        incoming(make_record("slave_2", 1))});
@@ -115,7 +123,7 @@ TEST_F(ScanIngestTest, StoresAndFusesValidScansAndRejectsInvalidOnes) {
 TEST_F(ScanIngestTest, ARepeatedScanIsADuplicateAndIsNotFusedTwice) {
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map);
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode);
   const auto record = make_record("slave_1", 7);
   EXPECT_EQ(statuses(ingest.ingest({incoming(record)})),
             (std::vector<AckStatus>{AckStatus::stored}));
@@ -135,7 +143,7 @@ TEST_F(ScanIngestTest, ARepeatedScanIsADuplicateAndIsNotFusedTwice) {
 TEST_F(ScanIngestTest, AnEmptyBatchAndAnAllRejectedBatchStoreNothing) {
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map);
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode);
   EXPECT_TRUE(ingest.ingest({}).empty());
   auto bad_id = make_record("slave 1", 1);
   const auto outcomes = ingest.ingest({incoming(bad_id)});
@@ -148,13 +156,52 @@ TEST_F(ScanIngestTest, AnEmptyBatchAndAnAllRejectedBatchStoreNothing) {
   EXPECT_TRUE(map.empty());
 }
 
+// store() is what an acknowledgement waits for: the batch is durable, nothing is fused yet,
+// and the scans to fuse come back in the order they were taken (stamps), not the order they
+// came in. fuse_stored() then reads each back on the mapping connection and fuses it.
+TEST_F(ScanIngestTest, StoringAcknowledgesBeforeFusingAndFusesInTheOrderTaken) {
+  ScanStore store(path()), mapping_store(path());
+  map::VoxelMap map(0.05);
+  ScanIngest ingest(store, mapping_store, ValidationLimits{}, map, decode);
+  const ScanIngest::Stored stored =
+      ingest.store({incoming(make_record("slave_2", 3)), incoming(make_record("slave_1", 1)),
+                    incoming(with_nan_range(make_record("slave_1", 2)))},
+                   {30, 10, 20});
+  EXPECT_EQ(statuses(stored.outcomes),
+            (std::vector<AckStatus>{AckStatus::stored, AckStatus::stored, AckStatus::rejected}));
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_TRUE(map.empty());
+  EXPECT_EQ(ingest.scans_fused(), 0u);
+  ASSERT_EQ(stored.to_fuse.size(), 2u);
+  EXPECT_EQ(stored.to_fuse[0].robot_id, "slave_1");
+  EXPECT_EQ(stored.to_fuse[0].seq, 1u);
+  EXPECT_EQ(stored.to_fuse[0].published_ns, 10);
+  EXPECT_EQ(stored.to_fuse[1].robot_id, "slave_2");
+  EXPECT_EQ(stored.to_fuse[1].published_ns, 30);
+
+  for (const ScanToFuse& scan : stored.to_fuse) ingest.fuse_stored(scan);
+  EXPECT_EQ(ingest.scans_fused(), 2u);
+  map::VoxelMap expected(0.05);
+  for (const auto& r : {make_record("slave_1", 1), make_record("slave_2", 3)})
+    expected.insert(map::scan_points(r.image), r.T_world_sensor());
+  EXPECT_EQ(testing_support::sorted_points(map), testing_support::sorted_points(expected));
+
+  // A key that is not stored is refused with the store's error, and nothing changes.
+  EXPECT_THROW(ingest.fuse_stored({"slave_3", 9, 0}), StoreError);
+  EXPECT_EQ(ingest.scans_fused(), 2u);
+  // Stored again: a duplicate, nothing to fuse.
+  const auto again = ingest.store({incoming(make_record("slave_1", 1))});
+  EXPECT_EQ(statuses(again.outcomes), std::vector<AckStatus>{AckStatus::duplicate});
+  EXPECT_TRUE(again.to_fuse.empty());
+}
+
 TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
   std::vector<scan::ScanRecord> records = {make_record("slave_1", 1), make_record("slave_2", 2),
                                            make_record("slave_1", 3)};
   map::VoxelMap first(0.05);
   {
     ScanStore store(path());
-    ScanIngest ingest(store, ValidationLimits{}, first);
+    ScanIngest ingest(store, store, ValidationLimits{}, first, decode);
     std::vector<IncomingScan> batch;
     for (const auto& r : records) batch.push_back(incoming(r));
     batch.push_back(incoming(with_nan_range(make_record("slave_2", 4))));
@@ -162,14 +209,8 @@ TEST_F(ScanIngestTest, ReloadReFusesTheStoredScansIntoTheSameMap) {
   }
   ScanStore store(path());
   map::VoxelMap again(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, again);
-  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
-    for (const auto& r : records)
-      if (r.seq == payload.at(0)) return r;
-    ADD_FAILURE() << "unknown payload";
-    return records[0];
-  };
-  EXPECT_EQ(ingest.reload(decode), 3u);
+  ScanIngest ingest(store, store, ValidationLimits{}, again, decode);
+  EXPECT_EQ(ingest.reload(), 3u);
   EXPECT_EQ(ingest.scans_fused(), 3u);
   EXPECT_EQ(ingest.scans_per_robot(),
             (std::map<std::string, std::uint64_t>{{"slave_1", 2}, {"slave_2", 1}}));
@@ -186,15 +227,10 @@ using testing_support::sorted_points;
 TEST_F(ScanIngestTest, WithRegistrationARestartFusesEachScanAtItsStoredPose) {
   std::vector<scan::ScanRecord> records = {make_record("slave_1", 1), make_record("slave_2", 2),
                                            make_record("slave_1", 3)};
-  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
-    for (const auto& r : records)
-      if (r.seq == payload.at(0)) return r;
-    throw std::runtime_error("unknown payload");
-  };
   map::VoxelMap first(0.05);
   {
     ScanStore store(path());
-    ScanIngest ingest(store, ValidationLimits{}, first, decode, ScanMapperOptions{});
+    ScanIngest ingest(store, store, ValidationLimits{}, first, decode, ScanMapperOptions{});
     std::vector<IncomingScan> batch;
     for (const auto& r : records) batch.push_back(incoming(r));
     ingest.ingest(std::move(batch));
@@ -204,8 +240,8 @@ TEST_F(ScanIngestTest, WithRegistrationARestartFusesEachScanAtItsStoredPose) {
   {
     ScanStore store(path());
     map::VoxelMap again(0.05);
-    ScanIngest ingest(store, ValidationLimits{}, again, decode, ScanMapperOptions{});
-    EXPECT_EQ(ingest.reload(decode), 3u);
+    ScanIngest ingest(store, store, ValidationLimits{}, again, decode, ScanMapperOptions{});
+    EXPECT_EQ(ingest.reload(), 3u);
     EXPECT_EQ(ingest.mapping_counters().restored, 3u);
     EXPECT_EQ(sorted_points(again), sorted_points(first));
   }
@@ -214,8 +250,8 @@ TEST_F(ScanIngestTest, WithRegistrationARestartFusesEachScanAtItsStoredPose) {
   StoredPose moved{"slave_1", 1, Eigen::Isometry3d(Eigen::Translation3d(1.0, 0, 0))};
   store.put_poses({moved});
   map::VoxelMap shifted(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, shifted, decode, ScanMapperOptions{});
-  ingest.reload(decode);
+  ScanIngest ingest(store, store, ValidationLimits{}, shifted, decode, ScanMapperOptions{});
+  ingest.reload();
   map::VoxelMap expected(0.05);
   for (const auto& r : records)
     expected.insert(map::scan_points(r.image),
@@ -230,7 +266,7 @@ TEST_F(ScanIngestTest, WithRegistrationARestartFusesEachScanAtItsStoredPose) {
 TEST_F(ScanIngestTest, AFeatureClassThatIsNotUtf8IsRejectedAndTheStatsStayJson) {
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map);
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode);
   auto record = make_record("slave_1", 1);
   record.features[0].feature_class = "door\xC3";
   const auto outcomes = ingest.ingest({incoming(record), incoming(make_record("slave_1", 2))});
@@ -249,7 +285,7 @@ TEST_F(ScanIngestTest, AFeatureClassThatIsNotUtf8IsRejectedAndTheStatsStayJson) 
 TEST_F(ScanIngestTest, AFailureToCountRejectionsStoresNothingAndTheRetryFusesOnce) {
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map);
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode);
   const std::vector<IncomingScan> batch = {incoming(make_record("slave_1", 1)),
                                            incoming(with_nan_range(make_record("slave_1", 2)))};
   // The counter is an UPSERT: fail both its insert and its update.
@@ -280,14 +316,9 @@ TEST_F(ScanIngestTest, APoseTheStoreRefusesLeavesTheBatchFusedAndIsWrittenWithTh
   const std::vector<scan::ScanRecord> records = {
       make_record("slave_1", 1), make_record("slave_2", 2), make_record("slave_1", 3),
       make_record("slave_2", 4)};
-  const auto decode = [&](const std::vector<std::uint8_t>& payload) {
-    for (const auto& r : records)
-      if (r.seq == payload.at(0)) return r;
-    throw std::runtime_error("unknown payload");
-  };
   ScanStore store(path());
   map::VoxelMap map(0.05);
-  ScanIngest ingest(store, ValidationLimits{}, map, decode, ScanMapperOptions{});
+  ScanIngest ingest(store, store, ValidationLimits{}, map, decode, ScanMapperOptions{});
   exec_on_second_connection(
       "CREATE TRIGGER fail_pose BEFORE INSERT ON scan_poses "
       "BEGIN SELECT RAISE(ABORT, 'injected'); END;");

@@ -26,6 +26,22 @@ TEST(ScanOutbox, EachScanCompletesExactlyOnce) {
   EXPECT_EQ(outbox.repeated_acks(), 1u);
 }
 
+// What the robot waited: from the first send to the acknowledgement, resends included; a scan
+// never sent in this run (acknowledged from an earlier run's send) gives no sample.
+TEST(ScanOutbox, TheAcknowledgementLatencyRunsFromTheFirstSend) {
+  ScanOutbox outbox(ResendOptions{seconds(1), seconds(4)});
+  outbox.queued(1);
+  outbox.queued(2);
+  outbox.queued(3, true);
+  outbox.sent(1, t0);
+  outbox.sent(2, t0);
+  outbox.sent(2, t0 + seconds(1));  // a resend
+  outbox.acknowledge(1, scan::AckStatus::stored, t0 + std::chrono::milliseconds(250));
+  outbox.acknowledge(2, scan::AckStatus::duplicate, t0 + std::chrono::milliseconds(1500));
+  outbox.acknowledge(3, scan::AckStatus::stored, t0 + seconds(9));
+  EXPECT_EQ(outbox.ack_latency().samples(), (std::vector<double>{0.25, 1.5}));
+}
+
 TEST(ScanOutbox, QueueingAnAcknowledgedScanAgainDoesNotMakeItPendingAgain) {
   ScanOutbox outbox;
   outbox.queued(1);

@@ -76,6 +76,18 @@ class MasterNodeTest : public ::testing::Test {
     return out;
   }
 
+  // The stats once the mapping thread has fused every acknowledged scan (acknowledgements
+  // come once a scan is stored, before it is fused: node/mapping_worker.h).
+  nlohmann::json settled_stats() const {
+    const auto deadline = Steady::now() + std::chrono::seconds(30);
+    nlohmann::json stats = node_->stats();
+    while (stats["node"]["mapping_backlog"] != 0 && Steady::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      stats = node_->stats();
+    }
+    return stats;
+  }
+
   static void wait_matched(const dds::Writer<comap_msg_Scan>& w) {
     const auto deadline = Steady::now() + std::chrono::seconds(10);
     while (w.matched_readers() == 0 && Steady::now() < deadline)
@@ -100,7 +112,8 @@ TEST_F(MasterNodeTest, StoresAcknowledgesAndReloadsWhatItFused) {
   const auto got = acks(*client_, ack_reader, sent.size());
   ASSERT_EQ(got.size(), sent.size());
   for (const auto status : got) EXPECT_EQ(status, comap_msg_ACK_STORED);
-  const auto stats = node_->stats();
+  const auto stats = settled_stats();
+  EXPECT_EQ(stats["node"]["mapping_backlog"], 0) << stats.dump();
   EXPECT_EQ(stats["scans"], sent.size());
   EXPECT_GT(stats["voxels"].get<int>(), 10000);
   const auto voxels = stats["voxels"];

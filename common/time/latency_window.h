@@ -1,12 +1,13 @@
 #pragma once
-// Publish-to-fused latency of the most recent scans (a sliding window of samples), for stats
-// and benchmarks. Not thread-safe: the owner serializes access.
+// Latencies of the most recent scans (publish to acknowledged, publish to fused): a sliding
+// window of samples, for stats, reports and benchmarks. Not thread-safe: the owner serializes
+// access.
 #include <algorithm>
 #include <cstddef>
 #include <deque>
 #include <vector>
 
-namespace comap::master {
+namespace comap {
 
 struct LatencySummary {
   std::size_t count = 0;
@@ -21,6 +22,9 @@ class LatencyWindow {
     if (samples_.size() == window_) samples_.pop_front();
     samples_.push_back(seconds);
   }
+
+  // The window's samples, oldest first (seconds).
+  std::vector<double> samples() const { return {samples_.begin(), samples_.end()}; }
 
   // Nearest-rank quantiles of the window; count 0 when empty.
   LatencySummary summary() const {
@@ -43,4 +47,4 @@ class LatencyWindow {
   std::deque<double> samples_;
 };
 
-}  // namespace comap::master
+}  // namespace comap
