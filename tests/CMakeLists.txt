@@ -64,3 +64,8 @@ add_dependencies(comap_integration_tests comap-stuck-reader)
 if(TARGET comap-bench)
   add_dependencies(comap_integration_tests comap-bench)
 endif()
+
+# A third-party slave in C, from the wire contract and the IDL only
+# (tests/integration/third_party_client_test.cpp runs it).
+add_subdirectory(third_party_client)
+add_dependencies(comap_integration_tests comap-third-party-client)
