@@ -23,11 +23,13 @@ target_include_directories(comap-third-party-client PRIVATE ${gen})
 target_link_libraries(comap-third-party-client PRIVATE CycloneDDS::ddsc m)
 
 # What tests/integration/third_party_client_test.cpp needs to build the client again on its
-# own, from the IDL and the source alone (no CMake, no comap include path): the tools and
-# Cyclone's headers and library. Written next to the binaries.
+# own, from the IDL and the source alone (no CMake, no comap include path): the tools,
+# Cyclone's headers and library, and readelf to list what the binary links. Written next to
+# the binaries.
 file(GENERATE OUTPUT ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/third-party-client-toolchain.txt
   CONTENT "cc=${CMAKE_C_COMPILER}
 idlc=${COMAP_IDLC}
+readelf=${CMAKE_READELF}
 dds_include=$<TARGET_PROPERTY:CycloneDDS::ddsc,INTERFACE_INCLUDE_DIRECTORIES>
 dds_library=$<TARGET_FILE:CycloneDDS::ddsc>
 ")
