@@ -247,5 +247,45 @@ TEST_F(ThirdPartyClient, ResendsUntilALateMasterAcknowledges) {
   EXPECT_EQ(master.wait_for(seconds(15)), std::optional<int>(0)) << master.output();
 }
 
+// The partition rule the document states: scans published in another robot's partition are
+// not this robot's; the master drops them unseen (no ack, not rejected) and counts them.
+TEST_F(ThirdPartyClient, GetsNoAckFromOutsideItsRobotsPartition) {
+  const std::string robot = "outsider-misplaced";
+  std::ofstream(path("misplaced-fleet.yaml"))
+      << "fleet: misplaced\nrobots:\n  - id: " << robot << "\n  - id: outsider-other\n";
+  ReservedDomain domain;
+  std::vector<std::string> master_argv = {bin("comap-master"),          "--store",
+                                          path("misplaced.db"),         "--fleet",
+                                          path("misplaced-fleet.yaml"), "--no-registration"};
+  for (const auto& f : domain.flags()) master_argv.push_back(f);
+  ChildProcess master(master_argv, path("misplaced-master.log"));
+  ASSERT_TRUE(master.wait_for_output("listening on domain", seconds(20))) << master.output();
+  const auto [rc, out] = run(
+      {path("robot_client"), "--domain", std::to_string(domain.id()), "--config",
+       "file://" + source_path("deployments/cyclone/loopback.xml"), "--robot", robot, "--partition",
+       "robot.outsider-other", "--scans", "1", "--resend-after", "1", "--timeout", "3"},
+      path("misplaced-client.log"), seconds(20));
+  EXPECT_EQ(rc, 1) << out;
+  const json summary = summary_of(out);
+  ASSERT_TRUE(summary.is_object()) << out;
+  EXPECT_EQ(summary["unacknowledged"], 1) << out;
+  EXPECT_GT(summary["resent"].get<int>(), 0) << out;
+
+  std::vector<std::string> query = {bin("comap-query")};
+  for (const auto& f : domain.flags()) query.push_back(f);
+  query.push_back("stats");
+  const auto [qrc, qout] = run(query, path("misplaced-query.log"));
+  ASSERT_EQ(qrc, 0) << qout;
+  const json stats = json::parse(qout.substr(qout.find('{')));
+  EXPECT_EQ(stats["scans"], 0) << stats.dump();
+  EXPECT_EQ(stats["rejected"], 0) << stats.dump();
+  // Every copy of the scan and every heartbeat was dropped and counted.
+  EXPECT_GE(stats["node"]["not_their_robot"].get<int>(), 1 + summary["resent"].get<int>())
+      << stats.dump();
+  EXPECT_FALSE(stats["slaves"].contains(robot)) << stats.dump();
+  master.signal(SIGINT);
+  EXPECT_EQ(master.wait_for(seconds(15)), std::optional<int>(0)) << master.output();
+}
+
 }  // namespace third_party_client_test
 }  // namespace comap::testing_support

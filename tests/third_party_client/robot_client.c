@@ -43,6 +43,7 @@ typedef struct Options {
   int cols;
   bool reject_one;
   bool default_partition;
+  const char* partition; /* NULL: robot.<id> */
   bool no_wait;
   double resend_after_s;
   double timeout_s;
@@ -52,11 +53,13 @@ static void usage(FILE* out) {
   fprintf(out,
           "usage: robot_client --domain ID [--config CYCLONE_CONFIG] [--robot ID] [--scans N]\n"
           "         [--first-seq S] [--rows R] [--cols C] [--reject-one] [--resend-after SEC]\n"
-          "         [--timeout SEC] [--default-partition] [--no-wait]\n"
+          "         [--timeout SEC] [--default-partition | --partition NAME] [--no-wait]\n"
           "  --reject-one         also sends one scan with a non-rigid pose, which must come\n"
           "                       back ACK_REJECTED (non_rigid_pose)\n"
           "  --default-partition  publish scans and heartbeats in the default partition, not\n"
           "                       in the robot's own (robot.<id>)\n"
+          "  --partition NAME     publish them in NAME instead (another robot's partition is\n"
+          "                       not this robot's: the master drops such scans unseen)\n"
           "  --no-wait            publish at once, before a master is there (the scans wait in\n"
           "                       the writer's transient-local history)\n");
 }
@@ -101,6 +104,7 @@ static int parse_options(int argc, char** argv, Options* o) {
                  .cols = 240,
                  .reject_one = false,
                  .default_partition = false,
+                 .partition = NULL,
                  .no_wait = false,
                  .resend_after_s = 2.0,
                  .timeout_s = 30.0};
@@ -125,6 +129,9 @@ static int parse_options(int argc, char** argv, Options* o) {
       return 2;
     } else if (strcmp(a, "--domain") == 0) {
       ok = parse_int(v, 0, 230, &o->domain);
+    } else if (strcmp(a, "--partition") == 0) {
+      o->partition = v;
+      ok = strlen(v) > 0 && strlen(v) < 64;
     } else if (strcmp(a, "--config") == 0) {
       o->config = v;
     } else if (strcmp(a, "--robot") == 0) {
@@ -370,7 +377,10 @@ int main(int argc, char** argv) {
 
   /* Scans and heartbeats in the robot's own partition "robot.<id>" (or the default one). */
   char partition[64];
-  snprintf(partition, sizeof partition, "robot.%s", o.robot);
+  if (o.partition)
+    snprintf(partition, sizeof partition, "%s", o.partition);
+  else
+    snprintf(partition, sizeof partition, "robot.%s", o.robot);
   dds_qos_t* pq = dds_create_qos();
   if (!o.default_partition) dds_qset_partition1(pq, partition);
   const dds_entity_t publisher = dds_create_publisher(participant, pq, NULL);
