@@ -211,7 +211,9 @@ TEST_F(ThirdPartyClient, DoesASlavesJobAgainstARealMaster) {
 // The client publishes before any master runs (in the default partition this time), keeps
 // republishing what is not acknowledged, and a master that starts late stores every scan once.
 TEST_F(ThirdPartyClient, ResendsUntilALateMasterAcknowledges) {
-  const std::string robot = "outsider-late";
+  // The longest id the IDL carries (string<32>).
+  const std::string robot = "outsider-late-0123456789abcdefgh";
+  ASSERT_EQ(robot.size(), 32u);
   std::ofstream(path("late-fleet.yaml")) << "fleet: late\nrobots:\n  - id: " << robot << "\n";
   ReservedDomain domain;
   constexpr int scans = 3;

@@ -81,10 +81,10 @@ static bool parse_seconds(const char* text, double* out) {
   return true;
 }
 
-/* A robot id as the contract allows: 1..31 characters (the IDL's bound) of [A-Za-z0-9_.-]. */
+/* A robot id as the contract allows: 1..32 characters (the IDL's string<32>) of [A-Za-z0-9_.-]. */
 static bool valid_robot_id(const char* id) {
   const size_t n = strlen(id);
-  if (n < 1 || n > 31) return false;
+  if (n < 1 || n > 32) return false;
   for (size_t i = 0; i < n; ++i) {
     const char c = id[i];
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
