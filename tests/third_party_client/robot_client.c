@@ -1,13 +1,13 @@
-/* A third-party comap slave written from docs/wire-contract.md and the IDL (idl/) alone: plain C11
- * on Cyclone DDS's C API and the C types idlc generates from the IDL; no comap header or
- * library. It joins a domain, sends heartbeats on comap/status, computes range images of a
- * rotating scanner in a box room, publishes them on comap/scan, waits for each one's
+/* A third-party comap slave written from docs/wire-contract.md and the IDL (idl/) alone:
+ * plain C11 on Cyclone DDS's C API and the C types idlc generates from the IDL; no comap
+ * header or library. It joins a domain, sends heartbeats on comap/status, computes range images of
+ * a rotating scanner in a box room, publishes them on comap/scan, waits for each one's
  * acknowledgement on comap/scan_ack, republishes what is not acknowledged in time and exits 0
  * only when every scan is stored (and the deliberately invalid one, if asked for, rejected).
  *
- * The scanner model (docs/wire-contract.md, "The range image"): in the sensor frame the beam
- * of pixel (row r, column c) points along (cos theta_c, sin theta_c cos phi_r,
- * sin theta_c sin phi_r): the sensor's x axis is the axis the 2D scanner turns about, theta
+ * The scanner model (docs/wire-contract.md, "comap/scan: the range image and its frames"): in the
+ * sensor frame the beam of pixel (row r, column c) points along (cos theta_c, sin theta_c cos
+ * phi_r, sin theta_c sin phi_r): the sensor's x axis is the axis the 2D scanner turns about, theta
  * the fan angle from it, phi the turn. A point in the world is
  * T_world_robot * T_robot_sensor * (range * direction). This client's scanner has a
  * full-circle fan turned through half a revolution, mounted with its axis upright. */
