@@ -176,7 +176,7 @@ TEST_F(ThirdPartyClient, DoesASlavesJobAgainstARealMaster) {
       << out;
   ASSERT_TRUE(master.running()) << master.output();
 
-  std::vector<std::string> query = {bin("comap-query")};
+  std::vector<std::string> query = {bin("comap-query"), "--settled"};
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
   const auto [qrc, qout] = run(query, path("query.log"));
@@ -236,7 +236,7 @@ TEST_F(ThirdPartyClient, ResendsUntilALateMasterAcknowledges) {
   EXPECT_EQ(summary["stored"], scans) << client.output();
   EXPECT_GT(summary["resent"].get<int>(), 0) << client.output();
 
-  std::vector<std::string> query = {bin("comap-query")};
+  std::vector<std::string> query = {bin("comap-query"), "--settled"};
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
   const auto [qrc, qout] = run(query, path("late-query.log"));
@@ -273,7 +273,7 @@ TEST_F(ThirdPartyClient, GetsNoAckFromOutsideItsRobotsPartition) {
   EXPECT_EQ(summary["unacknowledged"], 1) << out;
   EXPECT_GT(summary["resent"].get<int>(), 0) << out;
 
-  std::vector<std::string> query = {bin("comap-query")};
+  std::vector<std::string> query = {bin("comap-query"), "--settled"};
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
   const auto [qrc, qout] = run(query, path("misplaced-query.log"));
