@@ -112,15 +112,29 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
   };
   poses.push_back(stored_pose(mapped.node, mapped.T_world_sensor));
   for (const ScanMove& m : mapped.moved) poses.push_back(stored_pose(m.node, m.to));
+  // Written by flush_poses() on the storing thread: one writer to the store, so storing a
+  // batch never waits for the mapping thread's transaction (nor the other way round).
   const auto guard = take(lock);  // stats reads poses_unsaved()
-  // A pose that cannot be stored now (a full disk) is written with the next scan's: the scans
-  // are stored and fused already, and failing here would leave the rest of the batch stored
-  // but never fused. Only a restart reads the poses, and it maps a scan without one again.
   unsaved_poses_.insert(unsaved_poses_.end(), poses.begin(), poses.end());
+}
+
+std::size_t ScanIngest::flush_poses(const MapLock& lock) {
+  std::vector<StoredPose> poses;
+  {
+    const auto guard = take(lock);
+    poses.swap(unsaved_poses_);
+  }
+  if (poses.empty()) return 0;
   try {
-    mapping_store_.put_poses(unsaved_poses_);
-    unsaved_poses_.clear();
+    store_.put_poses(poses);  // in order: a later pose of the same scan replaces an earlier
+    return poses.size();
   } catch (const StoreError&) {
+    // A pose that cannot be stored now (a full disk) is written with the next: the scans are
+    // stored and fused already. Only a restart reads the poses, and it maps a scan without
+    // one again. Kept before any newer poses of the same scans.
+    const auto guard = take(lock);
+    unsaved_poses_.insert(unsaved_poses_.begin(), poses.begin(), poses.end());
+    return 0;
   }
 }
 
@@ -150,6 +164,7 @@ std::uint64_t ScanIngest::reload() {
     ++mapping_.restored;
   });
   for (const scan::ScanRecord& record : unposed) fuse(record, {});
+  flush_poses({});
   return n;
 }
 
@@ -221,6 +236,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(const std::vector<IncomingScan>& b
                                               const MapLock& lock) {
   Stored stored = store(batch, {}, lock);
   for (const ScanToFuse& scan : stored.to_fuse) fuse_stored(scan, lock);
+  flush_poses(lock);
   return std::move(stored.outcomes);
 }
 

@@ -9,14 +9,15 @@
 //     never waits for mapping, however slow registration is or however many scans arrive.
 // ingest() is the two in a row (offline mapping, tests).
 //
-// The pose each scan is fused with is stored too (scan_poses), so a restarted master fuses
-// every scan where it was and answers the same map; a pose the store refuses is kept and
-// written with the next one. A scan stored but not fused yet when the master stopped has no
-// pose: reload() maps it as new.
+// The pose each scan is fused with is stored too (scan_poses, by flush_poses()), so a
+// restarted master fuses every scan where it was and answers the same map; a pose the store
+// refuses is kept and written with the next. A scan stored but not fused yet when the master
+// stopped has no pose: reload() maps it as new.
 //
-// Connections: store() writes on `store`; fuse_stored() and reload() read scans and write poses
-// on `mapping_store` (its own SQLite connection to the same file, so the two verbs may run on
-// two threads; ScanStore is one connection per thread). Locking: both take the caller's map
+// Connections: store() and flush_poses() write on `store` (one writer, so the storing thread
+// never waits for a transaction of the mapping thread); fuse_stored() and reload() read scans
+// on `mapping_store` (its own SQLite connection to the same file, so the verbs may run on two
+// threads; ScanStore is one connection per thread). Locking: both take the caller's map
 // lock only to store, to change the map and to update what stats() reads; registration and
 // optimization run without it, so queries are answered while a scan is registered.
 #include <cstdint>
@@ -108,7 +109,10 @@ class ScanIngest {
   // Reads one stored scan back from `mapping_store` and fuses it. Throws StoreError when it
   // cannot be read (then nothing changed and it may be fused later).
   void fuse_stored(const ScanToFuse& scan, const MapLock& lock = {});
-  // store() and then fuse_stored() for each scan stored.
+  // Writes the poses fused since the last call (on the storing thread); returns how many. A
+  // refusal of the store keeps them for the next call.
+  std::size_t flush_poses(const MapLock& lock = {});
+  // store(), fuse_stored() for each scan stored, flush_poses().
   std::vector<IngestOutcome> ingest(const std::vector<IncomingScan>& batch,
                                     const MapLock& lock = {});
 

@@ -73,6 +73,10 @@ std::size_t IngestLoop::turn() {
     pending_acks_.release_matched([this](const dds_guid_t& p) { return reaches(p); },
                                   [this](const comap_msg_ScanAck& ack) { write_ack(ack); });
   const std::size_t taken = ingest_batch();
+  // The poses the mapping thread fused meanwhile (this thread is the store's one writer).
+  if (!held_)
+    state_.ingest.flush_poses(
+        [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
   take_status();
   return taken;
 }
