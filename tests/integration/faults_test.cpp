@@ -21,6 +21,7 @@
 
 #include "dds/scan_convert.h"
 #include "dds/scan_log.h"
+#include "integration/netns.h"
 #include "integration/process.h"
 #include "map/scan_points.h"
 #include "map/voxel_map.h"
@@ -77,16 +78,31 @@ class Faults : public ::testing::Test {
   }
   void TearDown() override {
     if (!mounted_.empty()) umount2(mounted_.c_str(), MNT_DETACH);
+    hosts_.reset();  // its `ip` log is in dir_
     if (!HasFailure()) fs::remove_all(dir_);
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
 
-  // The domain flags, with the test's lossy Cyclone profile when `lossy`.
+  // The domain flags, with the test's lossy Cyclone profile when `lossy`; on two hosts the
+  // shipped LAN profile.
   std::vector<std::string> with_domain(std::vector<std::string> argv, bool lossy = false) const {
     argv.insert(argv.end(), {"--domain", std::to_string(domain_.id()), "--dds-profile",
-                             lossy ? source_path("tests/integration/lossy-loopback.xml")
-                                   : source_path("deployments/cyclone/loopback.xml")});
+                             hosts_  ? source_path("deployments/cyclone/lan.xml")
+                             : lossy ? source_path("tests/integration/lossy-loopback.xml")
+                                     : source_path("deployments/cyclone/loopback.xml")});
     return argv;
+  }
+  // argv as run on the master's host (the master, queries) or the slaves' host: as it is on
+  // loopback; with two hosts in host A or B, on that host's veth (COMAP_DDS_INTERFACE).
+  std::vector<std::string> placed(std::vector<std::string> argv, bool master_host) const {
+    if (!hosts_) return argv;
+    return hosts_->on(master_host, {"COMAP_DDS_INTERFACE=" + hosts_->veth(master_host)}, argv);
+  }
+  // From here on the master runs in one network namespace and the slaves in another (GTEST_SKIP
+  // in the caller when this is false: the message is in hosts_->error()).
+  bool on_two_hosts() {
+    hosts_ = std::make_unique<TwoHosts>(dir_.string());
+    return hosts_->ok();
   }
   std::unique_ptr<ChildProcess> start_master(const std::string& store,
                                              std::vector<std::string> flags = {},
@@ -95,8 +111,9 @@ class Faults : public ::testing::Test {
         bin("comap-master"),       "--store", store, "--fleet", path("fleet.yaml"), "--voxel-size",
         std::to_string(kVoxelSize)};
     argv.insert(argv.end(), flags.begin(), flags.end());
-    auto master = std::make_unique<ChildProcess>(
-        with_domain(argv, lossy), path("master-" + std::to_string(++masters_) + ".log"));
+    auto master =
+        std::make_unique<ChildProcess>(placed(with_domain(argv, lossy), true),
+                                       path("master-" + std::to_string(++masters_) + ".log"));
     EXPECT_TRUE(master->wait_for_output("listening on domain", seconds(20))) << master->output();
     return master;
   }
@@ -115,7 +132,7 @@ class Faults : public ::testing::Test {
                                      "--report",
                                      path(robot + "-" + run + ".json")};
     argv.insert(argv.end(), flags.begin(), flags.end());
-    return std::make_unique<ChildProcess>(with_domain(argv, lossy),
+    return std::make_unique<ChildProcess>(placed(with_domain(argv, lossy), false),
                                           path(robot + "-" + run + ".log"));
   }
   json report(const std::string& robot, const std::string& run) {
@@ -126,7 +143,7 @@ class Faults : public ::testing::Test {
   json stats() {
     std::vector<std::string> argv = with_domain({bin("comap-query")});
     argv.insert(argv.end(), {"--timeout", "10", "stats"});
-    const auto [rc, out] = run(argv, path("query.log"));
+    const auto [rc, out] = run(placed(argv, true), path("query.log"));
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));
   }
@@ -162,7 +179,8 @@ class Faults : public ::testing::Test {
 
   ReservedDomain domain_;
   fs::path dir_;
-  std::string mounted_;  // a file system this test mounted
+  std::unique_ptr<TwoHosts> hosts_;  // null: every process on loopback
+  std::string mounted_;              // a file system this test mounted
   int masters_ = 0;
 };
 
@@ -330,6 +348,90 @@ TEST_F(Faults, FivePercentPacketLossLosesNoScanAndStoresNoneTwice) {
       static_cast<unsigned long long>(already));
   // The loss was in effect: some of the scans' datagrams had to be sent again.
   EXPECT_GT(repaired, 0u);
+  expect_map(stats(), expected, true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(path("m.db"), expected);
+}
+
+// The master on one host, rosi-1 and rosi-2 on another (network namespaces joined by a veth
+// pair, the shipped LAN profile), the link between them down for 10 s while the slaves are
+// sending (paced at one scan per 2 s, so that each still has scans to take when the link goes
+// down). Nothing reaches the master meanwhile; the slaves keep their scans in their outboxes
+// and send them again (resend timer 2 s here); once the link is up every scan is stored once
+// and the map is the fault-free one. Queries on the master's own host are answered throughout.
+TEST_F(Faults, ATenSecondNetworkPartitionLosesNoScanAndStoresNoneTwice) {
+  if (!on_two_hosts())
+    GTEST_SKIP() << "network namespaces cannot be made here (needs root and ip netns): "
+                 << hosts_->error();
+  const FaultFree expected = fault_free({"rosi-1", "rosi-2"});
+  auto master = start_master(path("m.db"), {"--no-registration"});
+  std::map<std::string, std::unique_ptr<ChildProcess>> slaves;
+  for (const std::string robot : {"rosi-1", "rosi-2"})
+    slaves[robot] =
+        start_slave(robot, "1", {"--exit-when-done", "--rate", "1", "--resend-after", "2"});
+  const auto stored_of = [](const json& s, const std::string& robot) {
+    return s.is_null() ? 0 : s["scans_per_robot"].value(robot, 0);
+  };
+  bool both_sending = false;
+  for (const auto deadline = Steady::now() + seconds(20);
+       !both_sending && Steady::now() < deadline;) {
+    const json s = stats();
+    both_sending = stored_of(s, "rosi-1") >= 1 && stored_of(s, "rosi-2") >= 1;
+  }
+  ASSERT_TRUE(both_sending) << master->output();
+
+  ASSERT_TRUE(hosts_->set_link(false, false)) << hosts_->error();  // the slaves' end
+  const auto down_at = Steady::now();
+  const json at_down = stats();
+  ASSERT_FALSE(at_down.is_null()) << "stats unanswered on the master's host\n" << master->output();
+  json during;
+  while (Steady::now() < down_at + seconds(10)) {
+    during = stats();
+    ASSERT_FALSE(during.is_null()) << "stats unanswered during the partition";
+    std::this_thread::sleep_for(milliseconds(500));
+  }
+  for (auto& [robot, slave] : slaves) ASSERT_TRUE(slave->running()) << robot << slave->output();
+  ASSERT_TRUE(hosts_->set_link(false, true)) << hosts_->error();
+  const auto up_at = Steady::now();
+  // Nothing crossed the partition, and it came before the end of either replay.
+  EXPECT_EQ(during["scans"], at_down["scans"]) << during.dump();
+  EXPECT_LT(stored_of(during, "rosi-1"), 8);
+  EXPECT_LT(stored_of(during, "rosi-2"), 7);
+
+  double recovered_s = -1;
+  for (const auto deadline = up_at + seconds(40); Steady::now() < deadline;) {
+    const json s = stats();
+    if (!s.is_null() && s["scans"] == expected.scans.size()) {
+      recovered_s = std::chrono::duration<double>(Steady::now() - up_at).count();
+      break;
+    }
+    std::this_thread::sleep_for(milliseconds(200));
+  }
+  std::uint64_t stored = 0, resends = 0, already = 0;
+  for (auto& [robot, slave] : slaves) {
+    ASSERT_EQ(finish(*slave, seconds(40)), 0) << slave->output() << "\n--- master ---\n"
+                                              << master->output();
+    const json r = report(robot, "1");
+    std::printf("[ measured ] 10 s partition, %s: %s\n", robot.c_str(), r.dump().c_str());
+    EXPECT_EQ(r["stored"].get<std::size_t>() + r["already_stored"].get<std::size_t>(),
+              robot == "rosi-1" ? 8u : 7u)
+        << r;
+    EXPECT_EQ(r["pending"], 0) << r;
+    EXPECT_EQ(r["rejected"], 0) << r;
+    stored += r["stored"].get<std::uint64_t>();
+    resends += r["resends"].get<std::uint64_t>();
+    already += r["already_stored"].get<std::uint64_t>();
+  }
+  std::printf(
+      "[ measured ] 10 s partition: %d scans stored before it, %llu stored in all, %llu resent, "
+      "%llu answered already stored; every scan stored %.1f s after the link came up\n",
+      at_down["scans"].get<int>(), static_cast<unsigned long long>(stored),
+      static_cast<unsigned long long>(resends), static_cast<unsigned long long>(already),
+      recovered_s);
+  EXPECT_GE(recovered_s, 0) << "not every scan stored within 40 s of the link coming up";
+  // The scans taken during the partition waited their resend interval for an ack in vain.
+  EXPECT_GT(resends, 0u);
   expect_map(stats(), expected, true);
   master->signal(SIGINT);
   ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();

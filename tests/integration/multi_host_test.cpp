@@ -1,13 +1,14 @@
 // The master on one host, a slave and comap-query on another, with each shipped multi-host
 // profile: two network namespaces joined by a veth pair stand for the two hosts (no traffic
-// leaves the test). The interface and, for unicast, the peer list come from the environment
-// variables README.md documents (COMAP_DDS_INTERFACE, COMAP_DDS_PEERS).
+// leaves the test; integration/netns.h). The interface and, for unicast, the peer list come
+// from the environment variables README.md documents (COMAP_DDS_INTERFACE, COMAP_DDS_PEERS).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "integration/netns.h"
 #include "integration/process.h"
 
 namespace comap::testing_support {
@@ -16,60 +17,6 @@ namespace multi_host_test {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using std::chrono::seconds;
-
-const std::string kIp = "/usr/sbin/ip";
-
-// Two namespaces "hosts" A (10.77.0.1) and B (10.77.0.2) joined by a veth pair; removed when
-// this goes out of scope.
-class TwoHosts {
- public:
-  explicit TwoHosts(const std::string& log_dir) : log_(log_dir + "/netns.log") {
-    const std::string tag = std::to_string(getpid());
-    a_ = "comap-a-" + tag;
-    b_ = "comap-b-" + tag;
-    veth_a_ = "cva" + tag;
-    veth_b_ = "cvb" + tag;
-    remove();
-    ok_ = ip({"netns", "add", a_}) && ip({"netns", "add", b_}) &&
-          ip({"link", "add", veth_a_, "netns", a_, "type", "veth", "peer", "name", veth_b_, "netns",
-              b_}) &&
-          ip({"-n", a_, "addr", "add", "10.77.0.1/24", "dev", veth_a_}) &&
-          ip({"-n", b_, "addr", "add", "10.77.0.2/24", "dev", veth_b_}) &&
-          ip({"-n", a_, "link", "set", veth_a_, "up"}) &&
-          ip({"-n", b_, "link", "set", veth_b_, "up"}) &&
-          ip({"-n", a_, "link", "set", "lo", "up"}) && ip({"-n", b_, "link", "set", "lo", "up"});
-  }
-  ~TwoHosts() { remove(); }
-  bool ok() const { return ok_; }
-  const std::string& error() const { return error_; }
-
-  // argv run in host A or B with the given environment variables set.
-  std::vector<std::string> on(bool host_a, const std::vector<std::string>& env,
-                              const std::vector<std::string>& argv) const {
-    std::vector<std::string> out = {kIp, "netns", "exec", host_a ? a_ : b_, "/usr/bin/env"};
-    out.insert(out.end(), env.begin(), env.end());
-    out.insert(out.end(), argv.begin(), argv.end());
-    return out;
-  }
-  const std::string& veth(bool host_a) const { return host_a ? veth_a_ : veth_b_; }
-
- private:
-  bool ip(const std::vector<std::string>& args) {
-    std::vector<std::string> argv = {kIp};
-    argv.insert(argv.end(), args.begin(), args.end());
-    const auto [rc, out] = run(argv, log_, seconds(10));
-    if (rc != 0) error_ = "ip " + args[0] + " " + args[1] + ": " + out;
-    return rc == 0;
-  }
-  void remove() {
-    for (const auto& ns : {a_, b_}) run({kIp, "netns", "del", ns}, log_, seconds(10));
-  }
-
-  std::string log_;
-  std::string a_, b_, veth_a_, veth_b_;
-  bool ok_ = false;
-  std::string error_;
-};
 
 // Master in A, slave rosi-1 replaying its log and then comap-query in B, all on `profile`
 // with COMAP_DDS_INTERFACE set to their host's veth and `env`.
