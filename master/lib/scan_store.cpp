@@ -47,25 +47,51 @@ struct ScanStore::Statements {
   Stmt insert, contains, get, for_each, size, robots, count_rejection, rejections, put_pose, poses;
 };
 
+namespace {
+
+std::optional<StoreError::Cause> cause_of_errno(int e) {
+  switch (e) {
+    case ENOSPC:
+    case EDQUOT:
+      return StoreError::Cause::full;
+    case EROFS:
+    case EACCES:
+    case EPERM:
+      return StoreError::Cause::read_only;
+    default:
+      return std::nullopt;
+  }
+}
+
+// The errno of the last failed system call on one of the connection's files (0: none).
+int last_errno_of(sqlite3_file* file) {
+  int e = 0;
+  if (file && file->pMethods &&
+      file->pMethods->xFileControl(file, SQLITE_FCNTL_LAST_ERRNO, &e) != SQLITE_OK)
+    e = 0;
+  return e;
+}
+
+}  // namespace
+
 // SQLite reports a full disk as SQLITE_FULL and a read-only file as SQLITE_READONLY; a failed
 // write or sync of the journal may instead come as an I/O error whose errno tells the same.
+// sqlite3_system_errno is the errno when the statement ended, often 0 by then (a write to the
+// WAL of a file system the kernel turned read-only: SQLITE_IOERR_WRITE, errno 0), so the
+// last errno of the WAL (or rollback journal) file and of the database file are asked too.
 StoreError::Cause ScanStore::cause_of_last_error() const {
   if (!db_) return StoreError::Cause::other;
   const int code = sqlite3_extended_errcode(db_) & 0xff;
   if (code == SQLITE_FULL) return StoreError::Cause::full;
   if (code == SQLITE_READONLY) return StoreError::Cause::read_only;
   if (code == SQLITE_IOERR || code == SQLITE_CANTOPEN) {
-    switch (sqlite3_system_errno(db_)) {
-      case ENOSPC:
-      case EDQUOT:
-        return StoreError::Cause::full;
-      case EROFS:
-      case EACCES:
-      case EPERM:
-        return StoreError::Cause::read_only;
-      default:
-        break;
-    }
+    if (const auto cause = cause_of_errno(sqlite3_system_errno(db_))) return *cause;
+    sqlite3_file* journal = nullptr;
+    if (sqlite3_file_control(db_, "main", SQLITE_FCNTL_JOURNAL_POINTER, &journal) == SQLITE_OK)
+      if (const auto cause = cause_of_errno(last_errno_of(journal))) return *cause;
+    sqlite3_file* db_file = nullptr;
+    if (sqlite3_file_control(db_, "main", SQLITE_FCNTL_FILE_POINTER, &db_file) == SQLITE_OK)
+      if (const auto cause = cause_of_errno(last_errno_of(db_file))) return *cause;
   }
   return StoreError::Cause::other;
 }
@@ -85,11 +111,13 @@ void ScanStore::exec(const char* sql, const char* what) {
   }
 }
 
-ScanStore::ScanStore(const std::string& path) : path_(path), st_(std::make_unique<Statements>()) {
+ScanStore::ScanStore(const std::string& path) : ScanStore(path, true) {}
+
+ScanStore::ScanStore(const std::string& path, bool create)
+    : path_(path), st_(std::make_unique<Statements>()) {
   try {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) !=
-        SQLITE_OK)
-      fail("cannot open");
+    const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+    if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) fail("cannot open");
     sqlite3_extended_result_codes(db_, 1);
     sqlite3_busy_timeout(db_, 5000);
     const bool fresh = is_fresh_store();
@@ -241,6 +269,35 @@ ScanStore& ScanStore::operator=(ScanStore&& other) noexcept {
     st_ = std::move(other.st_);
   }
   return *this;
+}
+
+// SQLite opens a file it may not write read-only without saying so (sqlite3_db_readonly
+// tells): on a file system still read-only the new connection would refuse every write too.
+void ScanStore::reopen() {
+  ScanStore fresh(path_, false);
+  if (sqlite3_db_readonly(fresh.db_, "main") == 1)
+    throw StoreError("scan store '" + path_ + "': opened again, but read-only",
+                     StoreError::Cause::read_only);
+  const auto mine = extent();
+  const auto theirs = fresh.extent();
+  if (theirs != mine)
+    throw StoreError("scan store '" + path_ + "': opened again, but it holds " +
+                     std::to_string(theirs.first) + " scans up to arrival " +
+                     std::to_string(theirs.second) + " where this connection holds " +
+                     std::to_string(mine.first) + " up to arrival " + std::to_string(mine.second) +
+                     ": not the same store");
+  *this = std::move(fresh);
+}
+
+std::pair<std::uint64_t, std::int64_t> ScanStore::extent() {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db_, "SELECT count(*), coalesce(max(arrival), 0) FROM scans", -1, &raw,
+                         nullptr) != SQLITE_OK)
+    fail("count scans and their last arrival");
+  Stmt s(raw);
+  if (sqlite3_step(s.get()) != SQLITE_ROW) fail("count scans and their last arrival");
+  return {static_cast<std::uint64_t>(sqlite3_column_int64(s.get(), 0)),
+          sqlite3_column_int64(s.get(), 1)};
 }
 
 scan::AckStatus ScanStore::insert(const StoredScan& scan) {

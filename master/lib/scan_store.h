@@ -26,9 +26,12 @@ struct sqlite3_stmt;
 namespace comap::master {
 
 // What was attempted on which store, and SQLite's own message. `cause` tells a full disk (or
-// quota) and a read-only file or file system from other failures: both pass when the
-// condition does (space is freed, the file system is writable again), and the same write then
-// succeeds on the same connection, so the master holds what it could not store and tries again.
+// quota) and a read-only file or file system from other failures: both may pass (space is
+// freed, the file system is mounted read-write again), so the master holds what it could not
+// store and tries again. A full disk passes on the same connection; a file system the kernel
+// turned read-only under an open connection (a disk error, ext4's errors=remount-ro) does not:
+// that connection's files stay on the failed mount even once the disk is mounted again, and
+// only a new connection (ScanStore::reopen) reaches it.
 class StoreError : public std::runtime_error {
  public:
   enum class Cause { other, full, read_only };
@@ -114,10 +117,19 @@ class ScanStore {
   using PoseMap = std::map<std::pair<std::string, std::uint32_t>, Eigen::Isometry3d>;
   PoseMap pose_map();
 
+  // Opens the store's path again as a new connection and puts it in place of this one when it
+  // is the same store: writable, and its scans end where this connection's do (their number
+  // and the last arrival). Throws StoreError, this connection left as it was, when the path
+  // cannot be opened (it is never created here), opens read-only, or holds other scans.
+  void reopen();
+
   const std::string& path() const { return path_; }
 
  private:
   struct Statements;
+  ScanStore(const std::string& path, bool create);
+  // (number of scans, last arrival): what reopen() compares.
+  std::pair<std::uint64_t, std::int64_t> extent();
   // The steps of opening (the constructor, in this order).
   bool is_fresh_store();
   void set_durability();

@@ -82,6 +82,7 @@ std::size_t IngestLoop::ingest_batch() {
       std::this_thread::sleep_for(std::min<Steady::duration>(retry_at_ - now, kHeldTurnSleep));
       return 0;
     }
+    if (held_cause_ != StoreError::Cause::full) reopen_store();
     Batch batch = std::move(*held_);
     held_.reset();
     return store_and_acknowledge(batch) ? batch.scans.size() : 0;
@@ -109,6 +110,20 @@ std::size_t IngestLoop::ingest_batch() {
   return store_and_acknowledge(batch) ? batch.scans.size() : 0;
 }
 
+// A full disk passes on the same connection; anything else may have left the connection on a
+// mount that failed (scan_store.h), so the held batch is tried on a new one when the store's
+// path opens again as the same store. Under the map's write lock: stats reads the store under
+// the read lock.
+void IngestLoop::reopen_store() {
+  try {
+    std::unique_lock<std::shared_mutex> lock(state_.map_mutex);
+    state_.store.reopen();
+    ++reopened_;
+  } catch (const StoreError& e) {
+    reopen_error_ = text::escape_for_display(e.what());
+  }
+}
+
 bool IngestLoop::store_and_acknowledge(Batch& batch) {
   std::vector<IngestOutcome> outcomes;
   try {
@@ -123,6 +138,7 @@ bool IngestLoop::store_and_acknowledge(Batch& batch) {
     ++state_.counters.store_failures;
     ++failed_attempts_;
     store_error_ = text::escape_for_display(e.what());
+    held_cause_ = e.cause();
     if (!state_.counters.store_refusing) {
       state_.counters.store_refusing = true;
       refusing_since_ = now;
@@ -142,11 +158,15 @@ bool IngestLoop::store_and_acknowledge(Batch& batch) {
   }
   if (state_.counters.store_refusing) {
     spdlog::info(
-        "scan store accepts writes again after {:.1f} s and {} refused attempts: {} "
+        "scan store accepts writes again after {:.1f} s and {} refused attempts{}: {} "
         "held scans stored",
-        seconds_since(refusing_since_), failed_attempts_, batch.scans.size());
+        seconds_since(refusing_since_), failed_attempts_,
+        reopened_ ? " (on a new connection: the file opened again as the same store)" : "",
+        batch.scans.size());
     state_.counters.store_refusing = false;
     failed_attempts_ = 0;
+    reopened_ = 0;
+    reopen_error_.clear();
   }
   const std::int64_t fused_ns = wall_ns();
   {
@@ -277,6 +297,8 @@ void IngestLoop::housekeeping() {
         "scan store still refusing writes after {:.0f} s ({} attempts); {} scans held "
         "unacknowledged, no new scans taken: {}",
         seconds_since(refusing_since_), failed_attempts_, held_->scans.size(), store_error_);
+  if (held_ && !reopen_error_.empty())
+    spdlog::warn("scan store not opened again on a new connection: {}", reopen_error_);
   // After a burst of large samples the heap keeps its peak (the allocator is tuned to reuse
   // scan buffers, dds/large_samples.h); once the burst is over, hand the free pages back.
   if (taken_since_trim_ > static_cast<std::uint64_t>(dds::kScanReaderSamples)) {

@@ -8,7 +8,9 @@
 //
 // A scan is acknowledged only after its batch is committed (and synced) in the store. A batch
 // the store refuses (a full disk, a read-only file: StoreError) is held unacknowledged and
-// stored again every 0.2 s, doubling to 2 s, until it succeeds; meanwhile no new scans are
+// stored again every 0.2 s, doubling to 2 s, until it succeeds (unless the disk was full, on a
+// new connection when the store's file opens again as the same store: a file system turned
+// read-only under the old one keeps failing it, scan_store.h); meanwhile no new scans are
 // taken (the bounded reader pushes back on the slaves, which keep their scans in their
 // outboxes), heartbeats are still taken, queries are still answered, and the log says why
 // every report period. The master never exits over it.
@@ -52,6 +54,8 @@ class IngestLoop {
   std::size_t ingest_batch();
   // Stores, fuses and acknowledges the batch; false when the store refused it (then held_).
   bool store_and_acknowledge(Batch& batch);
+  // Before a held batch is tried again: the store on a new connection, if it opens as the same.
+  void reopen_store();
   // `writer`: the publication handle of the scan's writer (its sample info).
   void acknowledge(const IngestOutcome& outcome, dds_instance_handle_t writer);
   void write_ack(const comap_msg_ScanAck& ack);
@@ -88,6 +92,9 @@ class IngestLoop {
   std::chrono::steady_clock::duration retry_wait_{};
   std::uint64_t failed_attempts_ = 0;  // since the store last accepted a batch
   std::string store_error_;            // the last refusal's message
+  StoreError::Cause held_cause_ = StoreError::Cause::other;  // the last refusal's cause
+  std::uint64_t reopened_ = 0;  // new connections since the store last accepted a batch
+  std::string reopen_error_;    // why the last one was not opened
 };
 
 }  // namespace comap::master

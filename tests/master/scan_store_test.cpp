@@ -204,6 +204,54 @@ TEST_F(ScanStoreTest, AFullDiskRefusesABatchWholeAndTheSameStoreTakesItOnceSpace
   for (const StoredScan& scan : batch) expect_same(*reopened.get("r1", scan.seq), scan);
 }
 
+// reopen() (what the master does after a refused batch, scan_store.h): a new connection on
+// the same file takes the old one's place, and everything stored stays.
+TEST_F(ScanStoreTest, ReopenPutsANewConnectionToTheSameStoreInPlace) {
+  ScanStore store(path());
+  ASSERT_EQ(store.put_batch({make_scan("r1", 1), make_scan("r2", 1)}, {{"bad_size", 1}}),
+            std::vector<scan::AckStatus>(2, scan::AckStatus::stored));
+  store.reopen();
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_EQ(store.put(make_scan("r1", 1)), scan::AckStatus::duplicate);
+  EXPECT_EQ(store.put(make_scan("r1", 2)), scan::AckStatus::stored);
+  EXPECT_EQ(store.rejections()["bad_size"], 1u);
+  ScanStore other(path());
+  EXPECT_EQ(other.size(), 3u);
+  expect_same(*other.get("r1", 2), make_scan("r1", 2));
+}
+
+// What the path holds now is another store (files removed, a store made anew there): not
+// taken, and the old connection goes on as it was.
+TEST_F(ScanStoreTest, ReopenRefusesAnotherStoreAtThePathAndKeepsTheConnection) {
+  ScanStore store(path());
+  ASSERT_EQ(store.put(make_scan("r1", 1)), scan::AckStatus::stored);
+  ASSERT_EQ(store.put(make_scan("r1", 2)), scan::AckStatus::stored);
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path() + suffix);
+  {
+    ScanStore elsewhere(path());
+    ASSERT_EQ(elsewhere.put(make_scan("r9", 1)), scan::AckStatus::stored);
+  }
+  try {
+    store.reopen();
+    FAIL() << "another store taken for this one";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find("not the same store"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(store.size(), 2u);
+  EXPECT_EQ(store.put(make_scan("r1", 3)), scan::AckStatus::stored);
+  EXPECT_FALSE(store.contains("r9", 1));
+}
+
+// Nothing at the path (a file system not mounted yet): nothing is created there.
+TEST_F(ScanStoreTest, ReopenCreatesNoStoreWhereThereIsNone) {
+  ScanStore store(path());
+  ASSERT_EQ(store.put(make_scan("r1", 1)), scan::AckStatus::stored);
+  for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(path() + suffix);
+  EXPECT_THROW(store.reopen(), StoreError);
+  EXPECT_FALSE(fs::exists(path()));
+  EXPECT_EQ(store.size(), 1u);
+}
+
 TEST_F(ScanStoreTest, ABatchCountsItsRejectionsInItsOwnTransaction) {
   ScanStore store(path());
   const std::map<std::string, int> counts = {{"bad_size", 2}, {"non_finite", 1}};
