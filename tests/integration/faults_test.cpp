@@ -66,6 +66,74 @@ FaultFree fault_free(const std::vector<std::string>& robots) {
   return out;
 }
 
+// An ext4 file system in an image file, mounted with errors=remount-ro: where a disk error
+// turns it read-only, trigger_error() does so on demand (/sys/fs/ext4/<device>/
+// trigger_fs_error). The kernel then refuses every write with EROFS, also through files
+// already open, and (Linux 6.x, "emergency_ro") keeps it so until it is unmounted, checked and
+// mounted again, which remount() does. (A tmpfs cannot stand for it: `mount -o remount,ro`
+// refuses, EBUSY, while a file on it is open for writing, as the store's are.)
+class Ext4Disk {
+ public:
+  // `log`: the commands' output. error() says why when ok() is false.
+  Ext4Disk(std::string image, std::string at, std::string log)
+      : image_(std::move(image)), at_(std::move(at)), log_(std::move(log)) {
+    fs::create_directories(at_);
+    {
+      std::ofstream(image_).close();
+      fs::resize_file(image_, 24u << 20);
+    }
+    ok_ = command({"/usr/sbin/mkfs.ext4", "-q", "-F", image_}) && mount();
+  }
+  bool ok() const { return ok_; }
+  const std::string& error() const { return error_; }
+  bool trigger_error() {
+    std::ofstream out("/sys/fs/ext4/" + device_.substr(device_.rfind('/') + 1) +
+                      "/trigger_fs_error");
+    out << "comap fault test";
+    out.close();
+    if (!out) error_ = "cannot write /sys/fs/ext4/.../trigger_fs_error for " + device_;
+    return static_cast<bool>(out);
+  }
+  // Unmounted (lazily: the master's files stay open on the old mount), checked and repaired
+  // (e2fsck exit status 1: errors corrected) and mounted again on a new loop device.
+  bool remount() {
+    if (umount2(at_.c_str(), MNT_DETACH) != 0) {
+      error_ = "umount " + at_ + ": " + std::strerror(errno);
+      return false;
+    }
+    const auto [rc, out] = run({"/usr/sbin/e2fsck", "-fy", image_}, log_);
+    if (rc != 0 && rc != 1) {
+      error_ = "e2fsck: " + out;
+      return false;
+    }
+    return mount();
+  }
+
+ private:
+  bool command(const std::vector<std::string>& argv, std::string* out = nullptr) {
+    const auto [rc, text] = run(argv, log_);
+    if (rc != 0) error_ = argv[0] + ": " + text;
+    if (out) *out = text;
+    return rc == 0;
+  }
+  // On a loop device of its own, detached (lazily) at once so that it goes with the mount.
+  bool mount() {
+    std::string out;
+    if (!command({"/usr/sbin/losetup", "-f", "--show", image_}, &out)) return false;
+    device_ = out.substr(0, out.find('\n'));
+    if (::mount(device_.c_str(), at_.c_str(), "ext4", 0, "errors=remount-ro") != 0) {
+      error_ = "mount " + device_ + " at " + at_ + ": " + std::strerror(errno);
+      command({"/usr/sbin/losetup", "-d", device_});
+      return false;
+    }
+    return command({"/usr/sbin/losetup", "-d", device_});
+  }
+
+  std::string image_, at_, log_, device_;
+  bool ok_ = false;
+  std::string error_;
+};
+
 class Faults : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -436,6 +504,70 @@ TEST_F(Faults, ATenSecondNetworkPartitionLosesNoScanAndStoresNoneTwice) {
   master->signal(SIGINT);
   ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
   expect_store_holds_each_once(path("m.db"), expected);
+}
+
+// The master's store on an ext4 file system that a disk error (the kernel's errors=remount-ro,
+// triggered) turns read-only while the master runs and a slave sends. The master stops
+// acknowledging, says why in its log and in stats (store_writable false, store_failures), keeps
+// answering queries; once the file system is checked and mounted again it opens its store
+// again, on a new connection (the old one's files are on the failed mount), and stores the
+// held scans and the rest exactly once.
+TEST_F(Faults, AMasterStoreTurnedReadOnlyHoldsTheAcknowledgementsAndResumesOnceMountedAgain) {
+  if (geteuid() != 0) GTEST_SKIP() << "mounting an ext4 image for the store needs root";
+  const std::string disk_dir = path("disk");
+  Ext4Disk disk(path("disk.img"), disk_dir, path("disk.log"));
+  if (!disk.ok()) GTEST_SKIP() << "cannot mount an ext4 image (loop devices?): " << disk.error();
+  mounted_ = disk_dir;
+  const FaultFree expected = fault_free({"rosi-1", "rosi-2"});
+  const std::string store = disk_dir + "/m.db";
+  auto master = start_master(store, {"--no-registration"});
+  {
+    auto slave = start_slave("rosi-1", "1", {"--exit-when-done"});
+    ASSERT_EQ(finish(*slave), 0) << slave->output() << "\n--- master ---\n" << master->output();
+  }
+  ASSERT_TRUE(disk.trigger_error()) << disk.error();
+  const auto read_only_at = Steady::now();
+  auto slave = start_slave("rosi-2", "1", {"--exit-when-done"});
+  ASSERT_TRUE(master->wait_for_output("scan store read-only", seconds(30)))
+      << master->output() << "\n--- slave ---\n"
+      << slave->output();
+  // Refusing for a while: queries answered, nothing more stored, nothing acknowledged.
+  for (int i = 0; i < 3; ++i) {
+    const json s = stats();
+    ASSERT_FALSE(s.is_null()) << "stats unanswered while the store is read-only\n"
+                              << master->output();
+    EXPECT_EQ(s["scans"], 8) << s.dump();
+    EXPECT_EQ(s["node"]["store_writable"], false) << s["node"].dump();
+    EXPECT_GT(s["node"]["store_failures"].get<int>(), 0) << s["node"].dump();
+    std::this_thread::sleep_for(milliseconds(500));
+  }
+  EXPECT_TRUE(slave->running()) << slave->output();
+  EXPECT_TRUE(master->running()) << master->output();
+  const double read_only_s = std::chrono::duration<double>(Steady::now() - read_only_at).count();
+
+  ASSERT_TRUE(disk.remount()) << disk.error();
+  const auto writable_at = Steady::now();
+  ASSERT_EQ(finish(*slave, seconds(30)), 0) << slave->output() << "\n--- master ---\n"
+                                            << master->output();
+  const double resumed_s = std::chrono::duration<double>(Steady::now() - writable_at).count();
+  EXPECT_NE(master->output().find("scan store accepts writes again"), std::string::npos)
+      << master->output();
+  EXPECT_NE(master->output().find("on a new connection"), std::string::npos) << master->output();
+  const json r = report("rosi-2", "1");
+  const json s = stats();
+  std::printf(
+      "[ measured ] store read-only for %.1f s (%d batches refused); the slave done %.1f s "
+      "after the file system was mounted again: %s\n",
+      read_only_s, s.is_null() ? -1 : s["node"]["store_failures"].get<int>(), resumed_s,
+      r.dump().c_str());
+  EXPECT_EQ(r["stored"].get<int>() + r["already_stored"].get<int>(), 7) << r;
+  EXPECT_EQ(r["pending"], 0) << r;
+  EXPECT_EQ(r["rejected"], 0) << r;
+  expect_map(s, expected, true);
+  EXPECT_EQ(s["node"]["store_writable"], true);
+  master->signal(SIGINT);
+  ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
+  expect_store_holds_each_once(store, expected);
 }
 
 }  // namespace faults_test
