@@ -118,6 +118,7 @@ void IngestLoop::reopen_store() {
   try {
     std::unique_lock<std::shared_mutex> lock(state_.map_mutex);
     state_.store.reopen();
+    ++state_.store_generation;
     ++reopened_;
   } catch (const StoreError& e) {
     reopen_error_ = text::escape_for_display(e.what());

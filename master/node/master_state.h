@@ -49,8 +49,12 @@ struct MasterState {
         store_path(store_path) {}
 
   // The ingest thread's connection (stats also reads its rejection counters, under map_mutex);
-  // other threads open their own.
+  // other threads open their own, and open it again when store_generation changed.
   mutable ScanStore store;
+  // Counts the times the ingest put a new connection in place of `store` (ScanStore::reopen):
+  // a connection opened before may be on a mount that failed and read a store that no longer
+  // grows.
+  std::atomic<std::uint64_t> store_generation{0};
   map::VoxelMap map;
   ScanIngest ingest;
   mutable std::shared_mutex map_mutex;  // map and ingest's counters: ingest writes, queries read

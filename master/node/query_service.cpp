@@ -166,6 +166,7 @@ dds::MapAnswer QueryService::answer_now(const comap_msg_MapRequest& request) {
 
 void QueryService::export_meshes() {
   std::optional<ScanStore> store;  // this thread's own connection, opened on first use
+  std::uint64_t generation = 0;    // state_.store_generation when it was opened
   for (;;) {
     Pending job;
     {
@@ -176,7 +177,14 @@ void QueryService::export_meshes() {
     }
     dds::MapAnswer answer;
     try {
-      if (!store) store.emplace(state_.store_path);
+      // Opened again after the ingest did (master_state.h): else it would answer from the
+      // last view of a failed mount.
+      const std::uint64_t now_generation = state_.store_generation.load();
+      if (!store || generation != now_generation) {
+        store.reset();
+        store.emplace(state_.store_path);
+        generation = now_generation;
+      }
       answer = mesh_export(*store);
     } catch (const std::exception& e) {
       ++state_.counters.requests_failed;

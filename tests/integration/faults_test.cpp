@@ -207,14 +207,16 @@ class Faults : public ::testing::Test {
     std::ifstream in(path(robot + "-" + run + ".json"));
     return in ? json::parse(in) : json(nullptr);
   }
-  // comap-query stats (the test's own participant is lossless), null when it failed.
-  json stats() {
+  // comap-query with `args` (the test's own participant is lossless), null when it failed.
+  json query(const std::vector<std::string>& args) {
     std::vector<std::string> argv = with_domain({bin("comap-query")});
-    argv.insert(argv.end(), {"--timeout", "10", "stats"});
+    argv.insert(argv.end(), {"--timeout", "10"});
+    argv.insert(argv.end(), args.begin(), args.end());
     const auto [rc, out] = run(placed(argv, true), path("query.log"));
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));
   }
+  json stats() { return query({"stats"}); }
   // The slave's exit status once done (-1: it did not finish in time).
   static int finish(ChildProcess& p, seconds timeout = seconds(90)) {
     const auto rc = p.wait_for(timeout);
@@ -511,7 +513,7 @@ TEST_F(Faults, ATenSecondNetworkPartitionLosesNoScanAndStoresNoneTwice) {
 // acknowledging, says why in its log and in stats (store_writable false, store_failures), keeps
 // answering queries; once the file system is checked and mounted again it opens its store
 // again, on a new connection (the old one's files are on the failed mount), and stores the
-// held scans and the rest exactly once.
+// held scans and the rest exactly once; a mesh export then reads every scan.
 TEST_F(Faults, AMasterStoreTurnedReadOnlyHoldsTheAcknowledgementsAndResumesOnceMountedAgain) {
   if (geteuid() != 0) GTEST_SKIP() << "mounting an ext4 image for the store needs root";
   const std::string disk_dir = path("disk");
@@ -525,6 +527,8 @@ TEST_F(Faults, AMasterStoreTurnedReadOnlyHoldsTheAcknowledgementsAndResumesOnceM
     auto slave = start_slave("rosi-1", "1", {"--exit-when-done"});
     ASSERT_EQ(finish(*slave), 0) << slave->output() << "\n--- master ---\n" << master->output();
   }
+  // A mesh export (on the export thread's own store connection, also on this mount).
+  EXPECT_EQ(query({"export", "--mesh", "--out", path("before.ply")})["scans"], 8);
   ASSERT_TRUE(disk.trigger_error()) << disk.error();
   const auto read_only_at = Steady::now();
   auto slave = start_slave("rosi-2", "1", {"--exit-when-done"});
@@ -565,6 +569,8 @@ TEST_F(Faults, AMasterStoreTurnedReadOnlyHoldsTheAcknowledgementsAndResumesOnceM
   EXPECT_EQ(r["rejected"], 0) << r;
   expect_map(s, expected, true);
   EXPECT_EQ(s["node"]["store_writable"], true);
+  // The export thread reads the store as it is now, not its old connection's last view.
+  EXPECT_EQ(query({"export", "--mesh", "--out", path("after.ply")})["scans"], 15);
   master->signal(SIGINT);
   ASSERT_EQ(master->wait_for(seconds(15)), std::optional<int>(0)) << master->output();
   expect_store_holds_each_once(store, expected);
