@@ -426,10 +426,12 @@ TEST_F(Faults, FivePercentPacketLossLosesNoScanAndStoresNoneTwice) {
 
 // The master on one host, rosi-1 and rosi-2 on another (network namespaces joined by a veth
 // pair, the shipped LAN profile), the link between them down for 10 s while the slaves are
-// sending (paced at one scan per 2 s, so that each still has scans to take when the link goes
-// down). Nothing reaches the master meanwhile; the slaves keep their scans in their outboxes
-// and send them again (resend timer 2 s here); once the link is up every scan is stored once
-// and the map is the fault-free one. Queries on the master's own host are answered throughout.
+// sending (paced at one scan a second: each has taken a scan or two when the link goes down,
+// and takes the rest while it is down). Nothing reaches the master meanwhile; the slaves keep
+// their scans in their outboxes and send them again (resend timer 2 s here); once the link is
+// up every scan is stored once and the map is the fault-free one. Queries on the master's own
+// host are answered throughout. "Recovered": every scan stored, measured from the link coming
+// up (stats polled, each query ~0.4 s).
 TEST_F(Faults, ATenSecondNetworkPartitionLosesNoScanAndStoresNoneTwice) {
   if (!on_two_hosts())
     GTEST_SKIP() << "network namespaces cannot be made here (needs root and ip netns): "
