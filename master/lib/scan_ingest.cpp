@@ -225,10 +225,17 @@ ScanIngest::Stored ScanIngest::store(const std::vector<IncomingScan>& batch,
 }
 
 void ScanIngest::fuse_stored(const ScanToFuse& scan, const MapLock& lock) {
-  const auto stored = mapping_store_.get(scan.robot_id, scan.seq);
+  std::optional<StoredScan> stored;
+  try {
+    stored = mapping_store_.get(scan.robot_id, scan.seq);
+  } catch (const StoreError& e) {
+    throw ScanNotRead(e.what(), e.cause());
+  }
+  // Its batch was committed: a connection that does not see it is left on a store file that
+  // was replaced (a failed mount opened again, scan_store.h reopen), not a scan that is gone.
   if (!stored)
-    throw StoreError("scan store '" + mapping_store_.path() + "': scan " + scan.robot_id + "#" +
-                     std::to_string(scan.seq) + " was stored but cannot be read back");
+    throw ScanNotRead("scan store '" + mapping_store_.path() + "': scan " + scan.robot_id + "#" +
+                      std::to_string(scan.seq) + " was stored but this connection does not see it");
   fuse(decode_(stored->payload), lock);
 }
 

@@ -54,6 +54,14 @@ struct ScanToFuse {
   std::int64_t published_ns = 0;  // the sample's source timestamp; 0 when not known
 };
 
+// fuse_stored() could not read its scan from the store (an I/O failure, or a connection that
+// does not see it): nothing changed, and the same scan may be fused later, on the same
+// connection or a reopened one.
+class ScanNotRead : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 struct IngestOutcome {
   std::string robot_id;
   std::uint32_t seq = 0;
@@ -106,7 +114,7 @@ class ScanIngest {
   // counted and the caller may retry the same batch.
   Stored store(const std::vector<IncomingScan>& batch,
                const std::vector<std::int64_t>& published_ns = {}, const MapLock& lock = {});
-  // Reads one stored scan back from `mapping_store` and fuses it. Throws StoreError when it
+  // Reads one stored scan back from `mapping_store` and fuses it. Throws ScanNotRead when it
   // cannot be read (then nothing changed and it may be fused later).
   void fuse_stored(const ScanToFuse& scan, const MapLock& lock = {});
   // Writes the poses fused since the last call (on the storing thread); returns how many. A

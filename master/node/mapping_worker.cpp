@@ -14,6 +14,9 @@ namespace {
 
 // How much lower than the other threads the mapping thread is scheduled (Linux: per thread).
 constexpr int kMappingNiceness = 5;
+// A scan the store could not give back is tried again after this long, this many times.
+constexpr auto kRetryAfterUnread = std::chrono::milliseconds(500);
+constexpr std::uint64_t kMaxReadAttempts = 120;
 
 }  // namespace
 
@@ -67,15 +70,50 @@ void MappingWorker::run() {
         std::lock_guard<std::mutex> lock(state_.latency_mutex);
         state_.latency.add(latency);
       }
+    } catch (const ScanNotRead& e) {
+      // The store cannot give it back now (a failed mount, scan_store.h): it goes back to the
+      // front and is tried again on a new connection; after kMaxReadAttempts it is left to a
+      // restart, so one scan cannot hold up the rest for ever.
+      ++state_.counters.mapping_failures;
+      if (++read_attempts_ >= kMaxReadAttempts) {
+        spdlog::error(
+            "mapping: scan {}#{} could not be read from the store in {} attempts; it stays "
+            "stored and a restart maps it: {}",
+            text::escape_for_display(scan.robot_id), scan.seq, read_attempts_,
+            text::escape_for_display(e.what()));
+        read_attempts_ = 0;
+      } else {
+        if (read_attempts_ == 1)
+          spdlog::warn("mapping: scan {}#{} cannot be read from the store; tried again: {}",
+                       text::escape_for_display(scan.robot_id), scan.seq,
+                       text::escape_for_display(e.what()));
+        std::unique_lock<std::mutex> lock(mutex_);
+        queue_.push_front(std::move(scan));
+        busy_ = false;
+        wake_.wait_for(lock, kRetryAfterUnread, [this] { return stopping_; });
+        if (stopping_) return;
+        lock.unlock();
+        reopen_connection();
+        continue;
+      }
     } catch (const std::exception& e) {
       ++state_.counters.mapping_failures;
       spdlog::error("mapping scan {}#{} failed; it stays stored and a restart maps it: {}",
                     text::escape_for_display(scan.robot_id), scan.seq,
                     text::escape_for_display(e.what()));
     }
+    read_attempts_ = 0;
     std::lock_guard<std::mutex> lock(mutex_);
     busy_ = false;
     state_.counters.mapping_backlog = queue_.size();
+  }
+}
+
+void MappingWorker::reopen_connection() {
+  try {
+    state_.mapping_store.reopen_reader();  // this thread's connection only
+  } catch (const StoreError&) {
+    // Not openable now: tried again after the next failed read.
   }
 }
 

@@ -9,8 +9,11 @@
 // The backlog holds keys, not scans (the scans are in the store), so it costs a few bytes per
 // scan however far mapping falls behind. It runs at a lower scheduling priority than the
 // ingest and query threads (nice +5 on Linux), so under load the CPU goes to acknowledging and
-// answering first. A scan that cannot be fused (its store read fails) is counted and logged,
-// and left stored: a restarted master maps it (ScanIngest::reload).
+// answering first. A scan the store cannot give back (an I/O failure, or a connection left on
+// a store file the ingest loop has since opened again: ScanNotRead) is tried again every
+// 0.5 s on a new connection, up to 60 s; one that cannot be fused for another reason, or not
+// read by then, is counted and logged, and left stored: a restarted master maps it
+// (ScanIngest::reload).
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -36,6 +39,8 @@ class MappingWorker {
 
  private:
   void run();
+  // A new connection for this thread (the store's path opened again).
+  void reopen_connection();
 
   MasterState& state_;
   std::mutex mutex_;
@@ -43,6 +48,7 @@ class MappingWorker {
   std::deque<ScanToFuse> queue_;
   bool busy_ = false;  // a scan taken from the queue is being fused
   bool stopping_ = false;
+  std::uint64_t read_attempts_ = 0;  // of the scan at the front; this thread's only
   std::thread thread_;
 };
 
