@@ -208,16 +208,18 @@ class Faults : public ::testing::Test {
     return in ? json::parse(in) : json(nullptr);
   }
   // comap-query with `args` (the test's own participant is lossless), null when it failed.
-  json query(const std::vector<std::string>& args) {
+  // `settled` (--settled): every scan the master acknowledged is in the answer; progress
+  // polls ask without it.
+  json query(const std::vector<std::string>& args, bool settled = true) {
     std::vector<std::string> argv = with_domain({bin("comap-query")});
-    // --settled: every scan the master acknowledged is in the answer.
-    argv.insert(argv.end(), {"--timeout", "10", "--settled"});
+    argv.insert(argv.end(), {"--timeout", "10"});
+    if (settled) argv.push_back("--settled");
     argv.insert(argv.end(), args.begin(), args.end());
     const auto [rc, out] = run(placed(argv, true), path("query.log"));
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));
   }
-  json stats() { return query({"stats"}); }
+  json stats(bool settled = true) { return query({"stats"}, settled); }
   // The slave's exit status once done (-1: it did not finish in time).
   static int finish(ChildProcess& p, seconds timeout = seconds(90)) {
     const auto rc = p.wait_for(timeout);
@@ -293,7 +295,7 @@ TEST_F(Faults, ASlaveKilledMidRunAndRestartedLosesNoScanAndStoresNoneTwice) {
   auto first = start_slave("rosi-1", "1", {"--exit-when-done", "--rate", "4"});
   int stored_before = 0;
   for (const auto deadline = Steady::now() + seconds(60); Steady::now() < deadline;) {
-    const json s = stats();
+    const json s = stats(false);
     stored_before = s.is_null() ? 0 : s["scans_per_robot"].value("rosi-1", 0);
     if (stored_before >= 3) break;
     std::this_thread::sleep_for(milliseconds(50));
