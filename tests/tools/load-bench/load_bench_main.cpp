@@ -11,8 +11,11 @@
 // One JSON object per run on stdout, a table on stderr. Every process runs on this machine. On a
 // fleet each slave has its own computer; here the slaves run at a lower priority (nice
 // `--slave-nice`, default 10) so that their CPU is what the master leaves, not what it waits
-// for. Even so the figures are a lower bound of what a master with the machine to itself
-// sustains.
+// for; and their outboxes are on a memory file system (`--outbox-dir`, default /dev/shm), as
+// each robot syncs its own disk on a fleet: here 32 outboxes syncing twice per scan on the
+// master's disk would measure that disk's syncs per second, not the master. The master's
+// store is on the real disk (`--out`). Even so the figures are a lower bound of what a master
+// with the machine to itself sustains.
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -88,6 +91,7 @@ struct RunOptions {
   int slave_nice = 10;
   double settle_timeout_s = 900;
   fs::path out;
+  fs::path outbox_dir;
 };
 
 json run_once(const RunOptions& o) {
@@ -95,6 +99,9 @@ json run_once(const RunOptions& o) {
                                 std::to_string(static_cast<int>(o.rate_factor)) + "x");
   fs::remove_all(dir);
   fs::create_directories(dir);
+  const fs::path outboxes = o.outbox_dir / dir.filename();
+  fs::remove_all(outboxes);
+  fs::create_directories(outboxes);
   ReservedDomain domain;
   const auto with_domain = [&](std::vector<std::string> argv) {
     const auto flags = domain.flags();
@@ -130,7 +137,7 @@ json run_once(const RunOptions& o) {
     std::vector<std::string> argv = with_domain(
         {bin("comap-slave"), "--id", id, "--replay", source_path(logs[(i - 1) % logs.size()]),
          "--rate", std::to_string(rate_hz), "--exit-when-done", "--report",
-         (dir / (id + ".json")).string(), "--outbox", (dir / (id + ".outbox")).string()});
+         (dir / (id + ".json")).string(), "--outbox", (outboxes / (id + ".outbox")).string()});
     argv.insert(argv.begin(), {"/usr/bin/nice", "-n", std::to_string(o.slave_nice)});
     slaves.push_back(std::make_unique<ChildProcess>(argv, (dir / (id + ".log")).string()));
     const auto next = start + std::chrono::duration_cast<Steady::duration>(
@@ -177,6 +184,7 @@ json run_once(const RunOptions& o) {
   }
   master.signal(SIGINT);
   master.wait_for(std::chrono::seconds(60));
+  fs::remove_all(outboxes);
 
   std::uint64_t scans = 0, stored = 0, already = 0, rejected = 0, pending = 0, resends = 0,
                 timeouts = 0;
@@ -225,6 +233,7 @@ json run_once(const RunOptions& o) {
       {"map_settled", query_rc == 0},
       {"map_settled_after_s", settle_s},
       {"slave_nice", o.slave_nice},
+      {"outboxes", outboxes.string()},
       {"master_latency_publish_to_ack",
        stats.is_object() ? stats["latency_publish_to_ack"] : json()},
       {"master_latency_taken_to_ack", stats.is_object() ? stats["latency_taken_to_ack"] : json()},
@@ -244,12 +253,15 @@ int main(int argc, char** argv) {
   bool no_registration = false;
   int slave_nice = 10;
   double settle_timeout = 900;
+  std::string outbox_dir = "/dev/shm/comap-load-bench-" + std::to_string(getpid());
   std::string out = (fs::temp_directory_path() / "comap-load-bench").string();
   app.add_option("--slaves", slave_counts, "slave counts, e.g. 8,16,32")->delimiter(',');
   app.add_option("--rates", rates, "multiples of the RoSi rate (1 scan / 6 s), e.g. 1,10")
       ->delimiter(',');
   app.add_flag("--no-registration", no_registration, "the master fuses scans as sent");
   app.add_option("--out", out, "directory for the runs' stores, reports and logs");
+  app.add_option("--outbox-dir", outbox_dir,
+                 "where the slaves' outboxes go (default: a memory file system, see above)");
   app.add_option("--slave-nice", slave_nice, "the slaves' nice value (they share this host)")
       ->check(CLI::Range(0, 19));
   app.add_option("--settle-timeout", settle_timeout,
@@ -268,7 +280,8 @@ int main(int argc, char** argv) {
   for (const double rate : rates)
     for (const int n : slave_counts) {
       try {
-        const json r = run_once({n, rate, !no_registration, slave_nice, settle_timeout, out});
+        const json r =
+            run_once({n, rate, !no_registration, slave_nice, settle_timeout, out, outbox_dir});
         std::printf("%s\n", r.dump().c_str());
         std::fflush(stdout);
         const json& l = r["ack_latency_ms"];
@@ -289,5 +302,6 @@ int main(int argc, char** argv) {
         status = 1;
       }
     }
+  fs::remove_all(outbox_dir);
   return status;
 }
