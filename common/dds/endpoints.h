@@ -2,6 +2,8 @@
 // Typed topic, writer and reader over the Cyclone C API.
 #include <dds/dds.h>
 
+#include <algorithm>
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -77,10 +79,10 @@ class Reader {
                       std::string("creating reader on ") + TopicTraits<T>::name)) {}
 
   // Takes up to max_samples with loaned buffers and calls fn(sample, info) for each valid
-  // one; returns how many valid samples were taken.
+  // one; returns how many valid samples were taken. One thread at a time per Reader.
   template <typename Fn>
   int take_each(Fn&& fn, std::size_t max_samples = 64) const {
-    std::vector<void*> buffers(max_samples, nullptr);
+    std::vector<void*> buffers(pointer_slots(max_samples), nullptr);
     std::vector<dds_sample_info_t> infos(max_samples);
     const dds_return_t n = check(dds_take(reader_.get(), buffers.data(), infos.data(), max_samples,
                                           static_cast<uint32_t>(max_samples)),
@@ -100,6 +102,18 @@ class Reader {
           std::string("returning loan to ") + TopicTraits<T>::name);
     return valid;
   }
+  // How long the pointer array of a take of max_samples must be. Cyclone (0.10's
+  // dds_read_impl) keeps the loan of a reader's largest take and, when a later take of fewer
+  // samples reuses it, sets one pointer per sample of that whole loan, not max_samples: a
+  // take of 64 after one of 256 wrote 192 pointers past a 64-entry array (a heap overflow,
+  // seen later as "double free or corruption"). So the array is as long as the largest take
+  // this reader has made; only max_samples are taken.
+  std::size_t pointer_slots(std::size_t max_samples) const {
+    std::size_t largest = largest_take_.load();
+    while (largest < max_samples && !largest_take_.compare_exchange_weak(largest, max_samples)) {
+    }
+    return std::max(largest, max_samples);
+  }
   std::uint32_t matched_writers() const {
     dds_subscription_matched_status_t status{};
     check(dds_get_subscription_matched_status(reader_.get(), &status),
@@ -111,6 +125,7 @@ class Reader {
  private:
   Entity topic_;
   Entity reader_;
+  mutable std::atomic<std::size_t> largest_take_{0};
 };
 
 }  // namespace comap::dds

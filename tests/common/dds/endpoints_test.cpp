@@ -103,6 +103,61 @@ TEST(DdsAdapter, GuardConditionWakesAWaitingThread) {
   waker.join();
 }
 
+// Cyclone reuses a reader's cached loan for a smaller take and fills one pointer per sample of
+// that loan: measured here on a raw dds_take into an array with a guard past max_samples, and
+// the wrapper must give every take at least that many slots (a 64-sample take after a
+// 256-sample one overran its array and corrupted the heap).
+TEST(DdsAdapter, ASmallTakeAfterALargeOneGetsAPointerArrayAsLongAsTheLoan) {
+  Participant p({private_domain(6), loopback_profile()});
+  Writer<comap_msg_ScanAck> writer(p, reliable_qos());
+  Reader<comap_msg_ScanAck> reader(p, reliable_qos());
+  WaitSet waitset(p);
+  waitset.attach_data(reader.get());
+  const auto send = [&](std::uint32_t first, std::uint32_t n) {
+    for (std::uint32_t seq = first; seq < first + n; ++seq) {
+      comap_msg_ScanAck ack{};
+      std::snprintf(ack.robot_id, sizeof ack.robot_id, "rosi-1");
+      ack.seq = seq;
+      writer.write(ack);
+    }
+  };
+  const auto take_all = [&](std::uint32_t n, std::size_t max_samples) {
+    std::uint32_t got = 0;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (got < n && std::chrono::steady_clock::now() < deadline) {
+      waitset.wait(0.2);
+      got += static_cast<std::uint32_t>(
+          reader.take_each([](const comap_msg_ScanAck&, const dds_sample_info_t&) {}, max_samples));
+    }
+    return got;
+  };
+  // A take of 256 leaves Cyclone a loan of 256 samples; then smaller takes on the wrapper.
+  send(0, 300);
+  EXPECT_EQ(take_all(300, 256), 300u);
+  send(300, 100);
+  EXPECT_EQ(take_all(100, 4), 100u);
+  EXPECT_GE(reader.pointer_slots(4), 256u);
+
+  // The raw call: how many pointers Cyclone sets for a take of 4 into an array whose slots
+  // beyond the wrapper's hold a marker (those must stay untouched).
+  send(400, 8);
+  ASSERT_GE(waitset.wait(5.0), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  void* const marker = &waitset;
+  const std::size_t slots = reader.pointer_slots(4);
+  std::vector<void*> buffers(slots + 64, marker);
+  buffers[0] = nullptr;
+  std::vector<dds_sample_info_t> infos(4);
+  const dds_return_t n = dds_take(reader.get(), buffers.data(), infos.data(), 4, 4);
+  ASSERT_GT(n, 0);
+  std::size_t written = 0;
+  for (std::size_t i = 0; i < buffers.size(); ++i)
+    if (buffers[i] != marker) written = i + 1;
+  ASSERT_EQ(dds_return_loan(reader.get(), buffers.data(), n), DDS_RETCODE_OK);
+  std::printf("[ measured ] a take of 4 after one of 256 set %zu pointers\n", written);
+  EXPECT_LE(written, slots);
+}
+
 }  // namespace endpoints_test
 }  // namespace comap::dds
 
