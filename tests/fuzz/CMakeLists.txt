@@ -93,6 +93,17 @@ comap_fuzz_seeds(fuzz_mcap_reader)
 
 set(COMAP_FUZZ_TARGETS fuzz_scan_cdr fuzz_stereo_cdr fuzz_mcap_reader fuzz_fleet_config
   fuzz_landmark_knowledge fuzz_measured_objects fuzz_feature_models fuzz_scenario fuzz_world)
+# The longest input each config target is given (libFuzzer's -max_len; by default the largest
+# seed or 4 KB). yaml-cpp costs a few microseconds per byte under ASan (its node tree is
+# several allocations per scalar), so the input size sets the rate; a compact seed under
+# corpus/<target>/ carries every section of its schema within the bound (the shipped file,
+# where longer, is cut to it). Binary targets keep the default (their seeds are cut small).
+set(COMAP_FUZZ_MAX_LEN_fuzz_fleet_config 1024)
+set(COMAP_FUZZ_MAX_LEN_fuzz_measured_objects 1024)
+set(COMAP_FUZZ_MAX_LEN_fuzz_landmark_knowledge 2048)
+set(COMAP_FUZZ_MAX_LEN_fuzz_feature_models 2048)
+set(COMAP_FUZZ_MAX_LEN_fuzz_scenario 2048)
+set(COMAP_FUZZ_MAX_LEN_fuzz_world 2048)
 # Seconds each target runs under ctest (./comap test); ./comap fuzz runs them longer.
 set(COMAP_FUZZ_TEST_SECONDS 10 CACHE STRING "seconds per fuzz target under ctest")
 enable_testing()
@@ -107,8 +118,15 @@ foreach(target ${COMAP_FUZZ_TARGETS})
   add_dependencies(${target} comap_fuzz_corpus)
   # The working corpus grows in corpus/<target>/work; the seeds stay as generated.
   file(MAKE_DIRECTORY ${COMAP_CORPUS}/${target}/work)
+  # The target's own flags, also read by ./comap fuzz from build-fuzz/<target>.flags.
+  set(flags)
+  if(DEFINED COMAP_FUZZ_MAX_LEN_${target})
+    set(flags -max_len=${COMAP_FUZZ_MAX_LEN_${target}})
+  endif()
+  string(JOIN " " flags_line ${flags})
+  file(WRITE ${CMAKE_BINARY_DIR}/${target}.flags "${flags_line}\n")
   add_test(NAME ${target}
-    COMMAND ${target} -max_total_time=${COMAP_FUZZ_TEST_SECONDS} -print_final_stats=1
+    COMMAND ${target} -max_total_time=${COMAP_FUZZ_TEST_SECONDS} -print_final_stats=1 ${flags}
       -timeout=10 -rss_limit_mb=2048 -artifact_prefix=${CMAKE_BINARY_DIR}/${target}-
       ${COMAP_CORPUS}/${target}/work ${COMAP_CORPUS}/${target}/seeds)
   set_tests_properties(${target} PROPERTIES TIMEOUT 300)
