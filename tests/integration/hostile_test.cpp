@@ -420,7 +420,12 @@ TEST_F(Hostility, EveryHostileMessageIsRejectedWhileANormalSlaveIsServedAndQueri
                     e.what());
     }
   }
-  // Heartbeats of made-up robots (and one meant to forge a line), as fast as they go.
+  // Heartbeats of made-up robots (and one meant to forge a line), as fast as they go, once
+  // the master's status reader has matched (best effort: before that they are lost).
+  const auto status_deadline = Steady::now() + seconds(10);
+  while (status.matched_readers() == 0 && Steady::now() < status_deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_GE(status.matched_readers(), 1u) << "the master's status reader never matched";
   comap_msg_SlaveStatus beat{};
   for (int i = 0; i < 2000; ++i) {
     dds::copy_bounded(beat.robot_id,
@@ -626,6 +631,13 @@ TEST_F(Hostility, EveryHostileMessageIsRejectedWhileANormalSlaveIsServedAndQueri
   while (std::getline(lines, line))
     if (line.rfind(kForged, 0) == 0) ++forged;
   EXPECT_EQ(forged, 0) << log;
+  // The truncated samples reached the master's reader and its deserializer refused each one
+  // (Cyclone's own warning, in the master's output).
+  int truncated_refused = 0;
+  const std::string refused = "deserialization comap/scan/comap::msg::Scan failed";
+  for (auto at = log.find(refused); at != std::string::npos; at = log.find(refused, at + 1))
+    ++truncated_refused;
+  EXPECT_EQ(truncated_refused, 40) << log;
   EXPECT_NE(log.find(std::string("rosi-2\\x0A") + kForged), std::string::npos) << log;
   EXPECT_NE(log.find("rejected scan intruder#1000: unknown_robot"), std::string::npos) << log;
   EXPECT_NE(log.find("dropped a scan of robot 'rosi-1' from a writer outside that robot's "
