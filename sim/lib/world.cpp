@@ -491,27 +491,47 @@ void World::build_grid() {
   grid_min_ = lo - Eigen::Vector2d::Constant(1e-6);
   nx_ = std::max(1, static_cast<int>(std::ceil((hi.x() - grid_min_.x()) / cell_ + 1e-9)));
   ny_ = std::max(1, static_cast<int>(std::ceil((hi.y() - grid_min_.y()) / cell_ + 1e-9)));
-  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx_) * ny_);
+  // The cells each primitive's footprint box covers, then the CSR lists in two passes (count,
+  // fill), in primitive order within a cell. No list per cell: a world of a few primitives
+  // spanning a 1024 x 1024 grid made a million small vectors (seconds under a sanitizer).
+  const std::size_t n_cells = static_cast<std::size_t>(nx_) * ny_;
+  struct Span {
+    int x0, x1, y0, y1;
+  };
+  std::vector<Span> spans(primitives_.size());
+  std::uint64_t entries = 0;
   for (std::size_t i = 0; i < primitives_.size(); ++i) {
     const Primitive& p = primitives_[i];
     const auto cell_of = [&](double v, double origin, int n) {
       return std::clamp(static_cast<int>(std::floor((v - origin) / cell_)), 0, n - 1);
     };
-    const int x0 = cell_of(p.xy_min.x() - 1e-9, grid_min_.x(), nx_);
-    const int x1 = cell_of(p.xy_max.x() + 1e-9, grid_min_.x(), nx_);
-    const int y0 = cell_of(p.xy_min.y() - 1e-9, grid_min_.y(), ny_);
-    const int y1 = cell_of(p.xy_max.y() + 1e-9, grid_min_.y(), ny_);
-    for (int y = y0; y <= y1; ++y)
-      for (int x = x0; x <= x1; ++x)
-        cells[static_cast<std::size_t>(y) * nx_ + x].push_back(static_cast<std::uint32_t>(i));
+    Span& s = spans[i];
+    s.x0 = cell_of(p.xy_min.x() - 1e-9, grid_min_.x(), nx_);
+    s.x1 = cell_of(p.xy_max.x() + 1e-9, grid_min_.x(), nx_);
+    s.y0 = cell_of(p.xy_min.y() - 1e-9, grid_min_.y(), ny_);
+    s.y1 = cell_of(p.xy_max.y() + 1e-9, grid_min_.y(), ny_);
+    entries +=
+        static_cast<std::uint64_t>(s.x1 - s.x0 + 1) * static_cast<std::uint64_t>(s.y1 - s.y0 + 1);
   }
-  cell_start_.assign(cells.size() + 1, 0);
-  cell_items_.clear();
-  for (std::size_t c = 0; c < cells.size(); ++c) {
-    cell_start_[c] = static_cast<std::uint32_t>(cell_items_.size());
-    cell_items_.insert(cell_items_.end(), cells[c].begin(), cells[c].end());
+  // A building's elements each cover a few cells; only elements as large as the world itself,
+  // many of them, reach this (and its memory: 4 bytes an entry).
+  require(entries <= kMaxGridEntries,
+          "its " + std::to_string(primitives_.size()) + " solids cover " + std::to_string(entries) +
+              " grid cells of " + std::to_string(cell_) + " m (limit " +
+              std::to_string(kMaxGridEntries) + "): elements far larger than rooms");
+  cell_start_.assign(n_cells + 1, 0);
+  for (const Span& s : spans)
+    for (int y = s.y0; y <= s.y1; ++y)
+      for (int x = s.x0; x <= s.x1; ++x) ++cell_start_[static_cast<std::size_t>(y) * nx_ + x + 1];
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.assign(static_cast<std::size_t>(entries), 0);
+  std::vector<std::uint32_t> next(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < spans.size(); ++i) {
+    const Span& s = spans[i];
+    for (int y = s.y0; y <= s.y1; ++y)
+      for (int x = s.x0; x <= s.x1; ++x)
+        cell_items_[next[static_cast<std::size_t>(y) * nx_ + x]++] = static_cast<std::uint32_t>(i);
   }
-  cell_start_.back() = static_cast<std::uint32_t>(cell_items_.size());
 }
 
 std::optional<World::PlaneHit> World::floor_or_ceiling_hit(const Eigen::Vector3d& o,

@@ -199,12 +199,14 @@ class World {
  public:
   // Throws std::invalid_argument on impossible geometry (non-positive sizes, ceiling not
   // above floor, empty footprint, anything beyond kMaxExtent, a decal not lying flat on a
-  // wall or furniture face).
+  // wall or furniture face, solids covering more than kMaxGridEntries cells of the ray grid).
   explicit World(WorldSpec spec);
 
   // Metres from the origin that every coordinate of a world stays within (World throws
   // otherwise, naming what reaches beyond).
   static constexpr double kMaxExtent = 100'000.0;
+  // At most this many (cell, solid) entries in the ray grid (64 MB): beyond, a world is refused.
+  static constexpr std::uint64_t kMaxGridEntries = std::uint64_t{1} << 24;
 
   const WorldSpec& spec() const { return spec_; }
 

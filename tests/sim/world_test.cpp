@@ -329,6 +329,30 @@ TEST(ParseWorld, AWorldOfTensOfKilometresBuildsABoundedGrid) {
   EXPECT_NEAR(hit->distance, 5.0, 1e-9);  // the east wall's inner face at x = 10
 }
 
+// Walls hundreds of metres thick (a fuzzed world) span the whole 1024 x 1024 grid; the grid's
+// lists are built in two passes over the solids, and rays still meet the right face.
+TEST(ParseWorld, WallsHundredsOfMetresThickSpanTheGridAndRaysMeetTheirFaces) {
+  const World world = parse_world(
+      edited("to: [10.1, -0.1], thickness: 0.2", "to: [10.1, -0.1], thickness: 812"), "thick.yaml");
+  EXPECT_TRUE(world.inside_solid({5.0, 3.0, 1.0}));  // the room lies inside the south wall
+  const auto hit = world.raycast({5.0, 500.0, 1.5}, {0.0, -1.0, 0.0}, 200.0);
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->kind, SurfaceKind::wall);
+  EXPECT_NEAR(hit->distance, 500.0 - (-0.1 + 406.0), 1e-6);  // the wall's north face
+}
+
+// Many solids each as large as the world: more (cell, solid) entries than the grid holds is
+// an error naming the file, before any memory is taken for them.
+TEST(ParseWorld, SolidsCoveringMoreGridCellsThanTheLimitAreAnError) {
+  std::string boxes;
+  for (int i = 0; i < 20; ++i)
+    boxes += "  - {name: slab-" + std::to_string(i) +
+             ", centre: [5, 3], size: [1000, 1000, 0.5], material: dark}\n";
+  const std::string message = error_of(edited("furniture:\n", "furniture:\n" + boxes));
+  EXPECT_THAT(message, HasSubstr("bad.yaml"));
+  EXPECT_THAT(message, HasSubstr("grid cells"));
+}
+
 TEST(World, RejectsImpossibleGeometry) {
   WorldSpec spec;
   spec.footprint_max = {1, 1};
