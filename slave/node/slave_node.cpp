@@ -97,7 +97,8 @@ void SlaveNode::stop() {
 SlaveReport SlaveNode::run(ScanSource& source) {
   total_ = source.total();
   spdlog::info("{}: {} scans to send (outbox {})", options_.robot_id, total_, store_.path());
-  next_take_ = Steady::now();
+  next_take_ = Steady::now() + std::chrono::duration_cast<Steady::duration>(
+                                   std::chrono::duration<double>(options_.start_delay_s));
   auto next_status = Steady::now();
   while (!stopping_) {
     take_from_source(source);

@@ -38,9 +38,10 @@ inline std::string default_outbox_path(const std::string& robot_id) {
 struct SlaveNodeOptions {
   dds::DomainOptions domain;
   std::string robot_id;
-  std::string outbox_path;  // empty: default_outbox_path(robot_id)
-  std::size_t window = 32;  // scans pending (unacknowledged) before the source waits
-  double rate_hz = 0;       // 0: as fast as acknowledgements allow
+  std::string outbox_path;   // empty: default_outbox_path(robot_id)
+  std::size_t window = 32;   // scans pending (unacknowledged) before the source waits
+  double rate_hz = 0;        // 0: as fast as acknowledgements allow
+  double start_delay_s = 0;  // joined and sending heartbeats, the first scan is taken after this
   bool exit_when_done = false;
   double status_period = 1.0;
   ResendOptions resend;

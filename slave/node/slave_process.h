@@ -21,6 +21,10 @@ inline void add_slave_flags(CLI::App& app, SlaveNodeOptions& options, std::strin
                  "comap-outbox-<id>.db in the working directory)");
   app.add_option("--rate", options.rate_hz, "scans per second (default: unpaced)")
       ->check(cli::finite_non_negative());
+  app.add_option("--start-delay", options.start_delay_s,
+                 "seconds between joining the domain and taking the first scan (a mission start; "
+                 "what an earlier run left in the outbox is sent at once)")
+      ->check(cli::finite_non_negative());
   app.add_option("--window", options.window, "scans in flight before waiting for acknowledgements")
       ->check(cli::finite_positive());
   app.add_option_function<double>(

@@ -131,22 +131,27 @@ json run_once(const RunOptions& o) {
   const auto sample_rss = [&] {
     peak_rss_kib = std::max(peak_rss_kib, status_kib(master.pid(), "VmRSS"));
   };
-  // Robots are not synchronized: their starts spread over one scan period.
+  // All slaves join first and discover each other and the master (33 participants); their
+  // first scans come kDiscoveryS later, spread over one scan period (robots are not
+  // synchronized), so what is measured is the fleet at work, not its discovery.
+  constexpr double kDiscoveryS = 8;
   for (int i = 1; i <= o.slaves; ++i) {
     const std::string id = "rosi-" + std::to_string(i);
+    const double first_scan_s = kDiscoveryS + i / rate_hz / o.slaves;
     std::vector<std::string> argv = with_domain(
         {bin("comap-slave"), "--id", id, "--replay", source_path(logs[(i - 1) % logs.size()]),
-         "--rate", std::to_string(rate_hz), "--exit-when-done", "--report",
+         "--rate", std::to_string(rate_hz), "--start-delay",
+         std::to_string(std::max(0.0, first_scan_s - since(start))), "--exit-when-done", "--report",
          (dir / (id + ".json")).string(), "--outbox", (outboxes / (id + ".outbox")).string()});
     argv.insert(argv.begin(), {"/usr/bin/nice", "-n", std::to_string(o.slave_nice)});
     slaves.push_back(std::make_unique<ChildProcess>(argv, (dir / (id + ".log")).string()));
-    const auto next = start + std::chrono::duration_cast<Steady::duration>(
-                                  std::chrono::duration<double>(i / rate_hz / o.slaves));
-    while (Steady::now() < next) {
-      sample_rss();
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
   }
+  while (since(start) < kDiscoveryS) {
+    sample_rss();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  const double cpu_at_first_scan = cpu_seconds(master.pid());
+  const auto first_scan = Steady::now();
   // Each slave's log holds 7-8 scans: at the rate, plus time for the last acknowledgements.
   const auto deadline = Steady::now() + std::chrono::seconds(static_cast<int>(9 / rate_hz) + 120);
   int failed = 0;
@@ -158,8 +163,8 @@ json run_once(const RunOptions& o) {
     const auto rc = s->wait_for(std::chrono::milliseconds(0));
     if (!rc || *rc != 0) ++failed;
   }
-  const double sending_s = since(start);
-  const double cpu_sending = cpu_seconds(master.pid()) - cpu_before;
+  const double sending_s = since(first_scan);
+  const double cpu_sending = cpu_seconds(master.pid()) - cpu_at_first_scan;
   sample_rss();
 
   // Every acknowledged scan in the map: how long mapping trails the acknowledgements.
