@@ -257,7 +257,6 @@ ScanStore::~ScanStore() {
 
 ScanStore::ScanStore(ScanStore&& other) noexcept
     : path_(std::move(other.path_)),
-      auto_checkpoint_(other.auto_checkpoint_),
       db_(std::exchange(other.db_, nullptr)),
       st_(std::move(other.st_)) {}
 
@@ -266,7 +265,6 @@ ScanStore& ScanStore::operator=(ScanStore&& other) noexcept {
     st_.reset();
     if (db_) sqlite3_close_v2(db_);
     path_ = std::move(other.path_);
-    auto_checkpoint_ = other.auto_checkpoint_;
     db_ = std::exchange(other.db_, nullptr);
     st_ = std::move(other.st_);
   }
@@ -280,7 +278,6 @@ void ScanStore::reopen() {
   if (sqlite3_db_readonly(fresh.db_, "main") == 1)
     throw StoreError("scan store '" + path_ + "': opened again, but read-only",
                      StoreError::Cause::read_only);
-  fresh.set_auto_checkpoint(auto_checkpoint_);
   const auto mine = extent();
   const auto theirs = fresh.extent();
   if (theirs != mine)
@@ -292,24 +289,7 @@ void ScanStore::reopen() {
   *this = std::move(fresh);
 }
 
-void ScanStore::reopen_reader() {
-  ScanStore fresh(path_, false);
-  fresh.set_auto_checkpoint(auto_checkpoint_);
-  *this = std::move(fresh);
-}
-
-void ScanStore::set_auto_checkpoint(bool on) {
-  exec(on ? "PRAGMA wal_autocheckpoint = 1000" : "PRAGMA wal_autocheckpoint = 0",
-       "set wal_autocheckpoint");
-  auto_checkpoint_ = on;
-}
-
-std::pair<int, int> ScanStore::checkpoint() {
-  int log = 0, done = 0;
-  if (sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, &log, &done) != SQLITE_OK)
-    fail("checkpoint the write-ahead log");
-  return {log, done};
-}
+void ScanStore::reopen_reader() { *this = ScanStore(path_, false); }
 
 std::pair<std::uint64_t, std::int64_t> ScanStore::extent() {
   sqlite3_stmt* raw = nullptr;

@@ -127,16 +127,6 @@ class ScanStore {
   // are not compared (this connection may not even be able to read its own any more).
   void reopen_reader();
 
-  // WAL checkpoints (copying committed pages from the log into the file, with a sync). By
-  // default SQLite runs one inside the commit that fills the log past 1000 pages (about 25
-  // scans): a spike in that commit's latency. With auto_checkpoint off on the storing
-  // connection, another thread calls checkpoint() on its own connection instead (a passive
-  // checkpoint never blocks a writer). Kept across reopen().
-  void set_auto_checkpoint(bool on);
-  // A passive checkpoint: returns the log's frames and how many of them are now in the file,
-  // or throws StoreError.
-  std::pair<int, int> checkpoint();
-
   const std::string& path() const { return path_; }
 
  private:
@@ -160,7 +150,6 @@ class ScanStore {
   void add_rejections(std::string_view reason, int n);
 
   std::string path_;
-  bool auto_checkpoint_ = true;
   sqlite3* db_ = nullptr;
   std::unique_ptr<Statements> st_;
 };

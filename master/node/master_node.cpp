@@ -11,7 +11,6 @@
 #include "mapping_worker.h"
 #include "master_state.h"
 #include "query_service.h"
-#include "store_checkpointer.h"
 #include "text/printable.h"
 
 namespace comap::master {
@@ -73,13 +72,11 @@ struct MasterNode::Parts {
       : state(o.store_path, o.limits, o.voxel_size, o.mapping, dds::scan_from_cdr,
               slave_options(o)),
         mapping(state),
-        checkpointer(o.store_path),
         ingest(participant, state, mapping, o.batch),
         queries(participant, state, std::move(stats), o.max_pending_exports),
         landmark_writer(participant, dds::latched_qos()) {}
   MasterState state;
   MappingWorker mapping;
-  StoreCheckpointer checkpointer;
   IngestLoop ingest;
   QueryService queries;
   dds::Writer<comap_msg_Landmark> landmark_writer;
@@ -91,8 +88,6 @@ MasterNode::MasterNode(const MasterNodeOptions& options)
       waitset_(participant_) {
   MasterState& s = parts_->state;
   reloaded_ = s.ingest.reload();
-  // Checkpoints off the storing thread (store_checkpointer.h).
-  s.store.set_auto_checkpoint(false);
   waitset_.attach_data(parts_->ingest.scan_reader());
   waitset_.attach_data(parts_->ingest.status_reader());
 }
@@ -129,7 +124,6 @@ void MasterNode::map_landmarks() {
 
 void MasterNode::run() {
   parts_->mapping.start();
-  parts_->checkpointer.start();
   parts_->queries.start();
   while (!stopping_) {
     waitset_.wait(0.5);
@@ -140,7 +134,6 @@ void MasterNode::run() {
   }
   parts_->queries.stop();
   parts_->mapping.stop();
-  parts_->checkpointer.stop();
   // What the mapping thread fused since the last turn: a restart fuses those scans there.
   try {
     parts_->state.ingest.flush_poses(

@@ -4,9 +4,8 @@
 //
 // Threads. The caller's thread runs the ingest loop (ingest_loop.h: scans in batches, stored
 // and acknowledged, heartbeats, the fused poses written); the mapping thread registers and
-// fuses the stored scans (mapping_worker.h); the store's log is checkpointed on one more
-// (store_checkpointer.h); the query service answers comap/map_request on threads of its own
-// (query_service.h); when a stereo source is given, the landmark mapping runs on one
+// fuses the stored scans (mapping_worker.h); the query service answers comap/map_request on threads
+// of its own (query_service.h); when a stereo source is given, the landmark mapping runs on one
 // more thread and publishes every changed landmark on comap/landmarks (keep-last per
 // landmark, so a reader that does not keep up never blocks it). stop() ends them all.
 #include <atomic>

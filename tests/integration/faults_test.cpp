@@ -7,6 +7,7 @@
 // (The master killed mid-replay is end_to_end_test.cpp's MasterKilledMidReplay...)
 #include <errno.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/mount.h>
 #include <unistd.h>
 
@@ -342,6 +343,19 @@ TEST_F(Faults, AFullMasterStoreHoldsTheAcknowledgementsNotTheQueriesAndResumesWh
   {
     auto slave = start_slave("rosi-1", "1", {"--exit-when-done"});
     ASSERT_EQ(finish(*slave), 0) << slave->output() << "\n--- master ---\n" << master->output();
+  }
+  // The write-ahead log keeps its file's blocks and is written again from its start once
+  // checkpointed, so a full disk would take scans into it until they outgrow it: truncate it
+  // first (from a connection of the test's own, the way an outside fault is made), so the
+  // next commit needs new blocks.
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(store.c_str(), &db), SQLITE_OK);
+    sqlite3_busy_timeout(db, 5000);
+    const int rc =
+        sqlite3_wal_checkpoint_v2(db, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+    sqlite3_close(db);
+    ASSERT_EQ(rc, SQLITE_OK) << "truncating the store's log";
   }
   // Fill the file system to the last byte.
   std::uint64_t ballast_bytes = 0;
