@@ -114,14 +114,19 @@ void ScanIngest::fuse(const scan::ScanRecord& record, const MapLock& lock) {
   for (const ScanMove& m : mapped.moved) poses.push_back(stored_pose(m.node, m.to));
   // Written by flush_poses() on the storing thread: one writer to the store, so storing a
   // batch never waits for the mapping thread's transaction (nor the other way round).
-  const auto guard = take(lock);  // stats reads poses_unsaved()
+  const std::lock_guard<std::mutex> guard(poses_mutex_);
   unsaved_poses_.insert(unsaved_poses_.end(), poses.begin(), poses.end());
 }
 
-std::size_t ScanIngest::flush_poses(const MapLock& lock) {
+std::size_t ScanIngest::poses_unsaved() const {
+  const std::lock_guard<std::mutex> guard(poses_mutex_);
+  return unsaved_poses_.size();
+}
+
+std::size_t ScanIngest::flush_poses() {
   std::vector<StoredPose> poses;
   {
-    const auto guard = take(lock);
+    const std::lock_guard<std::mutex> guard(poses_mutex_);
     poses.swap(unsaved_poses_);
   }
   if (poses.empty()) return 0;
@@ -132,7 +137,7 @@ std::size_t ScanIngest::flush_poses(const MapLock& lock) {
     // A pose that cannot be stored now (a full disk) is written with the next: the scans are
     // stored and fused already. Only a restart reads the poses, and it maps a scan without
     // one again. Kept before any newer poses of the same scans.
-    const auto guard = take(lock);
+    const std::lock_guard<std::mutex> guard(poses_mutex_);
     unsaved_poses_.insert(unsaved_poses_.begin(), poses.begin(), poses.end());
     return 0;
   }
@@ -164,7 +169,7 @@ std::uint64_t ScanIngest::reload() {
     ++mapping_.restored;
   });
   for (const scan::ScanRecord& record : unposed) fuse(record, {});
-  flush_poses({});
+  flush_poses();
   return n;
 }
 
@@ -243,7 +248,7 @@ std::vector<IngestOutcome> ScanIngest::ingest(const std::vector<IncomingScan>& b
                                               const MapLock& lock) {
   Stored stored = store(batch, {}, lock);
   for (const ScanToFuse& scan : stored.to_fuse) fuse_stored(scan, lock);
-  flush_poses(lock);
+  flush_poses();
   return std::move(stored.outcomes);
 }
 

@@ -119,7 +119,7 @@ class ScanIngest {
   void fuse_stored(const ScanToFuse& scan, const MapLock& lock = {});
   // Writes the poses fused since the last call (on the storing thread); returns how many. A
   // refusal of the store keeps them for the next call.
-  std::size_t flush_poses(const MapLock& lock = {});
+  std::size_t flush_poses();
   // store(), fuse_stored() for each scan stored, flush_poses().
   std::vector<IngestOutcome> ingest(const std::vector<IncomingScan>& batch,
                                     const MapLock& lock = {});
@@ -131,7 +131,7 @@ class ScanIngest {
   const std::map<std::string, std::uint64_t>& features_per_class() const { return features_; }
   bool registers() const { return mapper_ != nullptr; }
   // Fused poses the store refused so far (a full disk); written with the next scan's.
-  std::size_t poses_unsaved() const { return unsaved_poses_.size(); }
+  std::size_t poses_unsaved() const;  // locks its own mutex, not the map's
   // The mapping back end (nullptr without registration), for evaluation.
   const ScanMapper* mapper() const { return mapper_.get(); }
   const MappingCounters& mapping_counters() const { return mapping_; }
@@ -163,6 +163,9 @@ class ScanIngest {
     double translation = 0, rotation_deg = 0;
   };
   std::vector<NodeInfo> nodes_;
+  // Fused by the mapping thread, written by the storing one: their own lock, so neither waits
+  // for the map lock (held while a scan is fused) to hand them over.
+  mutable std::mutex poses_mutex_;
   std::vector<StoredPose> unsaved_poses_;
 };
 

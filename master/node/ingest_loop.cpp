@@ -74,9 +74,7 @@ std::size_t IngestLoop::turn() {
                                   [this](const comap_msg_ScanAck& ack) { write_ack(ack); });
   const std::size_t taken = ingest_batch();
   // The poses the mapping thread fused meanwhile (this thread is the store's one writer).
-  if (!held_)
-    state_.ingest.flush_poses(
-        [this] { return std::unique_lock<std::shared_mutex>(state_.map_mutex); });
+  if (!held_) state_.ingest.flush_poses();
   take_status();
   return taken;
 }

@@ -136,8 +136,7 @@ void MasterNode::run() {
   parts_->mapping.stop();
   // What the mapping thread fused since the last turn: a restart fuses those scans there.
   try {
-    parts_->state.ingest.flush_poses(
-        [this] { return std::unique_lock<std::shared_mutex>(parts_->state.map_mutex); });
+    parts_->state.ingest.flush_poses();
   } catch (const std::exception& e) {
     spdlog::warn("the last fused poses were not stored: {}", text::escape_for_display(e.what()));
   }
