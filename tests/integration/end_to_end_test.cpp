@@ -6,11 +6,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "cloud/cloud_io.h"
 #include "dds/scan_log.h"
 #include "integration/process.h"
 #include "mesh/mesh_io.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace end_to_end_test {
@@ -47,11 +49,8 @@ std::string map_check(const json& q) {
 class EndToEnd : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-e2e-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("e2e");
+    dir_ = scratch_->path();
     const auto [rc, out] = run(
         {bin("comap-sim"), "record", "--scenario", source_path(scenario_), "--out", path("logs")},
         path("record.log"));
@@ -133,6 +132,7 @@ class EndToEnd : public ::testing::Test {
   }
 
   std::string scenario_ = "sim/scenarios/office-exact.yaml";  // recorded in SetUp
+  std::optional<testing_support::ScratchDir> scratch_;        // removed unless the test failed
   fs::path dir_;
   ReservedDomain domain_;
   std::vector<std::string> robots_;

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -27,6 +28,7 @@
 #include "map/scan_points.h"
 #include "map/voxel_map.h"
 #include "scan_store.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace faults_test {
@@ -138,11 +140,8 @@ class Ext4Disk {
 class Faults : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-faults-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("faults");
+    dir_ = scratch_->path();
     std::ofstream(path("fleet.yaml")) << "fleet: t\nrobots:\n  - id: rosi-1\n  - id: rosi-2\n";
   }
   void TearDown() override {
@@ -252,6 +251,7 @@ class Faults : public ::testing::Test {
   }
 
   ReservedDomain domain_;
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
   std::unique_ptr<TwoHosts> hosts_;  // null: every process on loopback
   std::string mounted_;              // a file system this test mounted

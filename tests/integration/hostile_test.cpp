@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -24,6 +25,7 @@
 #include "dds/waitset.h"
 #include "geometry/pose.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace hostile_test {
@@ -319,9 +321,8 @@ struct TruncatedScanWriter {
 class Hostility : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) / ("comap-hostile-" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("hostile");
+    dir_ = scratch_->path();
     std::ofstream(path("fleet.yaml")) << "fleet: t\nrobots:\n  - id: rosi-1\n  - id: rosi-2\n";
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
@@ -340,6 +341,7 @@ class Hostility : public ::testing::Test {
   }
 
   ReservedDomain domain_;
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
 };
 

@@ -11,6 +11,7 @@
 #include "dds/endpoints.h"
 #include "dds/waitset.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace landmarks_test {
@@ -32,10 +33,8 @@ json query(const ReservedDomain& domain, const std::vector<std::string>& args,
 }
 
 TEST(Landmarks, MasterMapsDoorsAndExtinguishersFromItsStereoCamera) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("comap-landmarks-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing_support::ScratchDir scratch("landmarks");  // removed unless the test failed
+  const fs::path& dir = scratch.path();
   ReservedDomain domain;
   constexpr int kFrames = 24;
   std::vector<std::string> argv = {bin("comap-master"), "--store", (dir / "m.db").string(),

@@ -10,6 +10,7 @@
 
 #include "integration/netns.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace multi_host_test {
@@ -21,10 +22,8 @@ using std::chrono::seconds;
 // Master in A, slave rosi-1 replaying its log and then comap-query in B, all on `profile`
 // with COMAP_DDS_INTERFACE set to their host's veth and `env`.
 void run_across_hosts(const std::string& profile_name, const std::vector<std::string>& env) {
-  const fs::path dir = fs::path(::testing::TempDir()) /
-                       ("comap-multihost-" + std::to_string(getpid()) + "-" + profile_name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing_support::ScratchDir scratch("multihost-" + profile_name);  // kept if it failed
+  const fs::path& dir = scratch.path();
   TwoHosts hosts(dir.string());
   if (!hosts.ok())
     GTEST_SKIP() << "network namespaces cannot be made here (needs root and ip netns): "

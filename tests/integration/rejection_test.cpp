@@ -12,6 +12,7 @@
 #include "dds/waitset.h"
 #include "geometry/pose.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace rejection_test {
@@ -44,10 +45,8 @@ json stats(const ReservedDomain& domain, const std::string& log) {
 }
 
 TEST(Rejection, EachBadScanIsRejectedWithItsReasonAndNothingStoredIsLost) {
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("comap-reject-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing_support::ScratchDir scratch("reject");  // removed unless the test failed
+  const fs::path& dir = scratch.path();
   std::ofstream(dir / "fleet.yaml") << "fleet: t\nrobots:\n  - id: rosi-1\n";
   ReservedDomain domain;
   std::vector<std::string> master_argv = {bin("comap-master"), "--store", (dir / "m.db").string(),

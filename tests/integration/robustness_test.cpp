@@ -8,6 +8,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "dds/bounded_string.h"
@@ -16,6 +17,7 @@
 #include "dds/scan_convert.h"
 #include "geometry/pose.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace robustness_test {
@@ -28,11 +30,8 @@ using Steady = std::chrono::steady_clock;
 class Robustness : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-robust-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("robust");
+    dir_ = scratch_->path();
     std::ofstream(path("fleet.yaml")) << "fleet: t\nrobots:\n  - id: rosi-1\n  - id: rosi-2\n";
   }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
@@ -94,6 +93,7 @@ class Robustness : public ::testing::Test {
   }
 
   ReservedDomain domain_;
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
   const ChildProcess* master_ = nullptr;  // the running master, for failure messages
 };

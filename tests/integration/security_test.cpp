@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -20,6 +21,7 @@
 #include "dds/waitset.h"
 #include "geometry/pose.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace security_test {
@@ -70,11 +72,8 @@ class Secure : public ::testing::Test {
     for (const char* lib : {"auth", "crypto", "ac"})
       if (!fs::exists(std::string(kPlugins) + "/libdds_security_" + lib + ".so"))
         GTEST_SKIP() << "Cyclone's security plugins are not installed in " << kPlugins;
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-secure-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("secure");
+    dir_ = scratch_->path();
     std::ofstream(path("fleet.yaml")) << "fleet: t\nrobots:\n  - id: rosi-1\n  - id: rosi-2\n";
     make_identities("pki", {"master", "slave:rosi-1", "slave:rosi-2", "query", "outsider:eve"});
     // Another CA: certificates and permissions that look right but are not the team's.
@@ -171,6 +170,7 @@ class Secure : public ::testing::Test {
   }
 
   ReservedDomain domain_;
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
   int replays_ = 0;  // each replay its own outbox
   const ChildProcess* master_ = nullptr;
@@ -372,10 +372,8 @@ TEST(Unsecured, ForgedAcksReachASlave) {
       {static_cast<dds_domainid_t>(domain.id()), source_path("deployments/cyclone/loopback.xml")});
   dds::Writer<comap_msg_ScanAck> acks(eve, dds::ack_qos());
   // No master at all: only forged acks; the slave believes every scan stored and exits.
-  const fs::path dir =
-      fs::path(::testing::TempDir()) / ("comap-unsecured-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const testing_support::ScratchDir scratch("unsecured");  // removed unless the test failed
+  const fs::path& dir = scratch.path();
   std::vector<std::string> argv = {bin("comap-slave"),
                                    "--id",
                                    "rosi-1",

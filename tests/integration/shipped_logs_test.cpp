@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace shipped_logs_test {
@@ -19,12 +20,11 @@ std::string read_all(const fs::path& p) {
 }
 
 TEST(ShippedLogs, AreReproducibleFromTheScenarioAndSmall) {
-  const fs::path out =
-      fs::path(::testing::TempDir()) / ("comap-rerecord-" + std::to_string(getpid()));
-  fs::remove_all(out);
+  const testing_support::ScratchDir scratch("rerecord");  // removed unless the test failed
+  const fs::path out = scratch.path() / "logs";
   const auto [rc, text] = run({bin("comap-sim"), "record", "--scenario",
                                source_path("sim/scenarios/office.yaml"), "--out", out.string()},
-                              ::testing::TempDir() + "/rerecord.log");
+                              scratch.file("rerecord.log"));
   ASSERT_EQ(rc, 0) << text;
   std::uintmax_t total = 0;
   int logs = 0;

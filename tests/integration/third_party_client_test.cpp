@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::testing_support {
 namespace third_party_client_test {
@@ -60,9 +61,9 @@ class ThirdPartyClient : public ::testing::Test {
   // Builds the client once, in a directory holding only its source and idlc's output: no
   // comap include path, no comap library, no CMake.
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(::testing::TempDir()) /
-                        ("comap-third-party-" + std::to_string(getpid())));
-    fs::remove_all(*dir_);
+    scratch_ =
+        new testing_support::ScratchDir("third-party", testing_support::ScratchDir::Owner::kSuite);
+    dir_ = new fs::path(scratch_->path());
     fs::create_directories(*dir_ / "types");
     fs::copy_file(source_path("tests/third_party_client/robot_client.c"), *dir_ / "robot_client.c");
     const auto tools = toolchain();
@@ -96,14 +97,18 @@ class ThirdPartyClient : public ::testing::Test {
   static void TearDownTestSuite() {
     delete dir_;
     dir_ = nullptr;
+    delete scratch_;  // removed unless a test of the suite failed
+    scratch_ = nullptr;
   }
   void SetUp() override { ASSERT_TRUE(build_error_->empty()) << *build_error_; }
 
   static std::string path(const std::string& name) { return (*dir_ / name).string(); }
 
+  static testing_support::ScratchDir* scratch_;
   static fs::path* dir_;
   static std::string* build_error_;
 };
+testing_support::ScratchDir* ThirdPartyClient::scratch_ = nullptr;
 fs::path* ThirdPartyClient::dir_ = nullptr;
 std::string* ThirdPartyClient::build_error_ = new std::string();
 

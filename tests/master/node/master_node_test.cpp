@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include "dds/bounded_string.h"
@@ -14,6 +15,7 @@
 #include "dds/scan_log.h"
 #include "dds/waitset.h"
 #include "integration/process.h"
+#include "support/scratch_dir.h"
 
 namespace comap::master {
 namespace master_node_test {
@@ -26,11 +28,8 @@ using testing_support::source_path;
 class MasterNodeTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-node-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    scratch_.emplace("node");
+    dir_ = scratch_->path();
     options_.domain = {static_cast<dds_domainid_t>(domain_.id()),
                        source_path("deployments/cyclone/loopback.xml")};
     options_.store_path = (dir_ / "m.db").string();
@@ -95,6 +94,7 @@ class MasterNodeTest : public ::testing::Test {
   }
 
   ReservedDomain domain_;
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
   MasterNodeOptions options_;
   std::unique_ptr<MasterNode> node_;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "dds/scan_convert.h"
 #include "dds/scan_log.h"
@@ -14,6 +15,7 @@
 #include "import_3dtk.h"
 #include "random.h"
 #include "replay_source.h"
+#include "support/scratch_dir.h"
 
 namespace comap::sim {
 namespace import_3dtk_log_test {
@@ -30,10 +32,8 @@ slave::ScanProcessor make_processor() {
 class Import3dtkLog : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::path(::testing::TempDir()) /
-           ("comap-3dtk-" + std::to_string(getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
+    scratch_.emplace("3dtk");
+    dir_ = scratch_->path();
     fs::create_directories(dir_ / "scans");
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -59,6 +59,7 @@ class Import3dtkLog : public ::testing::Test {
   }
 
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::optional<testing_support::ScratchDir> scratch_;  // removed unless the test failed
   fs::path dir_;
 };
 
