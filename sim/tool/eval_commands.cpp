@@ -380,6 +380,8 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
   mlc->add_option("--kernel-scale", mo.registration.kernel_scale, "m");
   mlc->add_option("--max-iterations", mo.registration.max_iterations, "fine stage");
   mlc->add_option("--coarse-iterations", mo.coarse_iterations, "per coarse stage");
+  mlc->add_option("--registration-max-range", mo.registration_max_range,
+                  "m: farther points take no part in registration (0: all)");
   mlc->add_option("--loss-scale", mo.graph.registration_loss_scale, "graph Cauchy scale");
   mlc->add_option("--min-translation-sigma", mo.graph.min_translation_sigma, "graph floor, m");
 

@@ -28,6 +28,20 @@ ScanMapper::ScanMapper(const ScanMapperOptions& options)
           "target.search_cell_size]");
   if (options.coarse_iterations < 1)
     throw std::invalid_argument("scan mapper: coarse_iterations must be >= 1");
+  if (!(std::isfinite(options.registration_max_range) && options.registration_max_range >= 0))
+    throw std::invalid_argument(
+        "scan mapper: registration_max_range must be a finite length >= 0 (0: every point)");
+}
+
+registration::RegistrationTarget ScanMapper::target_of(const map::ScanPoints& scan) const {
+  const double r = options_.registration_max_range;
+  if (r <= 0) return registration::RegistrationTarget::build(scan.points, options_.target);
+  const float r2 = static_cast<float>(r * r);
+  std::vector<Eigen::Vector3f> near;
+  near.reserve(scan.points.size());
+  for (const auto& p : scan.points)
+    if (p.squaredNorm() <= r2) near.push_back(p);
+  return registration::RegistrationTarget::build(near, options_.target);
 }
 
 std::vector<PoseGraph::Node> ScanMapper::overlapping_scans(PoseGraph::Node node,
@@ -71,8 +85,17 @@ bool ScanMapper::measure(PoseGraph::Node a, PoseGraph::Node b, long edge, Mapped
       result, T_a_b,
       registration_covariance_from_graph(T_a_b, floored_covariance(covariance_[b], options_.graph)),
       options_.gate);
-  if (!decision.applied) {
-    ++out.refused[std::string(registration::gate_reason_name(decision.reason))];
+  const geometry::Matrix6d information =
+      graph_information_from_registration(result.T_target_source, result.information);
+  // A lone plane (a wall, the floor) pins only half the pose and its information is singular:
+  // refused as the gate refuses a degenerate scene, not a factor the graph cannot take.
+  const registration::GateReason refusal =
+      !decision.applied
+          ? decision.reason
+          : (PoseGraph::usable_information(information) ? registration::GateReason::none
+                                                        : registration::GateReason::degenerate);
+  if (refusal != registration::GateReason::none) {
+    ++out.refused[std::string(registration::gate_reason_name(refusal))];
     if (edge >= 0 && edges_[edge].active) {
       graph_.remove_registration(edges_[edge].factor);
       edges_[edge].active = false;
@@ -80,8 +103,6 @@ bool ScanMapper::measure(PoseGraph::Node a, PoseGraph::Node b, long edge, Mapped
     if (edge >= 0) edges_[edge].seed = T_a_b;
     return false;
   }
-  const geometry::Matrix6d information =
-      graph_information_from_registration(result.T_target_source, result.information);
   if (edge < 0) {
     Edge e;
     e.a = a;
@@ -165,7 +186,7 @@ PoseGraph::Node ScanMapper::restore(const std::string& robot_id, std::uint32_t s
                                     const Eigen::Isometry3d& T_world_sensor_estimate,
                                     const geometry::Matrix6d& covariance,
                                     const Eigen::Isometry3d& T_world_sensor_fused) {
-  auto target = registration::RegistrationTarget::build(scan.points, options_.target);
+  auto target = target_of(scan);
   const PoseGraph::Node node = graph_.add_scan(robot_id, seq, T_world_sensor_estimate, covariance);
   graph_.set_pose(node, T_world_sensor_fused);
   graph_.hold(node);
@@ -200,7 +221,7 @@ MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
   out.T_world_sensor_estimate = T_world_sensor_estimate;
   // Built before the graph learns of the scan, so a failure leaves nodes, targets and fused
   // poses aligned.
-  auto target = registration::RegistrationTarget::build(scan.points, options_.target);
+  auto target = target_of(scan);
   out.node = graph_.add_scan(robot_id, seq, T_world_sensor_estimate, covariance);
   targets_.push_back(std::move(target));
   covariance_.push_back(covariance);

@@ -81,6 +81,11 @@ struct ScanMapperOptions {
   // them; a stage of constant D_max first moves the walls within the fine stage's reach.
   std::vector<double> coarse_d_max = {1.0, 0.5, 0.25};
   int coarse_iterations = 30;  // per stage
+  // Points farther than this from their sensor (m; 0: all) take no part in registration, as
+  // source or as target: far returns hit walls at grazing angles, where the range noise lies
+  // along the surface and a few centimetres of it tilt the PCA normals; the near walls of an
+  // overlapping pair already fix the pose. The map still fuses every point.
+  double registration_max_range = 0.0;
   registration::RegistrationOptions registration = [] {
     registration::RegistrationOptions r;
     r.d_max_initial = 0.25;
@@ -139,6 +144,8 @@ class ScanMapper {
   const Eigen::Isometry3d& fused_pose(PoseGraph::Node node) const { return fused_.at(node); }
 
  private:
+  // The scan's registration target: its points within registration_max_range.
+  registration::RegistrationTarget target_of(const map::ScanPoints& scan) const;
   struct Edge {
     PoseGraph::Node a = 0, b = 0;
     PoseGraph::Registration factor = 0;

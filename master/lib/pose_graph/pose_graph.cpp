@@ -220,8 +220,7 @@ geometry::Matrix6d registration_sqrt_information(const Eigen::Isometry3d& T_a_b,
     throw std::invalid_argument(
         "pose graph: a registration with a non-rigid pose or "
         "non-finite information");
-  const Eigen::LDLT<geometry::Matrix6d> ldlt(0.5 * (information + information.transpose()));
-  if (ldlt.info() != Eigen::Success || !ldlt.isPositive() || ldlt.vectorD().minCoeff() <= 0)
+  if (!PoseGraph::usable_information(information))
     throw std::invalid_argument(
         "pose graph: a registration's information is not positive definite");
   const geometry::Matrix6d covariance = information.inverse();
@@ -229,6 +228,12 @@ geometry::Matrix6d registration_sqrt_information(const Eigen::Isometry3d& T_a_b,
 }
 
 }  // namespace
+
+bool PoseGraph::usable_information(const geometry::Matrix6d& information) {
+  if (!information.allFinite()) return false;
+  const Eigen::LDLT<geometry::Matrix6d> ldlt(0.5 * (information + information.transpose()));
+  return ldlt.info() == Eigen::Success && ldlt.isPositive() && ldlt.vectorD().minCoeff() > 0;
+}
 
 PoseGraph::Registration PoseGraph::add_registration(Node a, Node b, const Eigen::Isometry3d& T_a_b,
                                                     const geometry::Matrix6d& information) {

@@ -56,6 +56,11 @@ class PoseGraph {
   Node add_scan(const std::string& robot_id, std::uint32_t seq,
                 const Eigen::Isometry3d& T_world_estimate, const geometry::Matrix6d& covariance);
 
+  // Whether add_registration takes this information: finite, symmetric part positive definite.
+  // A registration on a lone plane (a wall, the floor) pins three of the six directions and its
+  // information is singular: such a result cannot be a factor of its own.
+  static bool usable_information(const geometry::Matrix6d& information);
+
   // A registration between two scans: T_a_b maps robot frame b into robot frame a, with its
   // information matrix (translation then rotation, in a's frame). a != b, both known.
   // Returns the factor's handle (0, 1, 2, ... in the order they were added).

@@ -7,8 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "rosi_simulator.h"
 #include "scenario.h"
@@ -115,6 +118,52 @@ TEST(ScanMapper, RegistrationAndThePoseGraphReduceTheOdometryDriftOfTheOffice) {
     ASSERT_LT((incremental_points[i] - direct_points[i]).norm(), 1e-5f) << i;
   EXPECT_LT(mapped.median_deg, 0.25 * raw.median_deg);
   EXPECT_LT(mapped.median_t, 0.75 * raw.median_t);
+}
+
+TEST(ScanMapper, RefusesARegistrationRangeThatIsNotALength) {
+  for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    ScanMapperOptions options;
+    options.registration_max_range = bad;
+    try {
+      ScanMapper mapper(options);
+      ADD_FAILURE() << "accepted registration_max_range " << bad;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("registration_max_range"), std::string::npos);
+    }
+  }
+  ScanMapperOptions all_points;  // 0: every point registers
+  EXPECT_NO_THROW(ScanMapper{all_points});
+}
+
+// A lone wall 9 m away: with a 6 m registration range the scans have no points to register
+// with; without it the wall is registered, but a plane pins only half the pose, so the result
+// is refused as degenerate (it used to reach the graph and throw there, leaving the mapper's
+// nodes and fused poses out of step).
+TEST(ScanMapper, FarPointsStayOutOfRegistrationAndALonePlaneIsRefusedAsDegenerate) {
+  map::ScanPoints wall;
+  for (int i = 0; i < 100; ++i)  // 4 x 2.5 m
+    for (int j = 0; j < 63; ++j) wall.points.emplace_back(9.0f, -2.0f + 0.04f * i, 0.04f * j);
+  const geometry::Matrix6d covariance = geometry::Matrix6d::Identity() * 0.01;
+
+  ScanMapperOptions options;
+  options.registration_max_range = 6.0;
+  ScanMapper limited(options);
+  limited.add("rosi-1", 0, wall, Eigen::Isometry3d::Identity(), covariance);
+  EXPECT_EQ(
+      limited.add("rosi-1", 1, wall, Eigen::Isometry3d::Identity(), covariance).registrations_tried,
+      0);
+
+  ScanMapper unlimited{ScanMapperOptions{}};
+  unlimited.add("rosi-1", 0, wall, Eigen::Isometry3d::Identity(), covariance);
+  const MappedScan second =
+      unlimited.add("rosi-1", 1, wall, Eigen::Isometry3d::Identity(), covariance);
+  EXPECT_EQ(second.registrations_tried, 1);
+  EXPECT_EQ(second.registrations_applied, 0);
+  EXPECT_EQ(second.refused.count("degenerate"), 1u);
+  // The mapper goes on: a third scan maps, and every scan has its fused pose.
+  const MappedScan third =
+      unlimited.add("rosi-1", 2, wall, Eigen::Isometry3d::Identity(), covariance);
+  EXPECT_EQ(third.node, 2u);
 }
 
 }  // namespace scan_mapper_test
