@@ -106,6 +106,7 @@ set(COMAP_FUZZ_MAX_LEN_fuzz_scenario 2048)
 set(COMAP_FUZZ_MAX_LEN_fuzz_world 2048)
 # Seconds each target runs under ctest (./comap test); ./comap fuzz runs them longer.
 set(COMAP_FUZZ_TEST_SECONDS 10 CACHE STRING "seconds per fuzz target under ctest")
+set(COMAP_FUZZ_UNIT_TIMEOUT 60 CACHE STRING "wall-clock seconds one input may run before libFuzzer reports a hang")
 enable_testing()
 add_custom_target(comap_fuzz_corpus
   COMMAND comap-fuzz-seeds ${COMAP_CORPUS}
@@ -119,15 +120,17 @@ foreach(target ${COMAP_FUZZ_TARGETS})
   # The working corpus grows in corpus/<target>/work; the seeds stay as generated.
   file(MAKE_DIRECTORY ${COMAP_CORPUS}/${target}/work)
   # The target's own flags, also read by ./comap fuzz from build-fuzz/<target>.flags.
-  set(flags)
+  # -timeout is wall clock: on a loaded 2-core machine (a build beside the fuzzers) a 0.1-0.7 s
+  # input was seen to pass 10 s. A hang still ends the run, a minute later.
+  set(flags -timeout=${COMAP_FUZZ_UNIT_TIMEOUT})
   if(DEFINED COMAP_FUZZ_MAX_LEN_${target})
-    set(flags -max_len=${COMAP_FUZZ_MAX_LEN_${target}})
+    list(APPEND flags -max_len=${COMAP_FUZZ_MAX_LEN_${target}})
   endif()
   string(JOIN " " flags_line ${flags})
   file(WRITE ${CMAKE_BINARY_DIR}/${target}.flags "${flags_line}\n")
   add_test(NAME ${target}
     COMMAND ${target} -max_total_time=${COMAP_FUZZ_TEST_SECONDS} -print_final_stats=1 ${flags}
-      -timeout=10 -rss_limit_mb=2048 -artifact_prefix=${CMAKE_BINARY_DIR}/${target}-
+      -rss_limit_mb=2048 -artifact_prefix=${CMAKE_BINARY_DIR}/${target}-
       ${COMAP_CORPUS}/${target}/work ${COMAP_CORPUS}/${target}/seeds)
   set_tests_properties(${target} PROPERTIES TIMEOUT 300)
 endforeach()
