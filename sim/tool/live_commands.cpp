@@ -73,10 +73,14 @@ int stereo_camera(const CameraFlags& f) {
     writer.write(dds::WireStereoFrame(shot->frame, f.camera_id).msg());
     ++sent;
   }
-  const bool delivered = writer.wait_for_acks(10.0);
-  spdlog::info("stereo camera {}: {} of {} frames sent{}", f.camera_id, sent, camera.frames(),
+  // Stopped by a signal, the camera's run is over whatever the reader took: a short wait for
+  // the frames in flight, and a clean exit. Run to its end, every frame must be acknowledged.
+  const bool interrupted = shutdown.requested();
+  const bool delivered = writer.wait_for_acks(interrupted ? 2.0 : 10.0);
+  spdlog::info("stereo camera {}: {} of {} frames sent{}{}", f.camera_id, sent, camera.frames(),
+               interrupted ? " (stopped by a signal)" : "",
                delivered ? "" : " (not all acknowledged)");
-  return delivered ? 0 : 1;
+  return delivered || interrupted ? 0 : 1;
 }
 
 }  // namespace

@@ -97,10 +97,13 @@ class EndToEnd : public ::testing::Test {
   // `settled`: the answer holds every scan acknowledged so far (comap-query --settled).
   json query(const std::vector<std::string>& args, bool settled = true) {
     std::vector<std::string> argv = {bin("comap-query")};
-    if (settled) argv.push_back("--settled");
+    if (settled) {
+      const auto flags = settled_flags();
+      argv.insert(argv.end(), flags.begin(), flags.end());
+    }
     for (const auto& f : domain_.flags()) argv.push_back(f);
     argv.insert(argv.end(), args.begin(), args.end());
-    const auto [rc, out] = run(argv, path("query.log"));
+    const auto [rc, out] = run(argv, path("query.log"), kSettledRunTimeout);
     EXPECT_EQ(rc, 0) << out;
     return rc == 0 ? json::parse(out.substr(out.find("{"))) : json::object();
   }

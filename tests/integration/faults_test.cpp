@@ -212,10 +212,14 @@ class Faults : public ::testing::Test {
   // polls ask without it.
   json query(const std::vector<std::string>& args, bool settled = true) {
     std::vector<std::string> argv = with_domain({bin("comap-query")});
-    argv.insert(argv.end(), {"--timeout", "10"});
-    if (settled) argv.push_back("--settled");
+    if (settled) {
+      const auto flags = settled_flags();
+      argv.insert(argv.end(), flags.begin(), flags.end());
+    } else {
+      argv.insert(argv.end(), {"--timeout", "10"});
+    }
     argv.insert(argv.end(), args.begin(), args.end());
-    const auto [rc, out] = run(placed(argv, true), path("query.log"));
+    const auto [rc, out] = run(placed(argv, true), path("query.log"), kSettledRunTimeout);
     if (rc != 0) return json(nullptr);
     return json::parse(out.substr(out.find('{')));
   }

@@ -22,10 +22,11 @@ using std::chrono::seconds;
 
 json query(const ReservedDomain& domain, const std::vector<std::string>& args,
            const std::string& log) {
-  std::vector<std::string> argv = {bin("comap-query"), "--settled"};
+  std::vector<std::string> argv = {bin("comap-query")};
+  for (const auto& f : settled_flags()) argv.push_back(f);
   for (const auto& f : domain.flags()) argv.push_back(f);
   argv.insert(argv.end(), args.begin(), args.end());
-  const auto [rc, out] = run(argv, log);
+  const auto [rc, out] = run(argv, log, kSettledRunTimeout);
   EXPECT_EQ(rc, 0) << out;
   if (rc != 0) return json::object();
   const auto start = out.find_first_of("[{");

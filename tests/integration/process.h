@@ -111,6 +111,16 @@ class ChildProcess {
 };
 
 // Runs a command to completion and returns (exit status, output).
+// comap-query --settled as the tests ask it: mapping runs about a scan a second on an idle
+// machine and several times slower beside a parallel test run (a settle timeout of 30 s was
+// seen to pass with 6 scans to go), so the wait for the mapping backlog is generous; run()
+// takes kSettledRunTimeout for such a query.
+inline constexpr int kSettleSeconds = 240;
+inline constexpr std::chrono::seconds kSettledRunTimeout{kSettleSeconds + 30};
+inline std::vector<std::string> settled_flags() {
+  return {"--settled", "--timeout", std::to_string(kSettleSeconds)};
+}
+
 inline std::pair<int, std::string> run(std::vector<std::string> argv,
                                        const std::string& output_path,
                                        std::chrono::seconds timeout = std::chrono::seconds(60)) {

@@ -36,10 +36,11 @@ scan::ScanRecord valid_scan(std::uint32_t seq) {
 }
 
 json stats(const ReservedDomain& domain, const std::string& log) {
-  std::vector<std::string> argv = {bin("comap-query"), "--settled"};
+  std::vector<std::string> argv = {bin("comap-query")};
+  for (const auto& f : settled_flags()) argv.push_back(f);
   for (const auto& f : domain.flags()) argv.push_back(f);
   argv.push_back("stats");
-  const auto [rc, out] = run(argv, log);
+  const auto [rc, out] = run(argv, log, kSettledRunTimeout);
   EXPECT_EQ(rc, 0) << out;
   return rc == 0 ? json::parse(out.substr(out.find('{'))) : json::object();
 }

@@ -181,10 +181,11 @@ TEST_F(ThirdPartyClient, DoesASlavesJobAgainstARealMaster) {
       << out;
   ASSERT_TRUE(master.running()) << master.output();
 
-  std::vector<std::string> query = {bin("comap-query"), "--settled"};
+  std::vector<std::string> query = {bin("comap-query")};
+  for (const auto& f : settled_flags()) query.push_back(f);
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
-  const auto [qrc, qout] = run(query, path("query.log"));
+  const auto [qrc, qout] = run(query, path("query.log"), kSettledRunTimeout);
   ASSERT_EQ(qrc, 0) << qout;
   const json stats = json::parse(qout.substr(qout.find('{')));
   // Exactly the client's scans, fused: every return it sent is a point of the map.
@@ -241,10 +242,11 @@ TEST_F(ThirdPartyClient, ResendsUntilALateMasterAcknowledges) {
   EXPECT_EQ(summary["stored"], scans) << client.output();
   EXPECT_GT(summary["resent"].get<int>(), 0) << client.output();
 
-  std::vector<std::string> query = {bin("comap-query"), "--settled"};
+  std::vector<std::string> query = {bin("comap-query")};
+  for (const auto& f : settled_flags()) query.push_back(f);
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
-  const auto [qrc, qout] = run(query, path("late-query.log"));
+  const auto [qrc, qout] = run(query, path("late-query.log"), kSettledRunTimeout);
   ASSERT_EQ(qrc, 0) << qout;
   const json stats = json::parse(qout.substr(qout.find('{')));
   EXPECT_EQ(stats["scans_per_robot"][robot], scans) << stats.dump();
@@ -278,10 +280,11 @@ TEST_F(ThirdPartyClient, GetsNoAckFromOutsideItsRobotsPartition) {
   EXPECT_EQ(summary["unacknowledged"], 1) << out;
   EXPECT_GT(summary["resent"].get<int>(), 0) << out;
 
-  std::vector<std::string> query = {bin("comap-query"), "--settled"};
+  std::vector<std::string> query = {bin("comap-query")};
+  for (const auto& f : settled_flags()) query.push_back(f);
   for (const auto& f : domain.flags()) query.push_back(f);
   query.push_back("stats");
-  const auto [qrc, qout] = run(query, path("misplaced-query.log"));
+  const auto [qrc, qout] = run(query, path("misplaced-query.log"), kSettledRunTimeout);
   ASSERT_EQ(qrc, 0) << qout;
   const json stats = json::parse(qout.substr(qout.find('{')));
   EXPECT_EQ(stats["scans"], 0) << stats.dump();
