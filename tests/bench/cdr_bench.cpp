@@ -5,6 +5,7 @@
 #include "dds/cdr.h"
 #include "dds/scan_convert.h"
 #include "range/range_image.h"
+#include "scan_validator.h"
 
 namespace {
 
@@ -40,5 +41,21 @@ void BM_ScanCdrDecode(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations() * bytes.size()));
 }
 BENCHMARK(BM_ScanCdrDecode)->Unit(benchmark::kMicrosecond);
+
+// The master's validation of one decoded scan (master/lib/scan_validator.h): a linear pass,
+// ~50 us on one core; an accidental quadratic or allocating pass shows here.
+void BM_ScanValidate(benchmark::State& state) {
+  comap::scan::ScanRecord record = rosi_scan();
+  record.seq = 17;
+  record.stamp = comap::from_nanoseconds(1'700'000'000'000'000'000);
+  comap::master::ValidationLimits limits;
+  limits.allowed_robots = {"rosi-1"};
+  if (comap::master::validate_scan(record, limits)) {
+    state.SkipWithError("the benchmark's scan does not validate");
+    return;
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(comap::master::validate_scan(record, limits));
+}
+BENCHMARK(BM_ScanValidate)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -318,20 +318,5 @@ TEST(ScanValidator, EveryFloatOfTheWireScanIsChecked) {
   EXPECT_EQ(rejection->reason, RejectReason::non_finite) << rejection->detail;
 }
 
-TEST(ScanValidator, IsALinearPass) {
-  const auto scan = valid_scan();
-  const auto limits = limits_with_fleet();
-  const int n = 200;
-  const auto t0 = std::chrono::steady_clock::now();
-  int passed = 0;
-  for (int i = 0; i < n; ++i) passed += !validate_scan(scan, limits);
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / n;
-  EXPECT_EQ(passed, n);
-  // ~50 us on one core; the bound only catches an accidental quadratic or allocating pass.
-  EXPECT_LT(ms, 5.0);
-  RecordProperty("validate_ms", std::to_string(ms));
-}
-
 }  // namespace scan_validator_test
 }  // namespace comap::master

@@ -214,34 +214,7 @@ TEST_F(RoomCamera, TexturesAddClutter) {
   EXPECT_GT(s_tex[1], s_plain[1] + 1.0);
 }
 
-TEST(OfficeCamera, RenderTime) {
-  const World world = load_world(std::string(COMAP_SOURCE_ROOT) + "/sim/worlds/office.yaml");
-  const camera::PinholeCamera cam;
-  // Down the corridor, into a room, at a door.
-  const Eigen::Isometry3d views[] = {
-      looking({0.8, 5.0, 1.2}, {1, 0, 0}), looking({19.0, 4.6, 1.2}, {-1, 0.15, 0}),
-      looking({11.0, 1.0, 1.2}, {1, 0.4, 0}), looking({3.0, 8.5, 1.2}, {0.5, -1, 0})};
-  for (const Lighting lighting : {Lighting::day, Lighting::night}) {
-    RenderOptions options;
-    options.lighting = lighting;
-    render_image(world, cam, views[0], options, 0);  // warm up
-    const auto start = std::chrono::steady_clock::now();
-    int n = 0;
-    for (int rep = 0; rep < 2; ++rep)
-      for (const auto& T : views) {
-        const cv::Mat image = render_image(world, cam, T, options, n++);
-        ASSERT_EQ(image.cols, 640);
-      }
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count() /
-        n;
-    std::cout << "[ timing ] office " << to_string(lighting) << ": " << ms
-              << " ms per 640x480 image\n";
-    // Generous bound for loaded machines; the target on one idle core is < 60 ms.
-    EXPECT_LT(ms, 400.0);
-  }
-}
+// The render time is measured by comap-bench (BM_RenderOfficeImage), not here.
 
 }  // namespace camera_renderer_test
 }  // namespace comap::sim

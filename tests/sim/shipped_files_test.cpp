@@ -184,12 +184,13 @@ TEST(ShippedFiles, OfficeScenarioHasThreeRobots) {
   EXPECT_GE(world.spec().extinguishers.size(), 3u);
 }
 
-TEST(ShippedFiles, OfficeScanTime) {
+// Indoors most beams return (losses: grazing floor and ceiling, beyond 8 m, dark crate). The
+// time per scan is measured by comap-bench (BM_SimulateOfficeScan), not here.
+TEST(ShippedFiles, OfficeScansReturnMostBeams) {
   const Scenario sc = load_scenario(std::string(COMAP_SOURCE_ROOT) + "/sim/scenarios/office.yaml");
   const World world = load_scenario_world(sc);
   int scans = 0;
   std::size_t returns = 0;
-  const auto start = std::chrono::steady_clock::now();
   for (const RobotSpec& robot : sc.robots)
     for (const Station& st : robot_stations(sc, robot)) {
       const auto image = simulate_scan(world, sc.rosi, st.T_world_robot * robot.T_robot_sensor,
@@ -197,15 +198,7 @@ TEST(ShippedFiles, OfficeScanTime) {
       for (const float r : image.ranges) returns += r > 0.0f;
       ++scans;
     }
-  const double ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-      scans;
-  std::cout << "[ timing ] office: " << scans << " scans, " << ms << " ms per scan, "
-            << static_cast<double>(returns) / scans << " returns per scan\n";
-  // Indoors most beams return (losses: grazing floor and ceiling, beyond 8 m, dark crate).
   EXPECT_GT(static_cast<double>(returns) / scans, 0.8 * 48000);
-  // Generous bound for loaded CI machines; the target on one idle core is < 15 ms.
-  EXPECT_LT(ms, 150.0);
 }
 
 }  // namespace shipped_files_test

@@ -464,10 +464,8 @@ TEST_F(OfficeStereo, PairRenderTimeAndDebugFrames) {
     dump(frame.right, name + "_right");
     dump(with_truth(frame.left, frame.truth, true), name + "_truth");
   }
-  const double ms = total_ms / pairs;
-  std::cout << "[ timing ] office stereo pair with truth: " << ms << " ms\n";
-  // Generous bound for loaded machines; the target on one idle core is < 150 ms.
-  EXPECT_LT(ms, 800.0);
+  // Printed for the record only: the time is measured by comap-bench (BM_RenderOfficeStereo).
+  std::cout << "[ timing ] office stereo pair with truth: " << total_ms / pairs << " ms\n";
 }
 
 }  // namespace stereo_renderer_test
