@@ -24,6 +24,7 @@ void ExplorationRunOptions::validate() const {
   if (!(max_seconds > 0.0)) fail("max_seconds must be > 0");
   if (!(start_spacing > 0.0)) fail("start_spacing must be > 0");
   if (!(area_margin >= 0.0)) fail("area_margin must be >= 0");
+  if (!(path_clearance >= 0.0)) fail("path_clearance must be >= 0");
   drive.validate();
   follower.validate();
 }
@@ -40,7 +41,14 @@ ex::ExplorationOptions planner_options_for(const World& world, const Exploration
   p.candidates.fan_degrees = o.model.fan_degrees;
   p.allocation.speed = o.follower.max_speed;
   p.allocation.scan_seconds = o.scan_seconds;
-  p.traversability.robot_radius = std::max(p.traversability.robot_radius, o.drive.robot_radius);
+  // The body plus a clearance: the follower passes a waypoint within its tolerance, so it cuts
+  // the corner of a doorway by up to that much; the body's radius alone leaves it none.
+  p.traversability.robot_radius =
+      std::max(p.traversability.robot_radius, o.drive.robot_radius + o.path_clearance);
+  p.traversability.comfort_radius =
+      std::max(p.traversability.comfort_radius, p.traversability.robot_radius);
+  // What a robot stands on must hold its planning radius, or it is boxed in at the start.
+  p.footprint_radius = std::max(p.footprint_radius, p.traversability.robot_radius + 0.1);
   return p;
 }
 
@@ -178,7 +186,7 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
             s.scan_end = t + o.scan_seconds;
             planner.report_scanning(r, t);
           } else if (state == slave::FollowState::failed) {
-            planner.report_failure(r, s.task, t);
+            planner.report_failure(r, s.task, t, s.follower.contact());
             ++result.robots[i].failures;
             s.phase = Phase::waiting;
             replan = true;

@@ -38,7 +38,8 @@ struct ExplorationRunOptions {
   double heartbeat_seconds = 1.0;
   double replan_idle_seconds = 2.0;  // how often idle slaves ask again
   double max_seconds = 3600.0;
-  double area_margin = 2.0;  // the area of operation: the footprint plus this (configuration)
+  double area_margin = 2.0;     // the area of operation: the footprint plus this (configuration)
+  double path_clearance = 0.0;  // metres planned paths keep beyond the body's radius
   range::RosiModel model;
   Eigen::Isometry3d T_robot_sensor = Eigen::Isometry3d(Eigen::Translation3d(0.2, 0.0, 0.6));
   SimulatedDriveOptions drive;
@@ -82,7 +83,7 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
                                      const ExplorationRunOptions& options);
 
 // The planner's options for a world: the grid over the footprint plus area_margin, the RoSi's
-// fan and the follower's speed (the rest as given).
+// fan, the follower's speed, paths path_clearance beyond the body (the rest as given).
 master::exploration::ExplorationOptions planner_options_for(const World& world,
                                                             const ExplorationRunOptions& options);
 

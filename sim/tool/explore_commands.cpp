@@ -114,7 +114,7 @@ struct CommonFlags {
   std::vector<double> start{1.0, 5.0, 0.0};
   double max_seconds = 3600.0;
   double drift_scale = 1.0;
-  int min_gain_cells = 60;
+  int min_gain_cells = 20;  // tuned on office-open seeds 101..103 (60 stopped at 0.85)
   double gain_range = 6.0;
   double keep_bonus = 1.25;
   SurveyFlags survey;

@@ -25,6 +25,10 @@ void FollowerOptions::validate() const {
   positive(approach_time, "approach_time");
   positive(stall_seconds, "stall_seconds");
   positive(stall_distance, "stall_distance");
+  if (!(backoff_distance >= 0.0))
+    throw std::invalid_argument("path follower: backoff_distance must be >= 0");
+  positive(backoff_speed, "backoff_speed");
+  positive(contact_distance, "contact_distance");
 }
 
 const char* to_string(FollowState s) {
@@ -53,10 +57,13 @@ void PathFollower::start(std::vector<Eigen::Vector2d> waypoints, double target_y
   state_ = FollowState::driving;
   best_distance_ = std::numeric_limits<double>::infinity();
   since_progress_ = 0.0;
+  backing_off_ = false;
+  contact_.reset();
 }
 
 void PathFollower::stop() {
   waypoints_.clear();
+  backing_off_ = false;
   state_ = FollowState::idle;
 }
 
@@ -75,13 +82,37 @@ FollowState PathFollower::step(Drive& drive, double dt) {
     if (std::abs(last_.v) > 0.0 || std::abs(last_.w) > 0.0) send(drive, {}, dt);
     return state_;
   }
-  if (drive.blocked()) {
+  const geometry::Pose2 p = drive.estimate();
+  const auto fail = [&] {
     state_ = FollowState::failed;
+    backing_off_ = false;
     last_ = {};
     drive.command({});
     return state_;
+  };
+  if (backing_off_) {
+    backoff_time_ += dt;
+    const bool far = (Eigen::Vector2d(p.x, p.y) - bump_at_).norm() >= options_.backoff_distance;
+    if (far || drive.blocked() ||
+        backoff_time_ > 2.0 * options_.backoff_distance / options_.backoff_speed + 1.0)
+      return fail();
+    // Straight back (or ahead, after a bump while reversing), no turn: the way it came is free.
+    send(drive, {backoff_direction_ * options_.backoff_speed, 0.0}, dt);
+    return state_;
   }
-  const geometry::Pose2 p = drive.estimate();
+  if (drive.blocked()) {
+    const double dir = last_.v < 0.0 ? -1.0 : 1.0;
+    contact_ = Eigen::Vector2d(p.x, p.y) +
+               dir * options_.contact_distance * Eigen::Vector2d(std::cos(p.yaw), std::sin(p.yaw));
+    if (!(options_.backoff_distance > 0.0)) return fail();
+    backing_off_ = true;
+    bump_at_ = {p.x, p.y};
+    backoff_time_ = 0.0;
+    backoff_direction_ = -dir;
+    last_ = {};  // the base stopped at the bump
+    send(drive, {backoff_direction_ * options_.backoff_speed, 0.0}, dt);
+    return state_;
+  }
   const Eigen::Vector2d at(p.x, p.y);
   // Pass the waypoints already within tolerance (never the last one).
   while (next_ + 1 < waypoints_.size() &&
@@ -111,12 +142,7 @@ FollowState PathFollower::step(Drive& drive, double dt) {
     since_progress_ = 0.0;
   } else {
     since_progress_ += dt;
-    if (since_progress_ > options_.stall_seconds) {
-      state_ = FollowState::failed;
-      last_ = {};
-      drive.command({});
-      return state_;
-    }
+    if (since_progress_ > options_.stall_seconds) return fail();
   }
   const Eigen::Vector2d d = waypoints_[next_] - at;
   const double e = geometry::wrap_angle(std::atan2(d.y(), d.x()) - p.yaw);

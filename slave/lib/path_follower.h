@@ -11,9 +11,15 @@
 // At the last waypoint it turns on the spot to the target yaw (within yaw_tolerance), then
 // reports `arrived`. It reports `failed` when the drive is blocked, or when it has not come
 // stall_distance closer to its waypoint within stall_seconds (driving into a wall the
-// odometry does not know about). Commands change by at most max_accel / max_turn_accel per
+// odometry does not know about). Blocked (the bumper): it first backs off backoff_distance at
+// backoff_speed along its heading (stopping early if blocked again or after twice the time
+// that takes), so the next path does not start pressed against the obstacle, and keeps the
+// contact point, contact_distance ahead of (or behind, when reversing) the pose estimate at
+// the bump: the caller may tell the map (a robot pressed against a wall fails every task
+// whose path starts towards it). Commands change by at most max_accel / max_turn_accel per
 // second (the base's limits), so the robot never jumps from 0 to full speed.
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "drive.h"
@@ -33,7 +39,10 @@ struct FollowerOptions {
   double yaw_tolerance = 0.05;       // rad (~3 deg)
   double approach_time = 1.0;        // s
   double stall_seconds = 8.0;
-  double stall_distance = 0.1;  // m
+  double stall_distance = 0.1;     // m
+  double backoff_distance = 0.15;  // m
+  double backoff_speed = 0.1;      // m/s
+  double contact_distance = 0.3;   // m from the base's centre (its radius and 5 cm)
 
   void validate() const;
 };
@@ -52,6 +61,9 @@ class PathFollower {
   FollowState step(Drive& drive, double dt);
 
   FollowState state() const { return state_; }
+  // Where the last failure touched an obstacle (world xy, estimate frame); none when the last
+  // failure was a stall or there was none since start().
+  const std::optional<Eigen::Vector2d>& contact() const { return contact_; }
   std::size_t next_waypoint() const { return next_; }
 
  private:
@@ -65,6 +77,10 @@ class PathFollower {
   FollowState state_ = FollowState::idle;
   DriveCommand last_;
   double best_distance_ = 0.0, since_progress_ = 0.0;
+  bool backing_off_ = false;
+  Eigen::Vector2d bump_at_ = Eigen::Vector2d::Zero();
+  double backoff_time_ = 0.0, backoff_direction_ = -1.0;
+  std::optional<Eigen::Vector2d> contact_;
 };
 
 }  // namespace comap::slave

@@ -88,6 +88,26 @@ TEST(PathFollower, ReportsFailureWhenTheDriveIsBlocked) {
   EXPECT_EQ(d.last.v, 0.0);
 }
 
+TEST(PathFollower, BacksOffABumpAndSaysWhereItTouched) {
+  FollowerOptions o;
+  o.backoff_distance = 0.15;
+  PathFollower f(o);
+  FakeDrive d;
+  d.wall_x = 1.0;
+  f.start(std::vector<Eigen::Vector2d>{Eigen::Vector2d(3.0, 0.0)}, 0.0);
+  ASSERT_EQ(run(f, d, 60.0), FollowState::failed);
+  // It backed off the wall along its heading, and the contact is ahead of where it bumped.
+  EXPECT_LE(d.pose.x, 1.0 - 0.15 + 1e-6);
+  EXPECT_GT(d.pose.x, 1.0 - 0.15 - 0.1);
+  EXPECT_NEAR(d.pose.y, 0.0, 1e-9);
+  ASSERT_TRUE(f.contact().has_value());
+  EXPECT_NEAR(f.contact()->x(), 1.0 + o.contact_distance, 0.06);
+  EXPECT_EQ(d.last.v, 0.0);
+  // A stall is no contact.
+  f.start(std::vector<Eigen::Vector2d>{Eigen::Vector2d(3.0, 0.0)}, 0.0);
+  EXPECT_FALSE(f.contact().has_value());
+}
+
 TEST(PathFollower, ReportsFailureWithoutProgress) {
   FollowerOptions o;
   o.stall_seconds = 3.0;
@@ -98,6 +118,7 @@ TEST(PathFollower, ReportsFailureWithoutProgress) {
   FollowState s = FollowState::driving;
   for (int k = 0; k < 100 && s == FollowState::driving; ++k) s = f.step(d, 0.1);
   EXPECT_EQ(s, FollowState::failed);
+  EXPECT_FALSE(f.contact().has_value());
 }
 
 TEST(PathFollower, RejectsBadOptions) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace comap::master::exploration {
@@ -64,14 +65,23 @@ void ExplorationPlanner::add_scan(int robot, const geometry::Pose2& estimate,
                                   const Eigen::Vector3d& sensor_origin,
                                   const std::vector<Eigen::Vector3f>& points, double now) {
   grid_.integrate(sensor_origin, points);
-  report_pose(robot, estimate, now);
   Robot& r = robots_.at(robot);
+  // What the scan was sent for and did not deliver is hidden from now on (from the target's
+  // pose: the very prediction the planner would make again).
+  const geometry::Pose2 view = r.task ? r.task->target : estimate;
+  if (mark_hidden(grid_, view, options_.candidates, hidden_) > 0) ++hidden_version_;
+  report_pose(robot, estimate, now);
   r.task.reset();
   r.scanning = false;
 }
 
-void ExplorationPlanner::report_failure(int robot, std::uint64_t task_id, double) {
+void ExplorationPlanner::report_failure(int robot, std::uint64_t task_id, double,
+                                        const std::optional<Eigen::Vector2d>& contact) {
   Robot& r = robots_.at(robot);
+  if (contact && contact->allFinite()) {
+    const Eigen::Vector2i c = grid_.cell_of(*contact);
+    if (grid_.contains(c.x(), c.y())) grid_.set(c.x(), c.y(), CellState::occupied);
+  }
   if (!r.task || r.task->id != task_id) return;  // an old task: already replaced
   const Eigen::Vector2d at(r.task->target.x, r.task->target.y);
   bool counted = false;
@@ -128,7 +138,18 @@ void ExplorationPlanner::check_no_overlap() const {
 std::vector<Task> ExplorationPlanner::plan(double now) {
   planned_ = true;
   const double res = grid_.options().resolution;
-  const CostGrid costs = traversability(grid_, options_.traversability);
+  if (!cache_.valid || cache_.version != grid_.version() ||
+      cache_.hidden_version != hidden_version_) {
+    cache_.costs = traversability(grid_, options_.traversability);
+    cache_.positions = candidate_positions(grid_, cache_.costs, options_.candidates);
+    cache_.candidates = candidates_at(grid_, cache_.positions, options_.candidates, hidden_);
+    cache_.fields.clear();
+    cache_.version = grid_.version();
+    cache_.hidden_version = hidden_version_;
+    cache_.valid = true;
+    ++full_plans_;
+  }
+  const CostGrid& costs = cache_.costs;
   // The robots that may take part: reported, not lost.
   std::vector<int> active;
   std::vector<Eigen::Vector2i> cells;
@@ -141,13 +162,35 @@ std::vector<Task> ExplorationPlanner::plan(double now) {
     active.push_back(static_cast<int>(i));
     cells.push_back(*c);
   }
-  std::vector<ScanCandidate> candidates = scan_candidates(grid_, costs, cells, options_.candidates);
+  std::vector<ScanCandidate> candidates = cache_.candidates;
+  {
+    std::vector<Eigen::Vector2i> extra;  // robot cells off the lattice: a robot may scan there
+    for (const auto& c : cells)
+      if (std::find(cache_.positions.begin(), cache_.positions.end(), c) ==
+              cache_.positions.end() &&
+          std::find(extra.begin(), extra.end(), c) == extra.end())
+        extra.push_back(c);
+    auto more = candidates_at(grid_, extra, options_.candidates, hidden_);
+    candidates.insert(candidates.end(), std::make_move_iterator(more.begin()),
+                      std::make_move_iterator(more.end()));
+  }
   candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                   [&](const ScanCandidate& c) { return given_up(c.pose); }),
                    candidates.end());
+  // Each robot's cost field (the cached one for its start cell, else Dijkstra).
+  if (cache_.fields.size() > 64) cache_.fields.clear();
   std::vector<std::vector<double>> fields;
   fields.reserve(active.size());
-  for (const auto& c : cells) fields.push_back(cost_field(costs, c, res));
+  for (const auto& c : cells) {
+    const int key = grid_.index(c.x(), c.y());
+    auto it = std::find_if(cache_.fields.begin(), cache_.fields.end(),
+                           [&](const auto& f) { return f.first == key; });
+    if (it == cache_.fields.end()) {
+      cache_.fields.emplace_back(key, cost_field(costs, c, res));
+      it = std::prev(cache_.fields.end());
+    }
+    fields.push_back(it->second);
+  }
   // Drop the candidates nobody can reach.
   candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
                                   [&](const ScanCandidate& c) {
@@ -172,12 +215,12 @@ std::vector<Task> ExplorationPlanner::plan(double now) {
     Robot& r = robots_[active[k]];
     bool keep = r.task && r.scanning;
     if (!keep && r.task && options_.allocator == Allocator::greedy) {
-      const auto still = visible_unknown(grid_, r.task->target, options_.candidates);
+      const auto still = visible_unknown(grid_, r.task->target, options_.candidates, hidden_);
       keep = static_cast<int>(still.size()) >= min_gain && !given_up(r.task->target);
     }
     if (keep) {
       fixed.push_back(r.task->target);
-      const auto v = visible_unknown(grid_, r.task->target, options_.candidates);
+      const auto v = visible_unknown(grid_, r.task->target, options_.candidates, hidden_);
       fixed_cells.insert(fixed_cells.end(), v.begin(), v.end());
     } else {
       movers.push_back(static_cast<int>(k));

@@ -18,6 +18,17 @@
 // whose new target equals its current one keeps its task (same id); otherwise it gets a new
 // task with an A* path. The planner uses only what the robots report (estimated poses, scan
 // points at the estimated pose), never the truth.
+//
+// Hidden cells (scan_candidates.h): after each scan, the cells its target's view was
+// predicted to reveal but that stayed unknown count for nothing from then on.
+// A failure may come with the point where the robot's bumper touched something
+// (report_failure's contact, at the robot's estimated pose): that cell is marked occupied, as
+// a scan's hit would, so the next path keeps the robot's radius from it.
+//
+// Cost: what a plan computes from the grid alone (traversability, the lattice candidates, the
+// robots' cost fields per start cell) is kept while the grid's version and the hidden cells
+// stay; a plan between two scans only sweeps the cells the robots stand on and re-runs the
+// allocation.
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
@@ -73,7 +84,9 @@ class ExplorationPlanner {
   void add_scan(int robot, const geometry::Pose2& estimate, const Eigen::Vector3d& sensor_origin,
                 const std::vector<Eigen::Vector3f>& points, double now);
   // The robot could not reach its target (blocked, no progress): counted against the area.
-  void report_failure(int robot, std::uint64_t task_id, double now);
+  // contact: where the robot touched an obstacle (world xy at its estimate), when it did.
+  void report_failure(int robot, std::uint64_t task_id, double now,
+                      const std::optional<Eigen::Vector2d>& contact = std::nullopt);
   // Releases the tasks whose deadline passed; returns the robots now taken as lost.
   std::vector<int> expire(double now);
   // Re-plans: the tasks issued this call (new ids). Throws std::logic_error when two held
@@ -88,6 +101,9 @@ class ExplorationPlanner {
   std::size_t num_robots() const { return robots_.size(); }
   const std::string& robot_id(int robot) const { return robots_[robot].id; }
   std::size_t last_candidates() const { return last_candidates_; }
+  const HiddenCells& hidden() const { return hidden_; }
+  // Plans that recomputed the grid's traversability and lattice candidates (the rest reused).
+  std::size_t full_plans() const { return full_plans_; }
 
  private:
   struct Robot {
@@ -107,6 +123,18 @@ class ExplorationPlanner {
 
   ExplorationOptions options_;
   OccupancyGrid grid_;
+  HiddenCells hidden_;
+  std::uint64_t hidden_version_ = 0;
+  // What the last full plan computed from the grid (valid for cache_version_ / cache_hidden_).
+  struct Cache {
+    bool valid = false;
+    std::uint64_t version = 0, hidden_version = 0;
+    CostGrid costs;
+    std::vector<Eigen::Vector2i> positions;                   // lattice positions near frontiers
+    std::vector<ScanCandidate> candidates;                    // at those positions
+    std::vector<std::pair<int, std::vector<double>>> fields;  // cost field per start cell index
+  } cache_;
+  std::size_t full_plans_ = 0;
   std::vector<Robot> robots_;
   std::vector<FailedArea> failed_;
   std::uint64_t next_task_id_ = 1;

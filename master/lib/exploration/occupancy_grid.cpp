@@ -50,10 +50,14 @@ CellState OccupancyGrid::state_at(int i) const {
 
 void OccupancyGrid::set(int ix, int iy, CellState state) {
   const int i = index(ix, iy);
-  observed_[i] = state != CellState::unknown;
-  log_odds_[i] = state == CellState::occupied ? options_.clamp_max
-                 : state == CellState::free   ? options_.clamp_min
-                                              : 0.0f;
+  const std::uint8_t observed = state != CellState::unknown;
+  const float v = state == CellState::occupied ? options_.clamp_max
+                  : state == CellState::free   ? options_.clamp_min
+                                               : 0.0f;
+  if (observed_[i] == observed && log_odds_[i] == v) return;
+  observed_[i] = observed;
+  log_odds_[i] = v;
+  ++version_;
 }
 
 std::size_t OccupancyGrid::count(CellState state) const {
@@ -147,6 +151,7 @@ void OccupancyGrid::integrate(const Eigen::Vector3d& o,
     else if (p.z() < z_lo)
       touch(end_cell, false);
   }
+  if (!cells.empty()) ++version_;
   for (const int i : cells) {
     observed_[i] = 1;
     const float v = log_odds_[i] + (touched_hit_[i] ? options_.hit : options_.miss);

@@ -65,6 +65,9 @@ class OccupancyGrid {
   void set(int ix, int iy, CellState state);
 
   std::size_t count(CellState state) const;
+  // Changes whenever some cell's log-odds changed (a scan, set()): what was computed from the
+  // grid at one version holds while the version stays.
+  std::uint64_t version() const { return version_; }
 
  private:
   // The cells the segment a -> b (world xy) crosses, in order (Amanatides-Woo).
@@ -79,6 +82,7 @@ class OccupancyGrid {
   std::vector<std::uint32_t> touched_;
   std::vector<std::uint8_t> touched_hit_;
   std::uint32_t scan_number_ = 0;
+  std::uint64_t version_ = 0;
 };
 
 }  // namespace comap::master::exploration

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <unordered_set>
 
 namespace comap::master::exploration {
 
@@ -76,13 +75,20 @@ std::vector<int> allocate(Allocator allocator, const std::vector<ScanCandidate>&
   }
 
   // Coordinated: sequential auction over the unclaimed cells.
-  std::unordered_set<int> claimed(fixed_claimed_cells.begin(), fixed_claimed_cells.end());
+  // Claimed cells as a flag per cell index (the indices are the grid's, >= 0).
+  int cells = 0;
+  for (const auto& c : candidates)
+    for (const int i : c.visible) cells = std::max(cells, i + 1);
+  for (const int i : fixed_claimed_cells) cells = std::max(cells, i + 1);
+  std::vector<std::uint8_t> claimed(static_cast<std::size_t>(cells), 0);
+  for (const int i : fixed_claimed_cells)
+    if (i >= 0) claimed[i] = 1;
   std::vector<std::uint8_t> assigned(nr, 0);
   std::vector<int> fresh(nc, 0);
   for (std::size_t round = 0; round < nr; ++round) {
     for (std::size_t c = 0; c < nc; ++c) {
       int n = 0;
-      for (const int i : candidates[c].visible) n += claimed.count(i) == 0;
+      for (const int i : candidates[c].visible) n += claimed[i] == 0;
       fresh[c] = n;
     }
     int best_r = -1, best_c = -1;
@@ -106,7 +112,7 @@ std::vector<int> allocate(Allocator allocator, const std::vector<ScanCandidate>&
     assigned[best_r] = 1;
     result[best_r] = best_c;
     taken.push_back(candidates[best_c].pose);
-    claimed.insert(candidates[best_c].visible.begin(), candidates[best_c].visible.end());
+    for (const int i : candidates[best_c].visible) claimed[i] = 1;
   }
   return result;
 }

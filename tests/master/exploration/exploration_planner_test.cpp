@@ -139,5 +139,52 @@ TEST(ExplorationPlanner, RobotsInUnseenSpaceFirstScanWhereTheyStandLookingDiffer
   EXPECT_GT(std::abs(geometry::wrap_angle(tasks[0].target.yaw - tasks[1].target.yaw)), 1.0);
 }
 
+TEST(ExplorationPlanner, PlansBetweenScansReuseWhatTheGridGaveAndAScansMissedViewIsNotRepeated) {
+  ExplorationPlanner p(corridor_options(), {"rosi-1"});
+  seed_middle(p, 0.0);
+  p.report_pose(0, {3.0, 1.5, geometry::kPi}, 0.0);
+  p.plan(0.0);
+  ASSERT_TRUE(p.task(0).has_value());
+  const std::size_t full = p.full_plans();
+  for (int k = 1; k <= 5; ++k) {
+    p.report_pose(0, {3.0, 1.5, geometry::kPi}, k);  // the same cell: nothing new
+    p.plan(k);
+  }
+  EXPECT_EQ(p.full_plans(), full);
+  // The robot arrives and "scans" but sees nothing (an empty scan): the view's cells stay
+  // unknown, become hidden, and the same target is not handed out again.
+  const geometry::Pose2 target = p.task(0)->target;
+  p.report_scanning(0, 6.0);
+  p.add_scan(0, target, Eigen::Vector3d(target.x, target.y, 0.6), {}, 7.0);
+  std::size_t hidden = 0;
+  for (const auto h : p.hidden()) hidden += h;
+  EXPECT_GE(hidden, static_cast<std::size_t>(corridor_options().candidates.min_gain_cells));
+  p.plan(7.0);
+  EXPECT_GT(p.full_plans(), full);
+  if (p.task(0)) {
+    EXPECT_FALSE(std::hypot(p.task(0)->target.x - target.x, p.task(0)->target.y - target.y) <
+                     1e-6 &&
+                 std::abs(geometry::wrap_angle(p.task(0)->target.yaw - target.yaw)) < 1e-6);
+  }
+}
+
+TEST(ExplorationPlanner, ABumpMarksItsContactOccupied) {
+  ExplorationPlanner p(corridor_options(), {"rosi-1"});
+  seed_middle(p, 0.0);
+  p.report_pose(0, {3.0, 1.5, 0.0}, 0.0);
+  p.plan(0.0);
+  ASSERT_TRUE(p.task(0).has_value());
+  const Eigen::Vector2d contact(6.0, 1.5);
+  const Eigen::Vector2i c = p.grid().cell_of(contact);
+  ASSERT_EQ(p.grid().state(c.x(), c.y()), CellState::free);
+  p.report_failure(0, p.task(0)->id, 1.0, contact);
+  EXPECT_EQ(p.grid().state(c.x(), c.y()), CellState::occupied);
+  // No contact (a stall), no change elsewhere.
+  const std::size_t occupied = p.grid().count(CellState::occupied);
+  p.plan(1.0);
+  if (p.task(0)) p.report_failure(0, p.task(0)->id, 2.0);
+  EXPECT_EQ(p.grid().count(CellState::occupied), occupied);
+}
+
 }  // namespace exploration_planner_test
 }  // namespace comap::master::exploration
