@@ -31,6 +31,7 @@ void ExplorationRunOptions::validate() const {
 
 ex::ExplorationOptions planner_options_for(const World& world, const ExplorationRunOptions& o) {
   ex::ExplorationOptions p = o.planner;
+  p.allocator = o.allocator;  // the run's allocator (o.planner's own default is coordinated)
   const auto& lo = world.spec().footprint_min;
   const auto& hi = world.spec().footprint_max;
   p.grid.origin = lo - Eigen::Vector2d::Constant(o.area_margin);
