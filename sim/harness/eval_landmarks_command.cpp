@@ -53,9 +53,11 @@ void write_error_frame(const std::filesystem::path& dir, const RenderedStereo& f
   cv::Mat both;
   cv::hconcat(left, segmentation, both);
   const int index = errors.at(0)["frame"].get<int>();
+  bool false_positive = false;
+  for (const auto& e : errors) false_positive |= !e.contains("lost_at");
   char name[64];
-  std::snprintf(name, sizeof name, "frame_%04d_%s.png", index,
-                frame.lighting == Lighting::day ? "day" : "night");
+  std::snprintf(name, sizeof name, "frame_%04d_%s%s.png", index,
+                frame.lighting == Lighting::day ? "day" : "night", false_positive ? "_fp" : "");
   cv::imwrite((dir / name).string(), both);
 }
 
@@ -129,6 +131,15 @@ int run_eval_landmarks_generated(const GeneratedEvalFlags& f, std::ostream& out)
     o.per_world.extractor.classifier.pose_pitch_error_deg = o.per_world.pose_error.pitch_deg;
     o.per_world.extractor.classifier.pose_height_error = o.per_world.pose_error.height_m;
     o.per_world.extractor.floor_from_stereo = f.floor_fit;
+    if (!f.dump_dir.empty())
+      o.on_error_frame = [&f](std::uint64_t ws, const RenderedStereo& frame,
+                              const master::landmarks::LandmarkExtraction& r,
+                              const nlohmann::json& errors) {
+        const std::filesystem::path dir =
+            std::filesystem::path(f.dump_dir) / ("world-" + std::to_string(ws));
+        std::filesystem::create_directories(dir);
+        write_error_frame(dir, frame, r, errors);
+      };
     nlohmann::json report;
     if (o.learn) {
       report = evaluate_on_generated_worlds(o);

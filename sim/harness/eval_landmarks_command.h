@@ -31,6 +31,7 @@ struct GeneratedEvalFlags {
   std::uint64_t seed = 1;
   std::string pose_error;  // "DEG,M": pitch and height error given to the extractor
   bool floor_fit = true;   // the extractor fits the floor in the dense disparity
+  std::string dump_dir;    // not empty: error frames as PNGs in dump_dir/world-<seed>/
 };
 // `comap-sim eval-landmarks --world-seeds`: one JSON (evaluate_on_generated_worlds) to `out`.
 // Returns 0, or 1 after writing {"error": ...} (overlapping ranges, bad flags).

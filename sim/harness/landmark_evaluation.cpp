@@ -153,8 +153,45 @@ std::array<bool, 4> visible_corners(const World& world, const RenderedStereo& f,
   return seen;
 }
 
+// What the world has where a false positive was seen (true pose, the truth this uses): the
+// most common of the surfaces hit through 5 points of its box (centre and the centres of
+// its quarters), named by kind, a wall's decal type, furniture by its name's stem, doors
+// with their leaves and glazing. For telling what the classifier takes for a landmark.
+std::string surface_under(const World& world, const Eigen::Isometry3d& T_world_left,
+                          const cv::Rect& box) {
+  const StereoRig rig;
+  std::map<std::string, int> votes;
+  const double fx[5] = {0.5, 0.25, 0.75, 0.25, 0.75}, fy[5] = {0.5, 0.25, 0.25, 0.75, 0.75};
+  for (int i = 0; i < 5; ++i) {
+    const Eigen::Vector3d ray = T_world_left.linear() * rig.camera.ray(box.x + fx[i] * box.width,
+                                                                       box.y + fy[i] * box.height);
+    const auto hit = world.raycast(T_world_left.translation(), ray.normalized(), 40.0);
+    std::string name = "nothing";
+    if (hit) {
+      name = to_string(hit->kind);
+      const WorldSpec& s = world.spec();
+      if (hit->decal >= 0) {
+        name += std::string(" ") + to_string(s.decals[hit->decal].type);
+      } else if (hit->kind == SurfaceKind::furniture) {
+        const std::string& n = s.furniture[hit->element].name;
+        name += " " + n.substr(0, n.find('-'));
+      } else if (hit->kind == SurfaceKind::door_leaf || hit->kind == SurfaceKind::door_frame) {
+        const Door& d = s.doors[hit->element];
+        if (d.leaves == 2) name += " double";
+        if (d.glazed) name += " glazed";
+      }
+    }
+    ++votes[name];
+  }
+  return std::max_element(votes.begin(), votes.end(),
+                          [](const auto& a, const auto& b) { return a.second < b.second; })
+      ->first;
+}
+
 // Accumulates the scores of frames against their truth; report() writes them as JSON.
 class Scoreboard {
+  using SurfaceTally = std::map<std::string, std::map<std::string, int>>;
+
  public:
   Scoreboard(const World& world, const EvaluationOptions& options)
       : world_(world), options_(options) {}
@@ -172,7 +209,7 @@ class Scoreboard {
     for (const DetectedLandmark& d : res.landmarks) {
       const int best = best_match(d, f, truth_used);
       if (best < 0) {
-        record_false_positive(frame_index, d);
+        record_false_positive(frame_index, d, f, fp_surfaces_);
         continue;
       }
       truth_used[best] = true;
@@ -192,13 +229,21 @@ class Scoreboard {
   }
 
   // A frame in which no landmark is seen at all: every detection is a false positive.
-  void score_free_frame(std::size_t frame_index, const LandmarkExtraction& res) {
+  void score_free_frame(std::size_t frame_index, const RenderedStereo& f,
+                        const LandmarkExtraction& res) {
     ++free_frames_;
     record_timings(res);
+    const std::size_t fps_before = false_positives_.size();
     for (const DetectedLandmark& d : res.landmarks) {
       ++free_fp_[d.landmark_class];
-      record_false_positive(frame_index, d);
+      record_false_positive(frame_index, d, f, free_fp_surfaces_);
       --counts_[d.landmark_class].fp;  // counted per free frame, not against precision
+    }
+    if (options_.on_error_frame && false_positives_.size() > fps_before) {
+      nlohmann::json errors = nlohmann::json::array();
+      for (std::size_t i = fps_before; i < false_positives_.size(); ++i)
+        errors.push_back(false_positives_[i]);
+      options_.on_error_frame(f, res, errors);
     }
   }
 
@@ -221,6 +266,12 @@ class Scoreboard {
         dst->insert(dst->end(), src->begin(), src->end());
     }
     for (const auto& [k, v] : o.free_fp_) free_fp_[k] += v;
+    for (const auto& [k, v] : o.fp_surfaces_)
+      for (const auto& [surface, n] : v) fp_surfaces_[k][surface] += n;
+    for (const auto& [k, v] : o.free_fp_surfaces_)
+      for (const auto& [surface, n] : v) free_fp_surfaces_[k][surface] += n;
+    for (const auto& [k, v] : o.lost_at_)
+      for (const auto& [where, n] : v) lost_at_[k][where] += n;
     for (const auto& [k, v] : o.rejections_) rejections_[k] += v;
     for (const auto& [k, v] : o.stage_ms_)
       stage_ms_[k].insert(stage_ms_[k].end(), v.begin(), v.end());
@@ -282,8 +333,10 @@ class Scoreboard {
     return best;
   }
 
-  void record_false_positive(std::size_t frame_index, const DetectedLandmark& d) {
+  void record_false_positive(std::size_t frame_index, const DetectedLandmark& d,
+                             const RenderedStereo& f, SurfaceTally& tally) {
     ++counts_[d.landmark_class].fp;
+    ++tally[d.landmark_class][surface_under(world_, f.T_world_left, d.box_left)];
     if (!options_.details && !options_.on_error_frame) return;
     false_positives_.push_back(
         {{"frame", frame_index},
@@ -375,6 +428,7 @@ class Scoreboard {
     if (candidate && candidate->distance > 0)  // what the extractor measured of it
       miss["candidate"] = {{"size", {candidate->size.x(), candidate->size.y()}},
                            {"distance", candidate->distance}};
+    ++lost_at_[t.landmark_class][lost];
     if (options_.details || options_.on_error_frame) misses_.push_back(std::move(miss));
   }
 
@@ -403,6 +457,9 @@ class Scoreboard {
       const auto fp_free = free_fp_.find(name);
       const int n_free = fp_free == free_fp_.end() ? 0 : fp_free->second;
       j["false_positives_landmark_free"] = n_free;
+      j["false_positive_surfaces"] = fp_surfaces_[name];
+      j["false_positive_surfaces_landmark_free"] = free_fp_surfaces_[name];
+      j["missed_at"] = lost_at_[name];
       j["false_positives_per_landmark_free_frame"] =
           free_frames_ > 0 ? nlohmann::json(static_cast<double>(n_free) / free_frames_)
                            : nlohmann::json(nullptr);
@@ -448,6 +505,10 @@ class Scoreboard {
   nlohmann::json misses_ = nlohmann::json::array();
   nlohmann::json hits_ = nlohmann::json::array();
   std::map<std::string, int> free_fp_;
+  // Per class, what the world has under its false positives (surface_under), in survey
+  // frames and in landmark-free ones.
+  SurfaceTally fp_surfaces_, free_fp_surfaces_;
+  SurfaceTally lost_at_;  // per class, where its misses were lost (record_miss)
   int day_frames_ = 0, night_frames_ = 0, free_frames_ = 0;
 };
 
@@ -495,7 +556,7 @@ void score_world(const World& world, const LandmarkExtractor& extractor, const E
     input.T_world_left = perturbed(f.T_world_left, o.pose_error, derive_seed(seed, 0x9e00 + i));
     const LandmarkExtraction res = extractor.extract(input);
     if (free)
-      scores.score_free_frame(i, res);
+      scores.score_free_frame(i, f, res);
     else
       scores.score_frame(i, f, res);
   }
@@ -593,7 +654,10 @@ nlohmann::json summary_of(const nlohmann::json& classes) {
         {"recall", c["recall"]},
         {"recall_2_8m", c["recall_2_8m"]},
         {"centre_error_median_m", c["centre_error_m"]["median"]},
-        {"false_positives_per_landmark_free_frame", c["false_positives_per_landmark_free_frame"]}};
+        {"false_positives_per_landmark_free_frame", c["false_positives_per_landmark_free_frame"]},
+        {"false_positive_surfaces", c["false_positive_surfaces"]},
+        {"false_positive_surfaces_landmark_free", c["false_positive_surfaces_landmark_free"]},
+        {"missed_at", c["missed_at"]}};
   }
   return out;
 }
@@ -642,6 +706,11 @@ nlohmann::json evaluate_on_generated_worlds(const WorldsEvaluationOptions& o,
     Scoreboard scores(world, per_world);
     int survey = 0;
     per_world.seed = derive_seed(o.per_world.seed, ws);
+    if (o.on_error_frame)
+      per_world.on_error_frame = [&o, ws](const RenderedStereo& f, const LandmarkExtraction& r,
+                                          const nlohmann::json& errors) {
+        o.on_error_frame(ws, f, r, errors);
+      };
     score_world(world, extractor, per_world, scores, render_ms, survey);
     nlohmann::json r;
     scores.report(r);

@@ -92,6 +92,11 @@ struct WorldsEvaluationOptions {
   std::optional<SeedRange> learn;
   int learn_frames = 40;        // per learning world
   EvaluationOptions per_world;  // frames, free_frames, pose error, matching; details off
+  // Called for every frame of world `world_seed` with a missed truth or a false positive (as
+  // EvaluationOptions::on_error_frame). For debugging on tuning worlds; may be empty.
+  std::function<void(std::uint64_t world_seed, const RenderedStereo&,
+                     const landmarks::LandmarkExtraction&, const nlohmann::json&)>
+      on_error_frame;
 };
 
 // Scores every world of `score` (knowledge given, or learned on `learn`): one JSON with the

@@ -445,6 +445,7 @@ std::vector<Command> add_eval_commands(CLI::App& app) {
            g.frames = evl->count("--frames") ? xf->frames : g.frames;
            g.seed = xf->seed;
            g.floor_fit = !xf->no_floor_fit;
+           g.dump_dir = xf->dump_dir;
            if (g.learn_seeds.empty()) g.knowledge_path = xf->knowledge;
            return run_eval_landmarks_generated(g, std::cout);
          }

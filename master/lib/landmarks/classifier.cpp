@@ -44,6 +44,31 @@ bool stands_where_the_class_does(const Candidate& c, const Measurement& g, const
   return !(bottom < m.bottom_min - slack || bottom > m.bottom_max + slack);
 }
 
+// A landmark seen whole has the class's whole extent: the visibility allowance is for
+// landmarks cut by the border or hidden, not for smaller things seen whole. A rectangle with
+// its top and bottom edges both seen is no lower than the class's lowest (less 1.5 px of
+// measurement): a low cabinet is no door. Its width is left out: one leaf of a double door
+// is narrower than a door. A cylinder with all four sides seen is no squatter than the
+// class's widest over its lowest (plus 1.5 px on each side): a sign of an extinguisher's
+// colour is no extinguisher. (Its height alone would not do: an extinguisher's top is often
+// measured short, its cap a region of its own.)
+const char* part_seen_whole(const Candidate& c, const Measurement& g, const ClassModel& m) {
+  const bool top_bottom_seen = !c.top_unseen() && !c.bottom_unseen();
+  const bool sides_seen =
+      !(c.clipped_left || c.occluded_left || c.clipped_right || c.occluded_right);
+  const double w_px = std::max(1, c.box.width), h_px = std::max(1, c.box.height);
+  if (m.shape == Shape::rectangle) {
+    if (top_bottom_seen && g.size.y() < m.size_min.y() - 1.5 * g.size.y() / h_px)
+      return "too small";
+    return nullptr;
+  }
+  if (top_bottom_seen && sides_seen && g.size.y() > 0) {
+    const double max_aspect = m.size_max.x() / m.size_min.y();
+    if (g.size.x() / g.size.y() > max_aspect * (1.0 + 1.5 / w_px + 1.5 / h_px)) return "squat";
+  }
+  return nullptr;
+}
+
 struct ClassFit {
   const char* rejected = nullptr;  // the first test failed, null when the class fits
   double score = 0.0;
@@ -58,10 +83,15 @@ ClassFit fit_class(const Candidate& c, const ClassModel& m, const LandmarkKnowle
   if (c.fill < m.min_fill) return {"fill"};
   if (!c.stereo.ok || c.stereo.match_score < o.min_match_score) return {"stereo"};
   if (c.stereo.rms > o.max_plane_rms) return {"plane rms"};
+  // A plane whose disparity falls to zero or below within the outline puts corners at or
+  // behind the camera, where an upward ray runs down to the floor: no measurement at all.
+  for (const Eigen::Vector3d& k : g.corners_camera)
+    if (!(k.z() > 0.1)) return {"behind the camera"};
   if (m.shape == Shape::rectangle)
     if (const char* why = rectangle_rejection(c, g, o)) return {why};
   // Metric size: never larger than the class, and seen at least min_visibility of it.
   if (g.size.x() > m.size_max.x() || g.size.y() > m.size_max.y()) return {"too large"};
+  if (const char* why = part_seen_whole(c, g, m)) return {why};
   const double vis_w = std::min(1.0, g.size.x() / m.size_min.x());
   const double vis_h = std::min(1.0, g.size.y() / m.size_min.y());
   f.visibility_left = vis_w * vis_h;

@@ -7,6 +7,7 @@
 #include "landmarks/candidate_measurement.h"
 #include "landmarks/classifier.h"
 #include "landmarks/dense_stereo.h"
+#include "landmarks/depth_agreement.h"
 #include "landmarks/floor_from_stereo.h"
 #include "landmarks/handle_evidence.h"
 #include "landmarks/landmark_corners.h"
@@ -40,6 +41,14 @@ const ClassModel* accepted_model(const Candidate& c, const FrameView& frame,
   cls = classify(c, knowledge, options.classifier);
   const ClassModel* model =
       cls.landmark_class.empty() ? nullptr : knowledge.find(cls.landmark_class);
+  if (model && !frame.disparity.empty() &&
+      disagrees_with_dense_depth(frame.disparity, c.box,
+                                 model->shape == Shape::rectangle ? c.face_plane() : c.stereo.plane,
+                                 options.depth_agreement_px, options.depth_agreement_relative)) {
+    cls.landmark_class.clear();
+    cls.reason = "depth disagrees";
+    model = nullptr;
+  }
   if (model && model->shape == Shape::rectangle && !frame.disparity.empty() &&
       protrudes_from_wall(frame.disparity, c.box, c.face_plane(), frame.camera,
                           options.max_door_protrusion)) {
@@ -49,7 +58,7 @@ const ClassModel* accepted_model(const Candidate& c, const FrameView& frame,
   }
   if (model && model->shape == Shape::cylinder && !frame.disparity.empty() &&
       flush_with_wall(frame.disparity, c.box, c.stereo.plane, frame.camera,
-                      options.min_cylinder_standoff)) {
+                      options.min_cylinder_standoff, options.standoff_resolution_px)) {
     cls.landmark_class.clear();
     cls.reason = "flush with the wall";
     model = nullptr;

@@ -27,6 +27,12 @@ struct LandmarkExtractorOptions {
   // A cylinder (extinguisher) whose wall lies less than this (metres) behind its face on both
   // sides is flush with the wall: a sign or poster of its colour, not an object mounted on it.
   double min_cylinder_standoff = 0.05;
+  // ... said only where that standoff makes at least this much disparity (pixels).
+  double standoff_resolution_px = 0.4;
+  // The dense disparity inside an accepted face may differ from its plane by at most
+  // max(depth_agreement_px, depth_agreement_relative * plane) (depth_agreement.h).
+  double depth_agreement_px = 1.5;
+  double depth_agreement_relative = 0.2;
   // A surface nearer than the region's plane by this much (metres) beside a side occludes it.
   double occluder_margin = 0.3;
   // Dense stereo's disparity noise (pixels): an occluder must be nearer by more than it, and

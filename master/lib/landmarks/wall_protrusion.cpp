@@ -36,11 +36,23 @@ bool protrudes_from_wall(const cv::Mat& disparity, const cv::Rect& b,
                          const DisparityPlane& face_plane, const camera::StereoCamera& cam,
                          double max_protrusion) {
   const auto behind = wall_protrusion::wall_behind_face(disparity, b, face_plane, cam);
-  return behind.size() == 2 && behind[0] > max_protrusion && behind[1] > max_protrusion;
+  // One side may show no wall (a window, a dark gap, a corner out of the matcher's range);
+  // then the side that does decides.
+  if (behind.empty()) return false;
+  for (double b : behind)
+    if (b <= max_protrusion) return false;
+  return true;
 }
 
 bool flush_with_wall(const cv::Mat& disparity, const cv::Rect& b, const DisparityPlane& face_plane,
-                     const camera::StereoCamera& cam, double min_standoff) {
+                     const camera::StereoCamera& cam, double min_standoff, double resolution_px) {
+  // Farther away, a standoff of min_standoff is less disparity than the matcher resolves:
+  // the wall beside looks flush with any face, and nothing is said.
+  const cv::Point2d centre(b.x + 0.5 * b.width, b.y + 0.5 * b.height);
+  const double d_face = face_plane.at(centre.x, centre.y);
+  if (d_face <= 0) return false;
+  const double z_face = cam.fx * cam.baseline / d_face;
+  if (d_face - cam.fx * cam.baseline / (z_face + min_standoff) < resolution_px) return false;
   const auto behind = wall_protrusion::wall_behind_face(disparity, b, face_plane, cam);
   return behind.size() == 2 && behind[0] < min_standoff && behind[1] < min_standoff;
 }

@@ -11,6 +11,7 @@ namespace classifier_test {
 // at `bottom`, 3 m ahead, seen whole in both images.
 Candidate candidate(double w, double h, double bottom, cv::Vec3f hsv, float fill = 0.95f) {
   Candidate c;
+  c.box = cv::Rect(200, 100, static_cast<int>(w * 175), static_cast<int>(h * 175));  // 525 / 3
   c.mean_hsv = hsv;
   c.fill = fill;
   c.stereo.ok = true;
@@ -23,6 +24,8 @@ Candidate candidate(double w, double h, double bottom, cv::Vec3f hsv, float fill
     m->bottom_height = bottom;
     m->top_height = bottom + h;
     m->centre_camera = {0, 0, 3};
+    m->corners_camera = {Eigen::Vector3d(-w / 2, -h / 2, 3), Eigen::Vector3d(w / 2, -h / 2, 3),
+                         Eigen::Vector3d(w / 2, h / 2, 3), Eigen::Vector3d(-w / 2, h / 2, 3)};
     m->normal_camera = {0, 0, -1};
     m->view_angle = 0.0;
     m->normal_world_z = 0.0;
@@ -71,6 +74,38 @@ TEST(Classifier, BottomHeightToleratesThePoseUncertaintyItIsGiven) {
   EXPECT_TRUE(classify(lifted, k, o).landmark_class.empty());  // 0.1 m slack is not enough
   o.pose_pitch_error_deg = 2.0;                                // + 3 m * tan(2 deg) = 0.105 m
   EXPECT_EQ(classify(lifted, k, o).landmark_class, "door");
+}
+
+TEST(Classifier, ALandmarkSeenWholeHasTheClasssWholeExtent) {
+  const LandmarkKnowledge k = testing::measured_knowledge();
+  const cv::Vec3f blue(223.0f, 210.0f, 160.0f), red(0.0f, 225.0f, 170.0f);
+  // A low cabinet of a door's colour on the floor, seen top to bottom: no door.
+  const double low = k.find("door")->size_min.y() * 0.85;
+  const auto cabinet = classify(candidate(0.9, low, 0.0, blue), k);
+  EXPECT_NE(cabinet.reason.find("door: too small"), std::string::npos) << cabinet.reason;
+  // The same height with its top cut by the image border: a door seen in part.
+  Candidate cut = candidate(0.9, low, 0.0, blue);
+  cut.clipped_top = true;
+  EXPECT_EQ(classify(cut, k).landmark_class, "door") << classify(cut, k).reason;
+  // A red sign as wide as an extinguisher but hardly taller, seen whole: too squat.
+  const ClassModel& ext = *k.find("fire_extinguisher");
+  const double h = 0.8 * ext.size_min.y(), w = ext.size_max.x();
+  const auto sign = classify(candidate(w, h, 1.2, red, 0.9f), k);
+  EXPECT_NE(sign.reason.find("fire_extinguisher: squat"), std::string::npos) << sign.reason;
+  // The same cut by the border on one side may be an extinguisher seen in part.
+  Candidate side_cut = candidate(w, h, 1.0, red, 0.9f);
+  side_cut.clipped_left = true;
+  EXPECT_EQ(classify(side_cut, k).reason.find("squat"), std::string::npos)
+      << classify(side_cut, k).reason;
+}
+
+TEST(Classifier, APlaneReachingBehindTheCameraIsNoMeasurement) {
+  const LandmarkKnowledge k = testing::measured_knowledge();
+  const cv::Vec3f blue(223.0f, 210.0f, 160.0f);
+  Candidate c = candidate(0.9, 2.05, 0.0, blue);
+  c.planar.corners_camera[0].z() = -4.0;
+  EXPECT_NE(classify(c, k).reason.find("door: behind the camera"), std::string::npos)
+      << classify(c, k).reason;
 }
 
 }  // namespace classifier_test
