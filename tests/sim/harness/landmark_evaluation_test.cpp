@@ -93,6 +93,18 @@ TEST(LandmarkEvaluation, GeneratedWorldReportsEachClassAndLandmarkFreeFrames) {
                             "false_positives_per_landmark_free_frame", "truths"})
       EXPECT_TRUE(s.contains(key)) << c << " " << key;
     EXPECT_TRUE(s["false_positives_per_landmark_free_frame"].is_number()) << c;
+    // Every false positive is told by what the world has under it, survey and free apart.
+    const auto& pc = j["pooled"]["classes"][c];
+    const auto total = [](const nlohmann::json& tally) {
+      int n = 0;
+      for (const auto& [surface, count] : tally.items()) n += count.get<int>();
+      return n;
+    };
+    EXPECT_EQ(total(pc["false_positive_surfaces"]), pc["false_positives"].get<int>()) << c;
+    EXPECT_EQ(total(pc["false_positive_surfaces_landmark_free"]),
+              pc["false_positives_landmark_free"].get<int>())
+        << c;
+    EXPECT_EQ(total(pc["missed_at"]), pc["missed"].get<int>()) << c;
   }
   EXPECT_TRUE(j["families"].contains(j["worlds"][0]["layout"].get<std::string>()));
   EXPECT_EQ(j["worst_world"]["world_seed"], 1001);
