@@ -49,10 +49,11 @@ TEST(ScanCandidates, TheFanLeavesItsMarginOutAndTheRangeStopsAtTheGridsMaxRange)
     const Eigen::Vector2d c = g.centre(i % g.nx(), i / g.nx());
     const Eigen::Vector2d d = c - Eigen::Vector2d(pose.x, pose.y);
     EXPECT_LE(d.norm(), g.options().max_range + 0.1);
-    if (d.norm() > 1.0)
+    if (d.norm() > 1.0) {
       EXPECT_LE(std::abs(std::atan2(d.y(), d.x())), 46.0 * geometry::kDeg + 0.1 / d.norm())
           << "cell at " << c.transpose()
           << " is in the margin of the 100 deg fan (its 46 rays reach -46..44 deg)";
+    }
   }
   // The fan's rays do reach out to 8 m straight ahead.
   EXPECT_TRUE(has(cells, g.index(g.cell_of({7.9, 5.05}).x(), g.cell_of({7.9, 5.05}).y())));
