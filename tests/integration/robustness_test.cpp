@@ -73,7 +73,8 @@ class Robustness : public ::testing::Test {
     argv.insert(argv.end(), {"--timeout", std::to_string(timeout)});
     argv.insert(argv.end(), args.begin(), args.end());
     const auto start = Steady::now();
-    const auto [rc, out] = run(argv, path("query.log"), seconds(60));
+    const auto [rc, out] =
+        run(argv, path("query.log"), seconds(60) + seconds(static_cast<int>(timeout)));
     const double took = std::chrono::duration<double>(Steady::now() - start).count();
     if (rc != 0) return {json(nullptr), took};
     return {json::parse(out.substr(out.find_first_of("[{"))), took};
@@ -114,7 +115,8 @@ TEST_F(Robustness, AReaderThatNeverTakesItsRepliesStopsNobody) {
   // Point exports of the map are megabytes each: far beyond what the writer would hold for a
   // reader that does not acknowledge.
   for (int i = 0; i < 6; ++i) {
-    const auto [answer, took] = query({"--settled", "export", "--out", path("map.ply")});
+    const auto [answer, took] =
+        query({"--settled", "export", "--out", path("map.ply")}, kSettleSeconds);
     ASSERT_FALSE(answer.is_null()) << "export " << i << " unanswered; " << master->output();
     EXPECT_GT(answer.value("points", 0), 100000);
     std::printf("[ measured ] export %d answered in %.2f s\n", i, took);
@@ -140,7 +142,7 @@ TEST_F(Robustness, AReaderThatNeverTakesTheAcksStopsNobody) {
   }
   ASSERT_EQ(replay("rosi-1", "sim/logs/rosi-1.mcap"), 0);
   ASSERT_EQ(replay("rosi-2", "sim/logs/rosi-2.mcap"), 0);
-  const auto [stats, took] = query({"--settled", "stats"});
+  const auto [stats, took] = query({"--settled", "stats"}, kSettleSeconds);
   ASSERT_FALSE(stats.is_null()) << master->output();
   EXPECT_EQ(stats["scans"], 15) << stats.dump();
   EXPECT_EQ(stats["rejected"], 5000) << stats.dump();

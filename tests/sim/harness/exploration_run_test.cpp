@@ -37,7 +37,7 @@ TEST(ExplorationRun, TwoSlavesExploreTheRoomWithoutOverlappingTargets) {
     EXPECT_GE(r.curve[i].completeness, r.curve[i - 1].completeness);
 }
 
-TEST(ExplorationRun, ASilentSlavesTaskTimesOutAndTheOtherCarriesOn) {
+TEST(ExplorationRun, ASilentSlavesTaskIsReleasedAndTheOtherCarriesOn) {
   const World w = parse_world(testing::kRoomYaml, "room");
   SurfaceCoverage coverage(w);
   ExplorationRunOptions o = room_options(2);
@@ -47,7 +47,11 @@ TEST(ExplorationRun, ASilentSlavesTaskTimesOutAndTheOtherCarriesOn) {
                    reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
                    o.model);
   const ExplorationRunResult r = run_exploration(w, coverage, o);
-  EXPECT_GE(r.timeouts, 1);
+  // The silent slave held a task when it fell silent. The run can only finish once no task is
+  // held, so its task was released: by its deadline (a timeout) or, as the coordinated
+  // allocator re-auctions on every scan, taken over before it (the timeout itself is the
+  // planner's own test, ExplorationPlanner.*Timeout*).
+  EXPECT_EQ(r.robots[1].tasks, 1);
   EXPECT_EQ(r.robots[1].scans, 0);
   EXPECT_GT(r.robots[0].scans, 2);
   EXPECT_TRUE(r.finished);
