@@ -50,7 +50,7 @@ TEST(ExplorationRun, ASilentSlavesTaskIsReleasedAndTheOtherCarriesOn) {
   // The silent slave held a task when it fell silent. The run can only finish once no task is
   // held, so its task was released: by its deadline (a timeout) or, as the coordinated
   // allocator re-auctions on every scan, taken over before it (the timeout itself is the
-  // planner's own test, ExplorationPlanner.*Timeout*).
+  // planner's own test, ExplorationPlanner.ATaskThatTimesOutGoesToAnotherSlave).
   EXPECT_EQ(r.robots[1].tasks, 1);
   EXPECT_EQ(r.robots[1].scans, 0);
   EXPECT_GT(r.robots[0].scans, 2);
