@@ -110,7 +110,6 @@ class ChildProcess {
   std::string output_path_;
 };
 
-// Runs a command to completion and returns (exit status, output).
 // comap-query --settled as the tests ask it: mapping runs about a scan a second on an idle
 // machine and several times slower beside a parallel test run (a settle timeout of 30 s was
 // seen to pass with 6 scans to go), so the wait for the mapping backlog is generous; run()
@@ -121,6 +120,7 @@ inline std::vector<std::string> settled_flags() {
   return {"--settled", "--timeout", std::to_string(kSettleSeconds)};
 }
 
+// Runs a command to completion and returns (exit status, output).
 inline std::pair<int, std::string> run(std::vector<std::string> argv,
                                        const std::string& output_path,
                                        std::chrono::seconds timeout = std::chrono::seconds(60)) {

@@ -36,7 +36,6 @@ class Import3dtkLog : public ::testing::Test {
     dir_ = scratch_->path();
     fs::create_directories(dir_ / "scans");
   }
-  void TearDown() override { fs::remove_all(dir_); }
 
   // A rotating-fan scan in 3DTK's format (left-handed, cm): `lines` lines of `beams` points
   // from theta = 0 to 180 deg about 3DTK's x axis, ranges 1.5..3.5 m from a seeded stream,
