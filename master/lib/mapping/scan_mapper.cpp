@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "pose_graph/tangent_convention.h"
-#include "registration/point_to_plane_icp.h"
+#include "registration/staged_registration.h"
 
 namespace comap::master {
 
@@ -77,8 +77,14 @@ std::vector<PoseGraph::Node> ScanMapper::overlapping_scans(PoseGraph::Node node,
 
 bool ScanMapper::measure(PoseGraph::Node a, PoseGraph::Node b, long edge, MappedScan& out) {
   const Eigen::Isometry3d T_a_b = graph_.pose(a).inverse() * graph_.pose(b);
-  const auto result =
-      registration::register_scan(targets_[b].points(), targets_[a], T_a_b, options_.registration);
+  registration::StagedRegistrationOptions staged;
+  staged.coarse_d_max = options_.coarse_d_max;
+  staged.coarse_iterations = options_.coarse_iterations;
+  staged.fine = options_.registration;
+  const auto result = registration::register_staged(
+      registration::PreparedSource::prepare(targets_[b].points(),
+                                            options_.registration.source_voxel_size),
+      targets_[a], T_a_b, staged);
   ++out.registrations_tried;
   // The prior: how far the slave's estimate of b may be off, in the registration's convention.
   const auto decision = registration::gate_registration(

@@ -7,10 +7,10 @@
 //     the robot's corrected trajectory moved by the odometry (pose_graph.h);
 //  2. its registration target (its own points, registration/registration_target.h) is built
 //     once and kept for later scans;
-//  3. it is registered (point-to-plane ICP, registration/point_to_plane_icp.h) to each of the
-//     `neighbours` scans of any robot within `overlap_radius` that overlap it most at the
-//     graph's current poses (a wall between two stations: no overlap), seeded there: its
-//     target's points (planar centroids, sensor frame) onto the other's target, first in
+//  3. it is registered (point-to-plane ICP in stages, registration/staged_registration.h) to
+//     each of the `neighbours` scans of any robot within `overlap_radius` that overlap it most
+//     at the graph's current poses (a wall between two stations: no overlap), seeded there:
+//     its target's points (planar centroids, sensor frame) onto the other's target, first in
 //     stages of constant D_max (`coarse_d_max`), then with Zhang's shrinking schedule; a
 //     registration the gate refuses (registration/prior_gate.h: not converged, too few
 //     inliers, beyond the slave's covariance) adds nothing and is counted by reason;
@@ -73,12 +73,9 @@ struct ScanMapperOptions {
   int max_registrations = 64;
   PoseGraphOptions graph;
   registration::TargetOptions target;
-  // Coarse to fine in stages: ICP first with D_max held at each of `coarse_d_max` in turn
-  // (the kernel scale follows it), then with `registration`'s own shrinking schedule from the
-  // last stage's pose. Zhang's rule alone lets the median of the distances, which the floor
-  // and ceiling dominate, collapse D_max within a few iterations, so walls 0.3-0.8 m off
-  // (drift along a corridor) stay beyond it and the result is a false minimum shifted along
-  // them; a stage of constant D_max first moves the walls within the fine stage's reach.
+  // Coarse to fine in stages (registration/staged_registration.h: why): ICP first with D_max
+  // held at each of `coarse_d_max` in turn, then with `registration`'s own shrinking schedule
+  // from the last stage's pose.
   std::vector<double> coarse_d_max = {1.0, 0.5, 0.25};
   int coarse_iterations = 30;  // per stage
   // Points farther than this from their sensor (m; 0: all) take no part in registration, as
