@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "support/map_points.h"
+#include "support/scratch_dir.h"
 
 namespace comap::scan {
 void PrintTo(AckStatus status, std::ostream* os) { *os << ack_status_name(status); }
@@ -60,15 +61,7 @@ scan::ScanRecord with_nan_range(scan::ScanRecord record) {
 
 class ScanIngestTest : public testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(testing::TempDir()) /
-           ("comap_scan_ingest_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path() const { return (dir_ / "scans.db").string(); }
+  std::string path() const { return (scratch_.path() / "scans.db").string(); }
 
   // Runs sql on a second connection to the store's file (the way an outside fault is made).
   void exec_on_second_connection(const std::string& sql) const {
@@ -82,7 +75,8 @@ class ScanIngestTest : public testing::Test {
     ASSERT_EQ(rc, SQLITE_OK) << text;
   }
 
-  fs::path dir_;
+  // Removed after the test unless it failed (kept for the post-mortem).
+  testing_support::ScratchDir scratch_{"scan-ingest"};
 };
 
 std::vector<scan::AckStatus> statuses(const std::vector<IngestOutcome>& outcomes) {

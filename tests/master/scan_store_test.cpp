@@ -13,6 +13,8 @@
 #include <fstream>
 #include <random>
 
+#include "support/scratch_dir.h"
+
 namespace comap::master {
 namespace scan_store_test {
 
@@ -20,17 +22,12 @@ namespace fs = std::filesystem;
 
 class ScanStoreTest : public testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(testing::TempDir()) /
-           ("comap_scan_store_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  std::string path(const std::string& name = "scans.db") const {
+    return (scratch_.path() / name).string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name = "scans.db") const { return (dir_ / name).string(); }
 
-  fs::path dir_;
+  // Removed after the test unless it failed (kept for the post-mortem).
+  testing_support::ScratchDir scratch_{"scan-store"};
 };
 
 StoredScan make_scan(const std::string& robot, std::uint32_t seq, std::size_t bytes = 64) {
@@ -161,7 +158,7 @@ TEST_F(ScanStoreTest, AFailedBatchStoresNothingAndLosesNothing) {
 // connection stores the same batch once the ballast is gone.
 TEST_F(ScanStoreTest, AFullDiskRefusesABatchWholeAndTheSameStoreTakesItOnceSpaceReturns) {
   if (geteuid() != 0) GTEST_SKIP() << "mounting a small tmpfs needs root";
-  const fs::path disk = dir_ / "disk";
+  const fs::path disk = scratch_.path() / "disk";
   fs::create_directories(disk);
   if (mount("tmpfs", disk.c_str(), "tmpfs", MS_NOSUID | MS_NODEV, "size=4m") != 0)
     GTEST_SKIP() << "cannot mount a tmpfs at " << disk << ": " << std::strerror(errno);
@@ -313,7 +310,7 @@ TEST_F(ScanStoreTest, AFileThatIsNotAStoreIsAClearError) {
     EXPECT_NE(what.find("not a comap scan store"), std::string::npos) << what;
   }
 
-  const std::string nowhere = (dir_ / "missing" / "dir" / "scans.db").string();
+  const std::string nowhere = (scratch_.path() / "missing" / "dir" / "scans.db").string();
   try {
     ScanStore store(nowhere);
     FAIL() << "opened a store in a missing directory";

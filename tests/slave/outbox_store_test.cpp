@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "support/scratch_dir.h"
+
 namespace comap::slave {
 namespace outbox_store_test {
 
@@ -16,16 +18,11 @@ using Seqs = std::vector<std::uint32_t>;
 
 class OutboxStoreTest : public testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::path(testing::TempDir()) /
-           ("comap_outbox_store_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  std::string path(const std::string& name = "outbox.db") const {
+    return (scratch_.path() / name).string();
   }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string path(const std::string& name = "outbox.db") const { return (dir_ / name).string(); }
-  fs::path dir_;
+  // Removed after the test unless it failed (kept for the post-mortem).
+  testing_support::ScratchDir scratch_{"outbox-store"};
 };
 
 OutboxScan make_scan(std::uint32_t seq, std::size_t bytes = 100) {
