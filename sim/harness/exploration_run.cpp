@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "geometry/pose.h"
+#include "map/scan_points.h"
+#include "mapping/scan_mapper.h"
 #include "random.h"
 #include "rosi_simulator.h"
 
@@ -55,12 +57,32 @@ ex::ExplorationOptions planner_options_for(const World& world, const Exploration
 
 namespace exploration_run_detail {
 
-// The slave's drive as the follower sees it: estimate and blocked from the simulated base;
-// the command is applied when the simulator advances.
+Eigen::Isometry3d pose3(const geometry::Pose2& p, double floor) {
+  return geometry::planar_pose(p.x, p.y, floor, p.yaw);
+}
+
+geometry::Pose2 pose2(const Eigen::Isometry3d& T) {
+  const Eigen::Vector3d x_axis = T.linear().col(0);
+  return {T.translation().x(), T.translation().y(), std::atan2(x_axis.y(), x_axis.x())};
+}
+
+// The slave's localized pose: its odometry corrected by the master's last registration of one
+// of its scans (T_world_robot as registered times the inverse of the odometry it was sent
+// with, applied on the left). Identity until the first correction.
+struct Localization {
+  Eigen::Isometry3d correction = Eigen::Isometry3d::Identity();
+  geometry::Pose2 of(const geometry::Pose2& odometry) const {
+    return pose2(correction * pose3(odometry, 0.0));
+  }
+};
+
+// The slave's drive as the follower sees it: the localized estimate and blocked from the
+// simulated base; the command is applied when the simulator advances.
 class SimDrive : public slave::Drive {
  public:
-  explicit SimDrive(SimulatedDrive& base) : base_(base) {}
-  geometry::Pose2 estimate() const override { return base_.estimate(); }
+  SimDrive(SimulatedDrive& base, const Localization& localization)
+      : base_(base), localization_(localization) {}
+  geometry::Pose2 estimate() const override { return localization_.of(base_.estimate()); }
   void command(const slave::DriveCommand& c) override { command_ = c; }
   bool blocked() const override { return base_.blocked(); }
   const slave::DriveCommand& last() const { return command_; }
@@ -68,6 +90,7 @@ class SimDrive : public slave::Drive {
 
  private:
   SimulatedDrive& base_;
+  const Localization& localization_;
   slave::DriveCommand command_;
 };
 
@@ -76,20 +99,46 @@ enum class Phase { waiting, driving, scanning, silent };
 struct Slave {
   std::string id;
   SimulatedDrive base;
+  Localization localization;
   SimDrive drive;
   slave::PathFollower follower;
   Phase phase = Phase::waiting;
   std::uint64_t task = 0;
   double scan_end = 0.0;
   int scans = 0;
+  // The odometer: metres and radians the odometry estimate moved, for its covariance.
+  double odometer = 0.0, turned = 0.0;
+  geometry::Pose2 last_odometry;
+
+  geometry::Pose2 localized() const { return localization.of(base.estimate()); }
 
   Slave(std::string name, const World& w, const geometry::Pose2& start,
         const SimulatedDriveOptions& d, const slave::FollowerOptions& f, std::uint64_t seed)
-      : id(std::move(name)), base(w, start, d, seed), drive(base), follower(f) {}
+      : id(std::move(name)),
+        base(w, start, d, seed),
+        drive(base, localization),
+        follower(f),
+        last_odometry(base.estimate()) {}
 };
 
-Eigen::Isometry3d pose3(const geometry::Pose2& p, double floor) {
-  return geometry::planar_pose(p.x, p.y, floor, p.yaw);
+// The covariance the slave states for its odometry estimate after `odometer` metres and
+// `turned` radians, from its configured wheel-odometry model (the drive options' nominal
+// figures; drift_scale is the simulator's knob and the slave does not know it): scale error
+// translation_per_m of the distance; heading a random walk of yaw_deg_per_10m per 10 m and
+// yaw_deg_per_90deg per 90 degrees turned; the floor pins z, roll and pitch. Order x y z roll
+// pitch yaw.
+geometry::Matrix6d odometry_covariance(const SimulatedDriveOptions& d, double odometer,
+                                       double turned) {
+  const double st = d.translation_per_m * odometer + 0.005;
+  const double syaw2 = std::pow(d.yaw_deg_per_10m * geometry::kDeg, 2) * odometer / 10.0 +
+                       std::pow(d.yaw_deg_per_90deg * geometry::kDeg, 2) * turned / (M_PI / 2) +
+                       std::pow(0.1 * geometry::kDeg, 2);
+  geometry::Matrix6d C = geometry::Matrix6d::Zero();
+  C(0, 0) = C(1, 1) = st * st;
+  C(2, 2) = 1e-4;
+  C(3, 3) = C(4, 4) = std::pow(0.2 * geometry::kDeg, 2);
+  C(5, 5) = syaw2;
+  return C;
 }
 
 }  // namespace exploration_run_detail
@@ -122,6 +171,8 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
                                              derive_seed(o.seed, stable_hash(ids.back()))));
   }
   ex::ExplorationPlanner planner(planner_options_for(world, o), ids);
+  std::unique_ptr<master::ScanMapper> mapper;
+  if (o.register_scans) mapper = std::make_unique<master::ScanMapper>(o.mapping);
   ExplorationRunResult result;
   result.reference_samples = coverage.num_reference();
   result.robots.resize(slaves.size());
@@ -164,7 +215,7 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
 
   double t = 0.0, next_heartbeat = 0.0, last_plan = 0.0;
   for (std::size_t i = 0; i < slaves.size(); ++i)
-    planner.report_pose(static_cast<int>(i), slaves[i]->base.estimate(), t);
+    planner.report_pose(static_cast<int>(i), slaves[i]->localized(), t);
   plan(t);
   const int steps = static_cast<int>(std::ceil(o.max_seconds / o.dt));
   for (int step = 0; step <= steps; ++step) {
@@ -193,15 +244,36 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
             replan = true;
           }
           s.base.advance(s.drive.last().v, s.drive.last().w, o.dt);
+          {
+            const geometry::Pose2& e = s.base.estimate();
+            s.odometer += std::hypot(e.x - s.last_odometry.x, e.y - s.last_odometry.y);
+            s.turned += std::abs(geometry::wrap_angle(e.yaw - s.last_odometry.yaw));
+            s.last_odometry = e;
+          }
           break;
         }
         case Phase::scanning:
           if (t + 1e-9 >= s.scan_end) {
             const Eigen::Isometry3d T_true = pose3(s.base.truth(), floor) * o.T_robot_sensor;
-            const Eigen::Isometry3d T_est = pose3(s.base.estimate(), floor) * o.T_robot_sensor;
             const auto image = simulate_scan(world, o.model, T_true, ScanNoise{},
                                              derive_seed(o.seed, 1000003ULL * (i + 1) + s.scans));
             const auto local = range::to_points(image);
+            if (mapper) {
+              // The master registers the scan, seeded by the odometry it is sent with; the
+              // slave corrects its odometry by the result (a fix from the master).
+              map::ScanPoints points;
+              points.points = local;
+              const Eigen::Isometry3d T_world_odometry = pose3(s.base.estimate(), floor);
+              const master::MappedScan mapped =
+                  mapper->add(s.id, static_cast<std::uint32_t>(s.scans), points,
+                              T_world_odometry * o.T_robot_sensor,
+                              odometry_covariance(o.drive, s.odometer, s.turned));
+              s.localization.correction =
+                  mapped.T_world_sensor * o.T_robot_sensor.inverse() * T_world_odometry.inverse();
+              ++result.registered_scans;
+              result.registrations_applied += mapped.registrations_applied;
+            }
+            const Eigen::Isometry3d T_est = pose3(s.localized(), floor) * o.T_robot_sensor;
             std::vector<Eigen::Vector3f> truth_pts(local.size()), est_pts(local.size());
             for (std::size_t k = 0; k < local.size(); ++k) {
               const Eigen::Vector3d p = local[k].cast<double>();
@@ -209,7 +281,7 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
               est_pts[k] = (T_est * p).cast<float>();
             }
             coverage.cover(truth_pts);
-            planner.add_scan(r, s.base.estimate(), T_est.translation(), est_pts, t);
+            planner.add_scan(r, s.localized(), T_est.translation(), est_pts, t);
             ++s.scans;
             ++result.scans;
             result.curve.push_back({t, coverage.completeness()});
@@ -229,7 +301,7 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
       next_heartbeat += o.heartbeat_seconds;
       for (std::size_t i = 0; i < slaves.size(); ++i)
         if (slaves[i]->phase != Phase::silent)
-          planner.report_pose(static_cast<int>(i), slaves[i]->base.estimate(), t);
+          planner.report_pose(static_cast<int>(i), slaves[i]->localized(), t);
     }
     const auto expired = planner.expire(t);
     result.timeouts += static_cast<int>(expired.size());
@@ -258,6 +330,8 @@ ExplorationRunResult run_exploration(const World& world, SurfaceCoverage& covera
     const auto& a = slaves[i]->base.truth();
     const auto& b = slaves[i]->base.estimate();
     result.robots[i].final_drift = std::hypot(a.x - b.x, a.y - b.y);
+    const auto c = slaves[i]->localized();
+    result.robots[i].final_error = std::hypot(a.x - c.x, a.y - c.y);
   }
   return result;
 }

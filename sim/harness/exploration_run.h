@@ -3,9 +3,10 @@
 // planner (master/lib/exploration) hands out tasks, each slave follows its path with the
 // slave's path follower (slave/lib/path_follower.h) on a simulated drive (collisions with the
 // world, drifting odometry: sim/lib/simulated_drive.h), takes a simulated RoSi scan at the
-// target (scan_seconds) and reports it; the master fuses it at the pose the slave estimated
-// and re-plans. Messages pass as function calls at once (no DDS, no loss, no delay): the
-// same allocator and slave code as a deployment would run, without the transport.
+// target (scan_seconds) and reports it; the master registers it (register_scans), the slave
+// corrects its odometry by the registered pose, and the master fuses it into the planner's
+// grid at that pose and re-plans. Messages pass as function calls at once (no DDS, no loss, no
+// delay): the same allocator and slave code as a deployment would run, without the transport.
 //
 // What is truth here: the true poses drive the simulated scanner and the collisions, and
 // score the run (surface_coverage.h: completeness against the world's surfaces); the planner
@@ -19,6 +20,7 @@
 #include <vector>
 
 #include "exploration/exploration_planner.h"
+#include "mapping/scan_mapper.h"
 #include "path_follower.h"
 #include "range/range_image.h"
 #include "simulated_drive.h"
@@ -47,6 +49,11 @@ struct ExplorationRunOptions {
   master::exploration::ExplorationOptions planner;
   int silent_slave = -1;
   double silent_at = 0.0;
+  // The master registers every scan (master::ScanMapper: registration and pose graph, seeded by
+  // the odometry) and the slave corrects its odometry by the registered pose; the planner's
+  // grid takes the scans at the corrected poses. Off: the slaves drive on raw odometry.
+  bool register_scans = true;
+  master::ScanMapperOptions mapping;
 
   void validate() const;
 };
@@ -57,7 +64,8 @@ struct RobotRunResult {
   int scans = 0;
   double idle_seconds = 0.0;  // no task, not scanning, before the run ended
   int tasks = 0, failures = 0;
-  double final_drift = 0.0;  // metres between estimate and truth at the end
+  double final_drift = 0.0;  // metres between the raw odometry and the truth at the end
+  double final_error = 0.0;  // metres between the localized estimate and the truth at the end
 };
 
 struct CurvePoint {
@@ -70,7 +78,8 @@ struct ExplorationRunResult {
   bool finished = false;  // the planner had nothing left to do (else max_seconds)
   double completeness = 0.0;
   int scans = 0;
-  int timeouts = 0;        // tasks released after their deadline
+  int registered_scans = 0, registrations_applied = 0;  // with register_scans
+  int timeouts = 0;                                     // tasks released after their deadline
   int overlap_checks = 0;  // plans checked for overlapping targets (every one)
   std::size_t reference_samples = 0;
   std::vector<RobotRunResult> robots;

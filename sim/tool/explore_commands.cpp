@@ -71,13 +71,17 @@ nlohmann::json run_json(const SurveyedWorld& w, const ExplorationRunOptions& o,
                       {"idle_s", round_to(rr.idle_seconds, 0.1)},
                       {"tasks", rr.tasks},
                       {"failures", rr.failures},
-                      {"final_drift_m", round_to(rr.final_drift, 0.001)}});
+                      {"final_drift_m", round_to(rr.final_drift, 0.001)},
+                      {"final_error_m", round_to(rr.final_error, 0.001)}});
     path += rr.path_length;
     idle += rr.idle_seconds;
   }
   const auto opt = [](double t) {
     return t < 0 ? nlohmann::json(nullptr) : nlohmann::json(round_to(t, 0.1));
   };
+  const char* localization = o.register_scans
+                                 ? "odometry corrected by the master's registration of each scan"
+                                 : "raw odometry";
   nlohmann::json j = {{"world", w.world.spec().name},
                       {"slaves", o.slaves},
                       {"allocator", ex::to_string(o.allocator)},
@@ -92,6 +96,8 @@ nlohmann::json run_json(const SurveyedWorld& w, const ExplorationRunOptions& o,
                       {"completeness_measure", kMeasure},
                       {"reference_samples", r.reference_samples},
                       {"scans", r.scans},
+                      {"localization", localization},
+                      {"registrations_applied", r.registrations_applied},
                       {"path_length_m", round_to(path, 0.01)},
                       {"idle_s", round_to(idle, 0.1)},
                       {"timeouts", r.timeouts},
@@ -117,6 +123,7 @@ struct CommonFlags {
   int min_gain_cells = 20;  // tuned on office-open seeds 101..103 (60 stopped at 0.85)
   double gain_range = 6.0;
   double keep_bonus = 1.25;
+  bool no_registration = false;
   SurveyFlags survey;
 };
 
@@ -141,6 +148,8 @@ void add_common(CLI::App* app, CommonFlags& f, bool single) {
   app->add_option("--keep-bonus", f.keep_bonus,
                   "coordinated: a slave's own target bids this much higher")
       ->check(cli::finite_range(1.0, 10.0));
+  app->add_flag("--no-registration", f.no_registration,
+                "the slaves drive on raw odometry (no registration of their scans)");
   app->add_option("--survey-spacing", f.survey.spacing, "reference survey lattice, metres")
       ->check(cli::finite_positive());
   app->add_option("--survey-headings", f.survey.headings, "reference survey headings")
@@ -155,6 +164,7 @@ ExplorationRunOptions run_options(const CommonFlags& f) {
   o.start = {f.start[0], f.start[1], f.start[2] * geometry::kDeg};
   o.max_seconds = f.max_seconds;
   o.drive.drift_scale = f.drift_scale;
+  o.register_scans = !f.no_registration;
   o.planner.candidates.min_gain_cells = f.min_gain_cells;
   o.planner.allocation.min_gain_cells = f.min_gain_cells;
   o.planner.candidates.gain_range = f.gain_range;

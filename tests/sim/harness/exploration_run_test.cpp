@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "../test_worlds.h"
 #include "world_reader.h"
 
@@ -56,6 +58,47 @@ TEST(ExplorationRun, ASilentSlavesTaskIsReleasedAndTheOtherCarriesOn) {
   EXPECT_GT(r.robots[0].scans, 2);
   EXPECT_TRUE(r.finished);
   EXPECT_GT(r.completeness, 0.8);
+}
+
+// With four times the shipped wheel-odometry error, the master registers every scan and the
+// slaves drive on their odometry corrected by it: every scan is registered, registrations are
+// applied, and the localized estimates are not the raw odometry. Whether the correction
+// helps is a figure, not a claim of this test: comap-sim explore-bench with and without
+// --no-registration (the final errors are printed here).
+TEST(ExplorationRun, TheMastersRegistrationCorrectsTheSlavesOdometry) {
+  const World w = parse_world(testing::kRoomYaml, "room");
+  SurfaceCoverage coverage(w);
+  ExplorationRunOptions o = room_options(2);
+  o.drive.drift_scale = 4.0;
+  survey_reference(coverage, w,
+                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
+                   o.model);
+  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  bool corrected = false;
+  for (const auto& robot : r.robots) {
+    std::printf("[ measured ] %s: raw odometry %.3f m off, localized %.3f m off\n",
+                robot.id.c_str(), robot.final_drift, robot.final_error);
+    corrected |= std::abs(robot.final_error - robot.final_drift) > 1e-3;
+  }
+  EXPECT_EQ(r.registered_scans, r.scans);
+  EXPECT_GT(r.registrations_applied, 0);
+  EXPECT_TRUE(corrected);
+  EXPECT_TRUE(r.finished);
+  EXPECT_GT(r.completeness, 0.8);
+}
+
+TEST(ExplorationRun, WithoutRegistrationTheSlavesDriveOnTheirOdometry) {
+  const World w = parse_world(testing::kRoomYaml, "room");
+  SurfaceCoverage coverage(w);
+  ExplorationRunOptions o = room_options(1);
+  o.drive.drift_scale = 4.0;
+  o.register_scans = false;
+  survey_reference(coverage, w,
+                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
+                   o.model);
+  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  EXPECT_EQ(r.registered_scans, 0);
+  EXPECT_DOUBLE_EQ(r.robots[0].final_error, r.robots[0].final_drift);
 }
 
 }  // namespace exploration_run_test
