@@ -19,15 +19,26 @@ ExplorationRunOptions room_options(int slaves) {
   return o;
 }
 
+// The test room and its reference survey from the options' start, for run_exploration.
+struct SurveyedRoom {
+  World world = parse_world(testing::kRoomYaml, "room");
+  SurfaceCoverage coverage{world};
+
+  explicit SurveyedRoom(const ExplorationRunOptions& o) {
+    survey_reference(
+        coverage, world,
+        reference_stations(world, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor), o.model);
+  }
+  ExplorationRunResult run(const ExplorationRunOptions& o) {
+    return run_exploration(world, coverage, o);
+  }
+};
+
 TEST(ExplorationRun, TwoSlavesExploreTheRoomWithoutOverlappingTargets) {
-  const World w = parse_world(testing::kRoomYaml, "room");
-  SurfaceCoverage coverage(w);
   const ExplorationRunOptions o = room_options(2);
-  survey_reference(coverage, w,
-                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
-                   o.model);
+  SurveyedRoom room(o);
   // run_exploration throws std::logic_error if two held targets ever overlap.
-  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  const ExplorationRunResult r = room.run(o);
   EXPECT_TRUE(r.finished);
   EXPECT_GT(r.scans, 2);
   EXPECT_GT(r.completeness, 0.8);
@@ -40,15 +51,11 @@ TEST(ExplorationRun, TwoSlavesExploreTheRoomWithoutOverlappingTargets) {
 }
 
 TEST(ExplorationRun, ASilentSlavesTaskIsReleasedAndTheOtherCarriesOn) {
-  const World w = parse_world(testing::kRoomYaml, "room");
-  SurfaceCoverage coverage(w);
   ExplorationRunOptions o = room_options(2);
   o.silent_slave = 1;
   o.silent_at = 1.0;  // after its first task was handed out, before its first scan
-  survey_reference(coverage, w,
-                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
-                   o.model);
-  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  SurveyedRoom room(o);
+  const ExplorationRunResult r = room.run(o);
   // The silent slave held a task when it fell silent. The run can only finish once no task is
   // held, so its task was released: by its deadline (a timeout) or, as the coordinated
   // allocator re-auctions on every scan, taken over before it (the timeout itself is the
@@ -66,14 +73,10 @@ TEST(ExplorationRun, ASilentSlavesTaskIsReleasedAndTheOtherCarriesOn) {
 // helps is a figure, not a claim of this test: comap-sim explore-bench with and without
 // --no-registration (the final errors are printed here).
 TEST(ExplorationRun, TheMastersRegistrationCorrectsTheSlavesOdometry) {
-  const World w = parse_world(testing::kRoomYaml, "room");
-  SurfaceCoverage coverage(w);
   ExplorationRunOptions o = room_options(2);
   o.drive.drift_scale = 4.0;
-  survey_reference(coverage, w,
-                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
-                   o.model);
-  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  SurveyedRoom room(o);
+  const ExplorationRunResult r = room.run(o);
   bool corrected = false;
   for (const auto& robot : r.robots) {
     std::printf("[ measured ] %s: raw odometry %.3f m off, localized %.3f m off\n",
@@ -88,15 +91,11 @@ TEST(ExplorationRun, TheMastersRegistrationCorrectsTheSlavesOdometry) {
 }
 
 TEST(ExplorationRun, WithoutRegistrationTheSlavesDriveOnTheirOdometry) {
-  const World w = parse_world(testing::kRoomYaml, "room");
-  SurfaceCoverage coverage(w);
   ExplorationRunOptions o = room_options(1);
   o.drive.drift_scale = 4.0;
   o.register_scans = false;
-  survey_reference(coverage, w,
-                   reference_stations(w, {o.start.x, o.start.y}, 0.25, 1.5, 4, o.T_robot_sensor),
-                   o.model);
-  const ExplorationRunResult r = run_exploration(w, coverage, o);
+  SurveyedRoom room(o);
+  const ExplorationRunResult r = room.run(o);
   EXPECT_EQ(r.registered_scans, 0);
   EXPECT_DOUBLE_EQ(r.robots[0].final_error, r.robots[0].final_drift);
 }
