@@ -110,7 +110,7 @@ struct Slave {
   double odometer = 0.0, turned = 0.0;
   geometry::Pose2 last_odometry;
 
-  geometry::Pose2 localized() const { return localization.of(base.estimate()); }
+  geometry::Pose2 localized() const { return drive.estimate(); }
 
   Slave(std::string name, const World& w, const geometry::Pose2& start,
         const SimulatedDriveOptions& d, const slave::FollowerOptions& f, std::uint64_t seed)

@@ -11,6 +11,9 @@ namespace comap::master {
 
 ScanMapper::ScanMapper(const ScanMapperOptions& options)
     : options_(options), graph_(options.graph) {
+  staged_.coarse_d_max = options.coarse_d_max;
+  staged_.coarse_iterations = options.coarse_iterations;
+  staged_.fine = options.registration;
   if (options.neighbours < 0) throw std::invalid_argument("scan mapper: neighbours < 0");
   if (!(options.overlap_radius > 0) || !(options.overlap_distance > 0) ||
       options.overlap_stride < 1 || !(options.min_overlap >= 0 && options.min_overlap <= 1))
@@ -42,6 +45,14 @@ registration::RegistrationTarget ScanMapper::target_of(const map::ScanPoints& sc
   for (const auto& p : scan.points)
     if (p.squaredNorm() <= r2) near.push_back(p);
   return registration::RegistrationTarget::build(near, options_.target);
+}
+
+const registration::PreparedSource& ScanMapper::source_of(PoseGraph::Node node) {
+  auto& source = sources_[node];
+  if (!source)
+    source = registration::PreparedSource::prepare(targets_[node].points(),
+                                                   options_.registration.source_voxel_size);
+  return *source;
 }
 
 std::vector<PoseGraph::Node> ScanMapper::overlapping_scans(PoseGraph::Node node,
@@ -77,14 +88,7 @@ std::vector<PoseGraph::Node> ScanMapper::overlapping_scans(PoseGraph::Node node,
 
 bool ScanMapper::measure(PoseGraph::Node a, PoseGraph::Node b, long edge, MappedScan& out) {
   const Eigen::Isometry3d T_a_b = graph_.pose(a).inverse() * graph_.pose(b);
-  registration::StagedRegistrationOptions staged;
-  staged.coarse_d_max = options_.coarse_d_max;
-  staged.coarse_iterations = options_.coarse_iterations;
-  staged.fine = options_.registration;
-  const auto result = registration::register_staged(
-      registration::PreparedSource::prepare(targets_[b].points(),
-                                            options_.registration.source_voxel_size),
-      targets_[a], T_a_b, staged);
+  const auto result = registration::register_staged(source_of(b), targets_[a], T_a_b, staged_);
   ++out.registrations_tried;
   // The prior: how far the slave's estimate of b may be off, in the registration's convention.
   const auto decision = registration::gate_registration(
@@ -197,6 +201,7 @@ PoseGraph::Node ScanMapper::restore(const std::string& robot_id, std::uint32_t s
   graph_.set_pose(node, T_world_sensor_fused);
   graph_.hold(node);
   targets_.push_back(std::move(target));
+  sources_.emplace_back();
   fused_.push_back(T_world_sensor_fused);
   covariance_.push_back(covariance);
   held_.push_back(true);
@@ -230,6 +235,7 @@ MappedScan ScanMapper::add(const std::string& robot_id, std::uint32_t seq,
   auto target = target_of(scan);
   out.node = graph_.add_scan(robot_id, seq, T_world_sensor_estimate, covariance);
   targets_.push_back(std::move(target));
+  sources_.emplace_back();
   covariance_.push_back(covariance);
   held_.push_back(false);
   linked_at_.push_back(graph_.pose(out.node));

@@ -37,6 +37,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -47,6 +48,7 @@
 #include "registration/prior_gate.h"
 #include "registration/registration_options.h"
 #include "registration/registration_target.h"
+#include "registration/staged_registration.h"
 
 namespace comap::master {
 
@@ -143,6 +145,10 @@ class ScanMapper {
  private:
   // The scan's registration target: its points within registration_max_range.
   registration::RegistrationTarget target_of(const map::ScanPoints& scan) const;
+  // The node's target points downsampled as a registration source, made on first use and kept:
+  // a scan registered to several others (its neighbours, again in refine rounds) is
+  // downsampled once.
+  const registration::PreparedSource& source_of(PoseGraph::Node node);
   struct Edge {
     PoseGraph::Node a = 0, b = 0;
     PoseGraph::Registration factor = 0;
@@ -162,10 +168,12 @@ class ScanMapper {
 
   ScanMapperOptions options_;
   PoseGraph graph_;
+  registration::StagedRegistrationOptions staged_;         // from options_: coarse stages, fine
   std::vector<registration::RegistrationTarget> targets_;  // by node, sensor frame
-  std::vector<Eigen::Isometry3d> fused_;                   // by node
-  std::vector<geometry::Matrix6d> covariance_;             // by node: the slave's
-  std::vector<bool> held_;                                 // by node
+  std::vector<std::optional<registration::PreparedSource>> sources_;  // by node (source_of)
+  std::vector<Eigen::Isometry3d> fused_;                              // by node
+  std::vector<geometry::Matrix6d> covariance_;                        // by node: the slave's
+  std::vector<bool> held_;                                            // by node
   std::vector<Eigen::Isometry3d> linked_at_;  // by node: its pose when it last chose neighbours
   std::vector<Edge> edges_;
   std::map<std::pair<PoseGraph::Node, PoseGraph::Node>, std::size_t> edge_of_;  // (min, max)
